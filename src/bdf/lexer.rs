@@ -1,0 +1,641 @@
+//! From the bytes of one file to logical bulk-data cards.
+//!
+//! A card is a first line and its continuation lines. Each physical line is read in its
+//! own format: free field when it holds a comma, otherwise fixed small field (8-column
+//! fields) or, when its first field ends in or starts with `*`, large field (16-column
+//! data fields). Tabs advance to the next multiple of 8 columns. Text after `$` is a
+//! comment; columns past 80 are ignored. A line continues the card above when its first
+//! field starts with `+` or `*`, or is blank; comment lines between them are skipped.
+//!
+//! Fields are numbered as in pyNastran: 0 is the card name, 1–8 the data fields of the
+//! first line, 9–16 those of the first continuation, and so on (two large-field lines
+//! make one small-field line). Fields are byte ranges into the file; the replication
+//! shorthand (`=`, `==`, `*x`, `=n`) produces fields with text of their own.
+
+use super::number::{Number, parse_number};
+
+/// One field of a card: a trimmed byte range, in the file or in the card's own buffer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Field {
+    /// First byte.
+    pub start: u32,
+    /// One past the last byte (`start == end` for a blank field).
+    pub end: u32,
+    /// True when the range is in [`RawCard::owned`] rather than in the file.
+    pub owned: bool,
+}
+
+/// A logical card of one file.
+#[derive(Debug, Clone, Default)]
+pub struct RawCard {
+    /// Fields, 0 = the name (without `*`).
+    pub fields: Vec<Field>,
+    /// Byte offset of the card's first line in the file.
+    pub start: u32,
+    /// Byte offset of the end of the card's last line.
+    pub end: u32,
+    /// Text of replicated fields.
+    pub owned: Vec<u8>,
+    /// Upper-case card name.
+    pub name: String,
+}
+
+/// What the lexer found next in the bulk data.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Item {
+    /// A card (in the buffer passed in).
+    Card,
+    /// `INCLUDE 'path'`: the path text, and the byte range of the statement.
+    Include {
+        /// The path as written (quotes removed, split lines joined).
+        path: String,
+        /// First byte of the statement.
+        start: u32,
+        /// End of the statement.
+        end: u32,
+    },
+    /// `ENDDATA`.
+    EndData {
+        /// Its byte offset.
+        start: u32,
+    },
+    /// A `BEGIN ...` line inside bulk data: a part superelement or auxiliary model
+    /// section starts (`part`), or a plain `BEGIN BULK` repeats.
+    Begin {
+        /// True for `BEGIN SUPER`, `BEGIN BULK SUPER=n`, `BEGIN AUXMODEL`, `BEGIN MODULE`.
+        part: bool,
+        /// Its byte offset.
+        start: u32,
+    },
+}
+
+/// A lexical error at a byte offset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LexError {
+    /// Byte offset.
+    pub offset: u32,
+    /// What went wrong.
+    pub message: String,
+}
+
+/// Line-by-line reader over one file's bytes.
+pub struct Lexer<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+    /// Increments of the last replication line, for `=n` repeats.
+    last_repl: Vec<ReplField>,
+    /// Cards produced by an `=n` repeat, handed out one per call.
+    pending: std::collections::VecDeque<RawCard>,
+}
+
+#[derive(Debug, Clone)]
+enum ReplField {
+    Same,
+    Blank,
+    Incr(Number),
+    Value(Vec<u8>),
+}
+
+/// One physical line: byte range without the line end.
+#[derive(Debug, Clone, Copy)]
+pub struct Line {
+    /// First byte.
+    pub start: usize,
+    /// End of the content (before `\r\n`).
+    pub end: usize,
+}
+
+fn trim(bytes: &[u8], mut s: usize, mut e: usize) -> (usize, usize) {
+    while s < e && (bytes[s] == b' ' || bytes[s] == b'\t') {
+        s += 1;
+    }
+    while e > s && (bytes[e - 1] == b' ' || bytes[e - 1] == b'\t' || bytes[e - 1] == b'\r') {
+        e -= 1;
+    }
+    (s, e)
+}
+
+/// True if `b` starts with `word` case-insensitively.
+fn starts_with_ci(b: &[u8], word: &[u8]) -> bool {
+    b.len() >= word.len() && b[..word.len()].eq_ignore_ascii_case(word)
+}
+
+impl<'a> Lexer<'a> {
+    /// A lexer at the start of `bytes`.
+    pub fn new(bytes: &'a [u8]) -> Lexer<'a> {
+        Lexer {
+            bytes,
+            pos: 0,
+            last_repl: Vec::new(),
+            pending: Default::default(),
+        }
+    }
+
+    /// The file's bytes.
+    pub fn bytes(&self) -> &'a [u8] {
+        self.bytes
+    }
+
+    /// Current byte offset.
+    pub fn offset(&self) -> usize {
+        self.pos
+    }
+
+    /// The next physical line, comments included.
+    pub fn next_line(&mut self) -> Option<Line> {
+        if self.pos >= self.bytes.len() {
+            return None;
+        }
+        let start = self.pos;
+        let rest = &self.bytes[start..];
+        let (end, next) = match rest.iter().position(|&b| b == b'\n') {
+            Some(i) => (start + i, start + i + 1),
+            None => (self.bytes.len(), self.bytes.len()),
+        };
+        self.pos = next;
+        let end = if end > start && self.bytes[end - 1] == b'\r' {
+            end - 1
+        } else {
+            end
+        };
+        Some(Line { start, end })
+    }
+
+    fn peek_line(&self) -> Option<Line> {
+        let mut copy = Lexer {
+            bytes: self.bytes,
+            pos: self.pos,
+            last_repl: Vec::new(),
+            pending: Default::default(),
+        };
+        copy.next_line()
+    }
+
+    /// The content of a line before any `$` comment.
+    fn content(&self, line: Line) -> Line {
+        let b = &self.bytes[line.start..line.end];
+        match b.iter().position(|&c| c == b'$') {
+            Some(i) => Line {
+                start: line.start,
+                end: line.start + i,
+            },
+            None => line,
+        }
+    }
+
+    fn is_blank(&self, l: Line) -> bool {
+        self.bytes[l.start..l.end]
+            .iter()
+            .all(|&b| b == b' ' || b == b'\t')
+    }
+
+    /// True if this content line continues the previous card.
+    fn is_continuation(&self, l: Line) -> bool {
+        let b = &self.bytes[l.start..l.end];
+        match b.first() {
+            Some(b'+') | Some(b'*') | Some(b',') => true,
+            Some(_) => {
+                // blank first field (8 columns, a tab counts to column 8)
+                let mut col = 0;
+                for &c in b {
+                    match c {
+                        b' ' => col += 1,
+                        b'\t' => col = (col / 8 + 1) * 8,
+                        _ => return false,
+                    }
+                    if col >= 8 {
+                        return true;
+                    }
+                }
+                false
+            }
+            None => false,
+        }
+    }
+
+    /// Splits one content line into its marker/name field and data fields, appended to
+    /// `out` (padded to whole logical lines). Returns the first field's range.
+    fn split_line(&self, l: Line, out: &mut Vec<Field>, first_line: bool) -> (usize, usize) {
+        let b = self.bytes;
+        let text = &b[l.start..l.end];
+        if text.contains(&b',') {
+            // free field
+            let mut fields: Vec<(usize, usize)> = Vec::with_capacity(10);
+            let mut s = l.start;
+            for (i, &c) in text.iter().enumerate() {
+                if c == b',' {
+                    fields.push(trim(b, s, l.start + i));
+                    s = l.start + i + 1;
+                }
+            }
+            fields.push(trim(b, s, l.end));
+            let head = fields[0];
+            let large = b[head.0..head.1].contains(&b'*');
+            let per_line = if large { 4 } else { 8 };
+            let mut data = &fields[1..];
+            // a 10-field line (9 for large) ends with a continuation marker
+            if fields.len() == per_line + 2 {
+                data = &fields[1..=per_line];
+            }
+            let before = out.len();
+            for &(s, e) in data {
+                out.push(Field {
+                    start: s as u32,
+                    end: e as u32,
+                    owned: false,
+                });
+            }
+            pad(out, before, per_line, first_line);
+            return head;
+        }
+        // fixed field: assign bytes to columns
+        let head_text = &text[..text.len().min(8)];
+        let large = head_text.contains(&b'*');
+        let (width, count) = if large { (16usize, 4usize) } else { (8, 8) };
+        let mut ranges = [(usize::MAX, 0usize); 9];
+        let mut col = 0usize;
+        for (i, &c) in text.iter().enumerate() {
+            let this = col;
+            col = if c == b'\t' {
+                (col / 8 + 1) * 8
+            } else {
+                col + 1
+            };
+            if this >= 72 {
+                break;
+            }
+            if c == b' ' || c == b'\t' {
+                continue;
+            }
+            let f = if this < 8 { 0 } else { 1 + (this - 8) / width };
+            let r = &mut ranges[f];
+            if r.0 == usize::MAX {
+                r.0 = l.start + i;
+            }
+            r.1 = l.start + i + 1;
+        }
+        let before = out.len();
+        for r in ranges.iter().skip(1).take(count) {
+            let (s, e) = if r.0 == usize::MAX { (0, 0) } else { *r };
+            out.push(Field {
+                start: s as u32,
+                end: e as u32,
+                owned: false,
+            });
+        }
+        pad(out, before, count, first_line);
+        if ranges[0].0 == usize::MAX {
+            (l.start, l.start)
+        } else {
+            ranges[0]
+        }
+    }
+
+    /// Reads the next bulk-data item. Blank and comment lines are skipped. `None` at the
+    /// end of the file.
+    pub fn next_item(&mut self, card: &mut RawCard) -> Result<Option<Item>, LexError> {
+        if let Some(next) = self.pending.pop_front() {
+            *card = next;
+            return Ok(Some(Item::Card));
+        }
+        loop {
+            let Some(line) = self.next_line() else {
+                return Ok(None);
+            };
+            let c = self.content(line);
+            if self.is_blank(c) {
+                continue;
+            }
+            let text = &self.bytes[c.start..c.end];
+            let lead = text
+                .iter()
+                .position(|&b| b != b' ' && b != b'\t')
+                .unwrap_or(0);
+            let t = &text[lead..];
+            if starts_with_ci(t, b"INCLUDE")
+                && t.get(7)
+                    .is_none_or(|&b| b == b' ' || b == b'\t' || b == b'\'' || b == b'"')
+            {
+                return self.include(line, c.start + lead + 7).map(Some);
+            }
+            if starts_with_ci(t, b"ENDDATA") {
+                return Ok(Some(Item::EndData {
+                    start: (c.start + lead) as u32,
+                }));
+            }
+            if starts_with_ci(t, b"BEGIN") && t.get(5).is_some_and(|&b| b == b' ' || b == b'\t') {
+                let up = t.to_ascii_uppercase();
+                let has = |w: &[u8]| up.windows(w.len()).any(|x| x == w);
+                let part = has(b"SUPER")
+                    || has(b"AUXMODEL")
+                    || has(b"MODULE")
+                    || has(b"TRMC")
+                    || has(b"ARBMODEL");
+                return Ok(Some(Item::Begin {
+                    part,
+                    start: (c.start + lead) as u32,
+                }));
+            }
+            if text[0] == b'=' {
+                self.replicate(c, card)?;
+                return Ok(Some(Item::Card));
+            }
+            if self.is_continuation(c) {
+                return Err(LexError {
+                    offset: c.start as u32,
+                    message: "continuation line with no card before it".into(),
+                });
+            }
+            card.fields.clear();
+            card.owned.clear();
+            card.start = line.start as u32;
+            card.fields.push(Field::default());
+            let (hs, he) = self.split_line(c, &mut card.fields, true);
+            // the name without the large-field star
+            let mut name_end = he;
+            while name_end > hs && self.bytes[name_end - 1] == b'*' {
+                name_end -= 1;
+            }
+            card.fields[0] = Field {
+                start: hs as u32,
+                end: name_end as u32,
+                owned: false,
+            };
+            card.name.clear();
+            for &b in &self.bytes[hs..name_end] {
+                card.name.push(b.to_ascii_uppercase() as char);
+            }
+            if !self.bytes[hs..name_end]
+                .first()
+                .is_some_and(|b| b.is_ascii_alphabetic())
+            {
+                return Err(LexError {
+                    offset: hs as u32,
+                    message: format!(
+                        "expected a card name in field 1, found {:?}",
+                        String::from_utf8_lossy(&self.bytes[hs..he])
+                    ),
+                });
+            }
+            card.end = line.end as u32;
+            // continuation lines
+            loop {
+                let Some(next) = self.peek_line() else { break };
+                let nc = self.content(next);
+                if self.is_blank(nc) {
+                    // a comment-only line between continuations is skipped; a truly empty
+                    // line ends the card
+                    if nc.end == next.end {
+                        break;
+                    }
+                    self.next_line();
+                    continue;
+                }
+                if !self.is_continuation(nc) {
+                    break;
+                }
+                self.next_line();
+                self.split_line(nc, &mut card.fields, false);
+                card.end = next.end as u32;
+            }
+            // drop trailing blanks
+            while card.fields.len() > 1 && card.fields.last().is_some_and(|f| f.start == f.end) {
+                card.fields.pop();
+            }
+            return Ok(Some(Item::Card));
+        }
+    }
+
+    fn include(&mut self, line: Line, after: usize) -> Result<Item, LexError> {
+        let b = self.bytes;
+        let (mut s, e) = trim(b, after, self.content(line).end.max(after));
+        let start = line.start as u32;
+        if s >= e {
+            return Err(LexError {
+                offset: after as u32,
+                message: "INCLUDE without a file name".into(),
+            });
+        }
+        let quote = b[s];
+        if quote != b'\'' && quote != b'"' {
+            let path = String::from_utf8_lossy(&b[s..e]).into_owned();
+            return Ok(Item::Include {
+                path,
+                start,
+                end: line.end as u32,
+            });
+        }
+        s += 1;
+        let mut path = Vec::new();
+        let mut seg = (s, line.end);
+        loop {
+            let text = &b[seg.0..seg.1];
+            if let Some(i) = text.iter().position(|&c| c == quote) {
+                path.extend_from_slice(&text[..i]);
+                break;
+            }
+            let (ts, te) = trim(b, seg.0, seg.1);
+            path.extend_from_slice(&b[ts..te]);
+            match self.next_line() {
+                Some(l) => {
+                    let (ts, te) = trim(b, l.start, l.end);
+                    seg = (ts, te);
+                }
+                None => {
+                    return Err(LexError {
+                        offset: s as u32 - 1,
+                        message:
+                            "INCLUDE file name is not closed by a quote before the end of the file"
+                                .into(),
+                    });
+                }
+            }
+        }
+        Ok(Item::Include {
+            path: String::from_utf8_lossy(&path).into_owned(),
+            start,
+            end: self.pos as u32,
+        })
+    }
+
+    /// Text of field `f` of `card`.
+    pub fn text<'c>(&'c self, card: &'c RawCard, f: Field) -> &'c [u8] {
+        if f.owned {
+            &card.owned[f.start as usize..f.end as usize]
+        } else {
+            &self.bytes[f.start as usize..f.end as usize]
+        }
+    }
+
+    /// Nastran's replication: `=` same as above, `==` the rest the same, `*x` above plus x,
+    /// `=n` repeat the last replication n times. The card buffer holds the card above.
+    fn replicate(&mut self, c: Line, card: &mut RawCard) -> Result<(), LexError> {
+        if card.fields.is_empty() {
+            return Err(LexError {
+                offset: c.start as u32,
+                message: "replication line (=) with no card before it".into(),
+            });
+        }
+        let text = &self.bytes[c.start..c.end];
+        let (ts, te) = trim(self.bytes, c.start, c.end);
+        let whole = &self.bytes[ts..te];
+        let repeat: Option<usize> =
+            if !text.contains(&b',') && whole.len() > 1 && whole[0] == b'=' && whole[1] != b'=' {
+                let digits: Vec<u8> = whole[1..]
+                    .iter()
+                    .copied()
+                    .filter(|b| *b != b'(' && *b != b')')
+                    .collect();
+                std::str::from_utf8(&digits)
+                    .ok()
+                    .and_then(|s| s.trim().parse().ok())
+            } else {
+                None
+            };
+        if let Some(n) = repeat {
+            if self.last_repl.is_empty() {
+                return Err(LexError {
+                    offset: c.start as u32,
+                    message: "repeat line (=n) with no replication line before it".into(),
+                });
+            }
+            let ops = self.last_repl.clone();
+            let mut made = std::collections::VecDeque::new();
+            for _ in 0..n.max(1) {
+                self.apply_replication(card, &ops, c)?;
+                made.push_back(card.clone());
+            }
+            *card = made.pop_front().expect("at least one card");
+            self.pending = made;
+            return Ok(());
+        }
+        let ops: Vec<ReplField> = {
+            let mut fields = Vec::new();
+            self.split_line(c, &mut fields, true);
+            let mut ops = vec![ReplField::Same];
+            let mut rest_same = false;
+            for f in fields {
+                let t = &self.bytes[f.start as usize..f.end as usize];
+                let op = if rest_same || t == b"==" {
+                    rest_same = true;
+                    ReplField::Same
+                } else if t.is_empty() {
+                    ReplField::Blank
+                } else if t == b"=" {
+                    ReplField::Same
+                } else if t[0] == b'*' {
+                    let inner: Vec<u8> = t[1..]
+                        .iter()
+                        .copied()
+                        .filter(|b| *b != b'(' && *b != b')')
+                        .collect();
+                    match parse_number(&inner) {
+                        Some(n) => ReplField::Incr(n),
+                        None => {
+                            return Err(LexError {
+                                offset: f.start,
+                                message: format!(
+                                    "replication increment {:?} is not a number",
+                                    String::from_utf8_lossy(t)
+                                ),
+                            });
+                        }
+                    }
+                } else {
+                    ReplField::Value(t.to_vec())
+                };
+                ops.push(op);
+            }
+            if rest_same {
+                while ops.len() < card.fields.len() {
+                    ops.push(ReplField::Same);
+                }
+            }
+            ops
+        };
+        self.apply_replication(card, &ops, c)?;
+        self.last_repl = ops;
+        Ok(())
+    }
+
+    fn apply_replication(
+        &self,
+        card: &mut RawCard,
+        ops: &[ReplField],
+        c: Line,
+    ) -> Result<(), LexError> {
+        let mut owned = Vec::new();
+        let mut fields = Vec::new();
+        for (i, op) in ops.iter().enumerate() {
+            let prev: Vec<u8> = card
+                .fields
+                .get(i)
+                .map(|&f| self.text(card, f).to_vec())
+                .unwrap_or_default();
+            let new: Vec<u8> = match op {
+                ReplField::Same => prev,
+                ReplField::Blank => Vec::new(),
+                ReplField::Value(v) => v.clone(),
+                ReplField::Incr(inc) => {
+                    let base = if prev.is_empty() {
+                        Some(Number::Int(0))
+                    } else {
+                        parse_number(&prev)
+                    };
+                    match (base, inc) {
+                        (Some(Number::Int(a)), Number::Int(b)) => (a + b).to_string().into_bytes(),
+                        (Some(Number::Real(a)), Number::Real(b)) => format_real(a + b),
+                        (Some(Number::Real(a)), Number::Int(b)) => format_real(a + *b as f64),
+                        (Some(Number::Int(a)), Number::Real(b)) => format_real(a as f64 + b),
+                        (None, _) => {
+                            return Err(LexError {
+                                offset: c.start as u32,
+                                message: format!(
+                                    "replication increments field {i}, whose value above ({:?}) is not a number",
+                                    String::from_utf8_lossy(&prev)
+                                ),
+                            });
+                        }
+                    }
+                }
+            };
+            let s = owned.len() as u32;
+            owned.extend_from_slice(&new);
+            fields.push(Field {
+                start: s,
+                end: owned.len() as u32,
+                owned: true,
+            });
+        }
+        card.fields = fields;
+        card.owned = owned;
+        card.start = c.start as u32;
+        card.end = c.end as u32;
+        while card.fields.len() > 1 && card.fields.last().is_some_and(|f| f.start == f.end) {
+            card.fields.pop();
+        }
+        Ok(())
+    }
+}
+
+fn format_real(v: f64) -> Vec<u8> {
+    let mut s = format!("{v:?}");
+    if !s.contains('.') && !s.contains('e') {
+        s.push('.');
+    }
+    s.into_bytes()
+}
+
+/// Pads the fields appended since `before` to a whole number of logical lines (8 data
+/// fields; two large-field lines make one).
+fn pad(out: &mut Vec<Field>, before: usize, per_line: usize, _first: bool) {
+    let added = out.len() - before;
+    let want = if added <= per_line {
+        per_line
+    } else {
+        added.div_ceil(8) * 8
+    };
+    while out.len() - before < want {
+        out.push(Field::default());
+    }
+}

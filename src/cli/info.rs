@@ -1,0 +1,160 @@
+//! `seaload info MODEL`: read a deck and summarise it.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+
+use serde::Serialize;
+
+use super::{Cli, CliError, DeckArgs, Exit};
+use seaload::model::mass::mass_model;
+
+/// Arguments of `info`.
+#[derive(Debug, clap::Args)]
+pub struct InfoArgs {
+    #[command(flatten)]
+    deck: DeckArgs,
+    /// Print the summary as JSON (SI units) on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct Counts {
+    nodes: usize,
+    elements: BTreeMap<String, usize>,
+    properties: usize,
+    materials: usize,
+    point_masses: usize,
+    coordinate_systems: usize,
+}
+
+#[derive(Serialize)]
+struct MassJson {
+    total: f64,
+    cg: [f64; 3],
+    inertia_cg: [[f64; 3]; 3],
+    breakdown: BTreeMap<&'static str, f64>,
+}
+
+#[derive(Serialize)]
+struct InfoJson {
+    format: &'static str,
+    units: String,
+    files: Vec<String>,
+    counts: Counts,
+    unsupported: BTreeMap<String, usize>,
+    mass: MassJson,
+    warnings: Vec<String>,
+}
+
+/// Runs `info`.
+pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit, CliError> {
+    let model = args.deck.read()?;
+    let masses = if args.deck.partial {
+        seaload::model::mass::MassModel::default()
+    } else {
+        mass_model(&model)
+            .map_err(|e| CliError::input(format!("error: {}: {e}", args.deck.model.display())))?
+    };
+    let props = masses.properties();
+    let mut warnings = model.warnings.clone();
+    warnings.extend(masses.warnings.iter().cloned());
+    let inertia = props.inertia_cg_model;
+    let info = InfoJson {
+        format: model.format.name(),
+        units: model.units.to_string(),
+        files: model
+            .sources
+            .files()
+            .iter()
+            .map(|f| f.path.display().to_string())
+            .collect(),
+        counts: Counts {
+            nodes: model.nodes.len(),
+            elements: model.element_counts(),
+            properties: model.properties.len(),
+            materials: model.materials.len(),
+            point_masses: model.point_masses.len(),
+            coordinate_systems: model.coords.len(),
+        },
+        unsupported: model.unsupported.clone(),
+        mass: MassJson {
+            total: props.total,
+            cg: [props.cg_model.x, props.cg_model.y, props.cg_model.z],
+            inertia_cg: [
+                [inertia[(0, 0)], inertia[(0, 1)], inertia[(0, 2)]],
+                [inertia[(1, 0)], inertia[(1, 1)], inertia[(1, 2)]],
+                [inertia[(2, 0)], inertia[(2, 1)], inertia[(2, 2)]],
+            ],
+            breakdown: masses.breakdown.clone(),
+        },
+        warnings,
+    };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    if args.json {
+        serde_json::to_writer_pretty(&mut out, &info)
+            .map_err(|e| CliError::from(std::io::Error::other(e)))?;
+        writeln!(out)?;
+        return Ok(Exit::Ok);
+    }
+    if cli.quiet {
+        return Ok(Exit::Ok);
+    }
+    writeln!(
+        out,
+        "{} ({} deck, {} units, {} file(s))",
+        args.deck.model.display(),
+        info.format,
+        info.units,
+        info.files.len()
+    )?;
+    writeln!(out, "  grids            {}", info.counts.nodes)?;
+    let total: usize = info.counts.elements.values().sum();
+    let list: Vec<String> = info
+        .counts
+        .elements
+        .iter()
+        .map(|(k, v)| format!("{k} {v}"))
+        .collect();
+    writeln!(out, "  elements         {total} ({})", list.join(", "))?;
+    writeln!(out, "  properties       {}", info.counts.properties)?;
+    writeln!(out, "  materials        {}", info.counts.materials)?;
+    writeln!(out, "  coord. systems   {}", info.counts.coordinate_systems)?;
+    if !info.unsupported.is_empty() {
+        let list: Vec<String> = info
+            .unsupported
+            .iter()
+            .map(|(k, v)| format!("{k} {v}"))
+            .collect();
+        writeln!(out, "  not supported    {}", list.join(", "))?;
+    }
+    let m = &info.mass;
+    writeln!(out, "mass (SI, of the nodal-mass model)")?;
+    writeln!(out, "  total            {:.6e} kg", m.total)?;
+    writeln!(
+        out,
+        "  centre of gravity ({:.6}, {:.6}, {:.6}) m",
+        m.cg[0], m.cg[1], m.cg[2]
+    )?;
+    writeln!(
+        out,
+        "  inertia about CG  Ixx {:.6e}  Iyy {:.6e}  Izz {:.6e} kg·m²",
+        m.inertia_cg[0][0], m.inertia_cg[1][1], m.inertia_cg[2][2]
+    )?;
+    writeln!(
+        out,
+        "                    Ixy {:.6e}  Ixz {:.6e}  Iyz {:.6e}",
+        m.inertia_cg[0][1], m.inertia_cg[0][2], m.inertia_cg[1][2]
+    )?;
+    let parts: Vec<String> = m
+        .breakdown
+        .iter()
+        .map(|(k, v)| format!("{k} {v:.6e}"))
+        .collect();
+    writeln!(out, "  by origin         {}", parts.join(", "))?;
+    for w in &info.warnings {
+        writeln!(out, "warning: {w}")?;
+    }
+    Ok(Exit::Ok)
+}

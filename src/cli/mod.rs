@@ -1,0 +1,223 @@
+//! Command-line interface: clap definitions (one file per subcommand) and the mapping of
+//! outcomes to exit codes (0 success, 1 a check did not pass, 2 bad input or usage).
+
+mod info;
+
+use std::fmt;
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+/// Exit status of a command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Exit {
+    /// Success.
+    Ok = 0,
+    /// A check did not pass.
+    CheckFailed = 1,
+    /// Bad input or usage.
+    BadInput = 2,
+}
+
+impl From<Exit> for std::process::ExitCode {
+    fn from(e: Exit) -> Self {
+        std::process::ExitCode::from(e as u8)
+    }
+}
+
+/// A failure of a command, with the exit code it maps to.
+#[derive(Debug)]
+pub struct CliError {
+    message: String,
+    exit: Exit,
+    broken_pipe: bool,
+}
+
+impl CliError {
+    /// Bad input (exit 2).
+    pub fn input(message: impl Into<String>) -> CliError {
+        CliError {
+            message: message.into(),
+            exit: Exit::BadInput,
+            broken_pipe: false,
+        }
+    }
+    /// The exit code.
+    pub fn exit(&self) -> Exit {
+        self.exit
+    }
+    /// True when stdout was closed by the reader (not an error).
+    pub fn is_broken_pipe(&self) -> bool {
+        self.broken_pipe
+    }
+}
+
+impl From<std::io::Error> for CliError {
+    fn from(e: std::io::Error) -> Self {
+        CliError {
+            broken_pipe: e.kind() == std::io::ErrorKind::BrokenPipe,
+            message: format!("error: {e}"),
+            exit: Exit::BadInput,
+        }
+    }
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// seaload: seakeeping load cases for a ship's own structural FE model.
+#[derive(Debug, Parser)]
+#[command(name = "seaload", version, about, long_about = None)]
+pub struct Cli {
+    /// Print nothing but errors.
+    #[arg(long, global = true)]
+    pub quiet: bool,
+    /// Do not show progress bars.
+    #[arg(long, global = true)]
+    pub no_progress: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true, value_name = "N")]
+    pub threads: Option<usize>,
+    /// More detail (repeat for more).
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    pub verbose: u8,
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Read a deck and summarise it: counts, unsupported cards, mass properties.
+    Info(info::InfoArgs),
+    /// Write the man pages (seaload.1 and one per subcommand) into a directory.
+    #[command(hide = true)]
+    Man {
+        /// Output directory.
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
+    },
+}
+
+/// The clap command, for man pages and completions.
+pub fn command() -> clap::Command {
+    <Cli as clap::CommandFactory>::command()
+}
+
+/// Parses the arguments and runs the command.
+pub fn run() -> Result<Exit, CliError> {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() {
+                Exit::BadInput
+            } else {
+                Exit::Ok
+            };
+            let _ = e.print();
+            return Ok(code);
+        }
+    };
+    if let Some(n) = cli.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| CliError::input(format!("error: --threads: {e}")))?;
+    }
+    match &cli.command {
+        Command::Info(args) => info::run(args, &cli),
+        Command::Man { dir } => man(dir),
+    }
+}
+
+/// Writes seaload.1 and seaload-SUB.1 for every visible subcommand.
+fn man(dir: &std::path::Path) -> Result<Exit, CliError> {
+    std::fs::create_dir_all(dir)?;
+    let cmd = command();
+    let mut pages = vec![("seaload".to_string(), cmd.clone())];
+    for sub in cmd.get_subcommands().filter(|s| !s.is_hide_set()) {
+        let name = format!("seaload-{}", sub.get_name());
+        let leaked: &'static str = Box::leak(name.clone().into_boxed_str());
+        pages.push((name, sub.clone().name(leaked)));
+    }
+    for (name, page) in pages {
+        let mut buf = Vec::new();
+        clap_mangen::Man::new(page).render(&mut buf)?;
+        std::fs::write(dir.join(format!("{name}.1")), buf)?;
+    }
+    Ok(Exit::Ok)
+}
+
+/// Options shared by every command that reads a deck.
+#[derive(Debug, Clone, clap::Args)]
+pub struct DeckArgs {
+    /// The deck (.bdf, .dat, .nas, .bulk, .blk; INP in a later version).
+    #[arg(value_name = "MODEL")]
+    pub model: PathBuf,
+    /// The deck's unit system: m-kg-s, mm-t-s, mm-kg-s, m-t-s, in-lbf-s.
+    #[arg(long, value_name = "U", default_value = "m-kg-s")]
+    pub units: String,
+    /// The deck is a fragment (an include file on its own): references to cards that
+    /// are not in it are warnings, and no mass is computed.
+    #[arg(long)]
+    pub partial: bool,
+}
+
+impl DeckArgs {
+    /// Reads the deck (INCLUDE symbols from the environment).
+    pub fn read(&self) -> Result<seaload::model::Model, CliError> {
+        let units: seaload::units::UnitSystem = self
+            .units
+            .parse()
+            .map_err(|e| CliError::input(format!("error: --units: {e}")))?;
+        let ext = self
+            .model
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        if ext == "inp" {
+            return Err(CliError::input(format!(
+                "error: {}: Abaqus INP decks are not read by this version of seaload yet",
+                self.model.display()
+            )));
+        }
+        let opts = seaload::bdf::ReadOptions {
+            units,
+            symbols: std::env::vars().collect(),
+            partial: self.partial,
+            ..Default::default()
+        };
+        seaload::bdf::read_bdf(&self.model, &opts)
+            .map_err(|e| CliError::input(render_read_error(&e)))
+    }
+}
+
+/// A read error with the offending source line under the first message.
+pub fn render_read_error(e: &seaload::source::ReadError) -> String {
+    let mut s = String::new();
+    for (i, d) in e.diagnostics.iter().enumerate() {
+        if i > 0 {
+            s.push('\n');
+        }
+        s.push_str("error: ");
+        s.push_str(&d.render(&e.sources));
+        if let (0, Some(span)) = (i, d.span) {
+            let f = e.sources.file(span.file);
+            let (_, col) = f.line_col(span.start);
+            let line = f.line_text(span.start);
+            s.push_str(&format!(
+                "\n  | {line}\n  | {}^",
+                " ".repeat(col.saturating_sub(1))
+            ));
+        }
+    }
+    if e.more > 0 {
+        s.push_str(&format!("\n... and {} more errors", e.more));
+    }
+    s
+}

@@ -1,0 +1,49 @@
+//! # seaload
+//!
+//! seaload turns a ship's structural finite-element deck (Nastran BDF, later Abaqus INP)
+//! into seakeeping load cases for that same deck, following Tuitman, Sireta, Malenica and
+//! Bosman (ISOPE 2009): the same mesh and the same masses are used for the loads and for
+//! the accelerations, so the loads balance by construction.
+//!
+//! ## The pipeline
+//!
+//! ```text
+//! deck ──read──▶ Model ──mass──▶ MassModel ──▶ hull ──▶ balance ──▶ hydro mesh ──▶ BEM
+//!      ──▶ pressure transfer ──▶ time domain ──▶ events ──▶ load decks ──▶ check
+//! ```
+//!
+//! This version holds the first stages: [`bdf`] reads Nastran bulk data into the
+//! format-neutral [`model::Model`], and [`model::mass`] builds the nodal-mass model and
+//! its rigid-body properties. Modules depend one way: [`units`], [`source`] →
+//! [`model`] → [`bdf`] → `cli` (in the binary). Nothing in the library prints.
+//!
+//! ## Conventions (used everywhere in seaload)
+//!
+//! - **Units.** SI inside the library: m, kg, s, N, Pa, rad (angles in decks stay in
+//!   degrees where the card says degrees). A deck declares its unit system
+//!   ([`units::UnitSystem`], `--units`, default `m-kg-s`); values are converted when
+//!   read and converted back when written. Nastran's `PARAM,WTMASS` scales every mass
+//!   input (density, CONM2, NSM) and is honoured. JSON output is SI.
+//! - **Frames.** The model frame is the deck's basic frame. Default ship axes: x
+//!   forward, y to port, z up. The earth frame has z up and z = 0 on the calm water. The
+//!   body frame is the model frame moving with the ship; rigid-body quantities are taken
+//!   about the centre of gravity. Variables carry their frame in their name
+//!   (`cg_model`, `force_body`).
+//! - **Floating position**: a rigid transformation model → earth given by sinkage, heel
+//!   (about x, positive starboard down) and trim (about y, positive bow down).
+//! - **Time dependence** `exp(−iωt)`: a complex amplitude X means `Re(X e^{−iωt})`.
+//! - **Waves.** Heading β is the direction of propagation from +x towards +y; β = 180°
+//!   is head seas for a ship with its bow at +x. `η = Re(a e^{i(k(x cos β + y sin β) − ωt)})`,
+//!   deep water `k = ω²/g`.
+//! - **Rigid-body modes**: surge, sway, heave, roll, pitch, yaw, about the CG unless a
+//!   rotation centre is given. Excitation is per unit wave amplitude.
+//! - **Normals** of the hull and of the hydro mesh point out of the ship, into the water.
+//! - **Pressure** is positive in compression; the force on the hull is `F = −∫ p n dS`.
+//! - **Inertia tensors** have a positive diagonal and products with the minus sign
+//!   (`I_xy = −Σ m x y`).
+#![deny(missing_docs)]
+
+pub mod bdf;
+pub mod model;
+pub mod source;
+pub mod units;

@@ -1,0 +1,864 @@
+//! Mass of the model: the nodal-mass model and its rigid-body properties.
+//!
+//! Distributed mass (shells, bars, beams, rods, solids, non-structural mass) is lumped to
+//! the element's nodes by the row sum of the consistent mass matrix,
+//! `m_i = ∫ μ N_i dΩ` (μ the mass per area, length or volume). Because the shape
+//! functions interpolate the geometry (`x = Σ N_i x_i`), the lumped masses keep the total
+//! mass and the first moment of every element exactly, so the centre of gravity of the
+//! nodal masses is the exact one.
+//!
+//! Where the row sum would give a negative nodal mass (8-node quadrilaterals and 10-node
+//! tetrahedra give negative corner masses), the element is lumped instead by the diagonal
+//! scaling of Hinton, Rock and Zienkiewicz (positive, total exact) followed by the
+//! smallest correction that restores the exact first moment while keeping every mass
+//! non-negative.
+//!
+//! Concentrated masses (CONM2 with its offset and inertia, CONM1) and the ends of offset
+//! bars are kept as *attached* masses: a mass at a point with an inertia about that point,
+//! carried rigidly by a node.
+//!
+//! The inertia reported is that of this nodal-mass model (point masses at the nodes plus
+//! the attached masses with their own inertia), which is the inertia that the rigid-body
+//! equations of the simulation use; it is not the continuum inertia of the shells (their
+//! thickness and in-element distribution are not represented).
+
+use std::collections::{BTreeMap, HashMap};
+
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Point3, Vector3};
+
+use super::shape::Geometry;
+use super::{
+    Element, ElementData, ElementKind, Id, Model, Orientation, PointMassKind, PropertyMass,
+};
+
+/// A mass carried by a node.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MassItem {
+    /// The node that carries it.
+    pub node: Id,
+    /// Mass (kg).
+    pub mass: f64,
+    /// Where its centre of gravity is (m, basic frame). Equal to the node's position for
+    /// lumped structural mass.
+    pub position_model: Point3<f64>,
+    /// Inertia about its own centre of gravity (kg·m², basic frame); zero for lumped mass.
+    pub inertia_model: Matrix3<f64>,
+}
+
+/// Rigid-body mass properties.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassProperties {
+    /// Total mass (kg).
+    pub total: f64,
+    /// Centre of gravity (m, basic frame).
+    pub cg_model: Point3<f64>,
+    /// Inertia tensor about the centre of gravity (kg·m², basic frame), positive
+    /// diagonal, products of inertia with the minus sign (`I_xy = −Σ m x y`).
+    pub inertia_cg_model: Matrix3<f64>,
+}
+
+/// The nodal-mass model.
+#[derive(Debug, Clone, Default)]
+pub struct MassModel {
+    /// Lumped structural mass per node (at the node, no own inertia), sorted by node id.
+    pub nodal: Vec<MassItem>,
+    /// Concentrated masses and offset beam ends, with their own inertia.
+    pub attached: Vec<MassItem>,
+    /// Mass per origin (`shell`, `line`, `solid`, `point`, `nsm`) in kg.
+    pub breakdown: BTreeMap<&'static str, f64>,
+    /// Remarks: masses approximated or ignored, with the cards that caused them.
+    pub warnings: Vec<String>,
+}
+
+/// A reference the mass computation needs and that the model lacks.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MassError {
+    /// An element names a node that does not exist.
+    #[error("element {element} names grid {node}, which does not exist")]
+    MissingNode {
+        /// Element id.
+        element: Id,
+        /// Node id.
+        node: Id,
+    },
+    /// An element names a property that does not exist.
+    #[error("element {element} names property {property}, which does not exist")]
+    MissingProperty {
+        /// Element id.
+        element: Id,
+        /// Property id.
+        property: Id,
+    },
+}
+
+fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+impl MassModel {
+    /// Every item, nodal then attached.
+    pub fn items(&self) -> impl Iterator<Item = &MassItem> {
+        self.nodal.iter().chain(self.attached.iter())
+    }
+
+    /// Total mass, centre of gravity and inertia about it.
+    pub fn properties(&self) -> MassProperties {
+        let mut total = 0.0;
+        let mut first = Vector3::zeros();
+        for it in self.items() {
+            total += it.mass;
+            first += it.mass * it.position_model.coords;
+        }
+        let cg = if total != 0.0 {
+            Point3::from(first / total)
+        } else {
+            Point3::origin()
+        };
+        let mut inertia = Matrix3::zeros();
+        for it in self.items() {
+            let r = it.position_model - cg;
+            inertia += it.mass * (r.norm_squared() * Matrix3::identity() - r * r.transpose())
+                + it.inertia_model;
+        }
+        MassProperties {
+            total,
+            cg_model: cg,
+            inertia_cg_model: inertia,
+        }
+    }
+
+    /// The 6×6 rigid-body mass matrix about `about` (m, basic frame), for motions
+    /// (surge, sway, heave, roll, pitch, yaw) of a frame at `about`, in kg, kg·m, kg·m².
+    pub fn rigid_body_matrix(&self, about: Point3<f64>) -> Matrix6<f64> {
+        let mut m6 = Matrix6::zeros();
+        for it in self.items() {
+            let r = it.position_model - about;
+            let s = skew(&r);
+            let m = it.mass;
+            let mut tt = m6.fixed_view_mut::<3, 3>(0, 0);
+            tt += m * Matrix3::identity();
+            let mut tr = m6.fixed_view_mut::<3, 3>(0, 3);
+            tr -= m * s;
+            let mut rt = m6.fixed_view_mut::<3, 3>(3, 0);
+            rt += m * s;
+            let mut rr = m6.fixed_view_mut::<3, 3>(3, 3);
+            rr += it.inertia_model - m * s * s;
+        }
+        m6
+    }
+}
+
+/// What an element's mass is made of, per unit of its measure (area, length or volume).
+struct ElementMass {
+    /// Node positions (virtual mid-side nodes filled in).
+    corners: Vec<Point3<f64>>,
+    /// Node ids (0 for virtual mid-side nodes).
+    ids: Vec<Id>,
+}
+
+/// Lumps an element's mass to its nodes: row sum where it is non-negative, otherwise
+/// HRZ scaling with a first-moment correction. `samples` holds (weight × μ × |J|, N).
+fn lump(positions: &[Point3<f64>], samples: &[(f64, Vec<f64>)]) -> Vec<f64> {
+    let n = positions.len();
+    let mut row = vec![0.0; n];
+    for (w, sh) in samples {
+        for i in 0..n {
+            row[i] += w * sh[i];
+        }
+    }
+    let total: f64 = row.iter().sum();
+    let scale = row.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    if row.iter().all(|&v| v >= -1e-14 * scale) {
+        return row;
+    }
+    // Target first moment (exact) relative to the nodes' centroid.
+    let c = positions.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / n as f64;
+    let target: Vector3<f64> = positions
+        .iter()
+        .zip(&row)
+        .fold(Vector3::zeros(), |a, (p, m)| a + *m * (p.coords - c));
+    let mut diag = vec![0.0; n];
+    for (w, sh) in samples {
+        for i in 0..n {
+            diag[i] += w * sh[i] * sh[i];
+        }
+    }
+    let dsum: f64 = diag.iter().sum();
+    let mut m: Vec<f64> = diag.iter().map(|d| total * d / dsum).collect();
+    // Active set: nodes held at zero.
+    let mut fixed = vec![false; n];
+    for _ in 0..n {
+        let free: Vec<usize> = (0..n).filter(|&i| !fixed[i]).collect();
+        // constraints: Σ Δ = total − Σ m, Σ Δ (x − c) = target − Σ m (x − c)
+        let mut a = DMatrix::zeros(4, free.len());
+        for (k, &i) in free.iter().enumerate() {
+            let r = positions[i].coords - c;
+            a[(0, k)] = 1.0;
+            a[(1, k)] = r.x;
+            a[(2, k)] = r.y;
+            a[(3, k)] = r.z;
+        }
+        let sum: f64 = m.iter().sum();
+        let moment = positions
+            .iter()
+            .zip(&m)
+            .fold(Vector3::zeros(), |acc, (p, mi)| acc + *mi * (p.coords - c));
+        let b = DVector::from_vec(vec![
+            total - sum,
+            target.x - moment.x,
+            target.y - moment.y,
+            target.z - moment.z,
+        ]);
+        let aat = &a * a.transpose();
+        let eps = 1e-12 * aat.norm().max(f64::MIN_POSITIVE);
+        let Ok(pinv) = aat.pseudo_inverse(eps) else {
+            return row;
+        };
+        let delta = a.transpose() * (pinv * b);
+        let mut trial = m.clone();
+        for (k, &i) in free.iter().enumerate() {
+            trial[i] += delta[k];
+        }
+        if trial.iter().all(|&v| v >= -1e-14 * scale) {
+            return trial.into_iter().map(|v| v.max(0.0)).collect();
+        }
+        // hold the most negative node at zero and retry from there
+        let (worst, _) = trial.iter().enumerate().filter(|(i, _)| !fixed[*i]).fold(
+            (0, f64::INFINITY),
+            |acc, (i, &v)| if v < acc.1 { (i, v) } else { acc },
+        );
+        fixed[worst] = true;
+        m[worst] = 0.0;
+        let rest: f64 = m.iter().sum();
+        if rest > 0.0 {
+            let f = total / rest;
+            m.iter_mut().for_each(|v| *v *= f);
+        }
+    }
+    row
+}
+
+/// Non-structural mass per element from the selected NSM set: (per measure kg/m² or kg/m).
+fn nsm_per_element(
+    model: &Model,
+    measure: &HashMap<Id, f64>,
+    warnings: &mut Vec<String>,
+) -> HashMap<Id, f64> {
+    let mut extra: HashMap<Id, f64> = HashMap::new();
+    let Some(sid) = model.nsm_set else {
+        let sets: std::collections::BTreeSet<Id> = model.nsm.iter().map(|n| n.sid).collect();
+        if !sets.is_empty() {
+            warnings.push(format!(
+                "non-structural mass sets {:?} are not selected by case control (NSM = n) and are ignored, as Nastran does",
+                sets
+            ));
+        }
+        return extra;
+    };
+    for card in model.nsm.iter().filter(|n| n.sid == sid) {
+        let target = &*card.target;
+        // the elements one (id or ALL) names
+        let select = |id: Option<Id>| -> Vec<Id> {
+            model
+                .elements
+                .iter()
+                .filter(|e| {
+                    let by_element = target == "ELEMENT" || target == e.card.name();
+                    if by_element {
+                        id.is_none_or(|i| i == e.id)
+                    } else {
+                        model
+                            .property(e.pid)
+                            .is_some_and(|p| p.card == target && id.is_none_or(|i| i == p.id))
+                    }
+                })
+                .map(|e| e.id)
+                .collect()
+        };
+        let mut spread = |total: f64, ids: Vec<Id>| {
+            let sum: f64 = ids.iter().filter_map(|i| measure.get(i)).sum();
+            if sum > 0.0 {
+                for i in ids {
+                    *extra.entry(i).or_insert(0.0) += total / sum;
+                }
+            }
+        };
+        if card.card == "NSML1" {
+            // one total over the union of all ids
+            let total: f64 = card.entries.first().map_or(0.0, |e| e.1);
+            spread(
+                total,
+                card.entries
+                    .iter()
+                    .flat_map(|(id, _)| select(*id))
+                    .collect(),
+            );
+        } else if card.card == "NSML" {
+            for (id, total) in &card.entries {
+                spread(*total, select(*id));
+            }
+        } else {
+            for (id, value) in &card.entries {
+                for i in select(*id) {
+                    *extra.entry(i).or_insert(0.0) += value;
+                }
+            }
+        }
+    }
+    extra
+}
+
+fn node_positions(model: &Model, e: &Element, count: usize) -> Result<ElementMass, MassError> {
+    let mut corners = Vec::with_capacity(count);
+    let mut ids = Vec::with_capacity(count);
+    for &nid in e.nodes.iter().take(count) {
+        if nid == 0 {
+            corners.push(Point3::origin());
+            ids.push(0);
+            continue;
+        }
+        let p = model.position(nid).ok_or(MassError::MissingNode {
+            element: e.id,
+            node: nid,
+        })?;
+        corners.push(p);
+        ids.push(nid);
+    }
+    while corners.len() < count {
+        corners.push(Point3::origin());
+        ids.push(0);
+    }
+    // virtual mid-side nodes at edge midpoints
+    let edges: &[(usize, usize)] = match e.kind {
+        ElementKind::Tria6 => &[(0, 1), (1, 2), (2, 0)],
+        ElementKind::Quad8 => &[(0, 1), (1, 2), (2, 3), (3, 0)],
+        ElementKind::Tetra10 => &[(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)],
+        _ => &[],
+    };
+    let first_mid = e.kind.corners();
+    for (k, &(a, b)) in edges.iter().enumerate() {
+        if ids[first_mid + k] == 0 {
+            corners[first_mid + k] = Point3::from((corners[a].coords + corners[b].coords) * 0.5);
+        }
+    }
+    Ok(ElementMass { corners, ids })
+}
+
+/// Builds the nodal-mass model of `model` (resolved, SI).
+pub fn mass_model(model: &Model) -> Result<MassModel, MassError> {
+    let mut out = MassModel::default();
+    let mut lumped: HashMap<Id, f64> = HashMap::new();
+    let mut warnings = Vec::new();
+
+    // First pass: the measure of every element (area or length) for NSML.
+    let mut measure: HashMap<Id, f64> = HashMap::new();
+    if model.nsm_set.is_some() {
+        for e in &model.elements {
+            if let Some(m) = element_measure(model, e)? {
+                measure.insert(e.id, m);
+            }
+        }
+    }
+    let nsm_extra = nsm_per_element(model, &measure, &mut warnings);
+
+    let rho = |mid: Id| model.material(mid).map_or(0.0, |m| m.rho);
+    let mut n = [0.0; 10];
+    let mut d = [[0.0; 10]; 3];
+    for e in &model.elements {
+        let extra = nsm_extra.get(&e.id).copied().unwrap_or(0.0);
+        if e.kind.is_line() {
+            line_mass(model, e, extra, &mut lumped, &mut out, &mut warnings)?;
+            continue;
+        }
+        let Some(geom) = Geometry::of(e.kind) else {
+            continue;
+        };
+        let nn = geom.nodes();
+        let em = node_positions(
+            model,
+            e,
+            if e.kind == ElementKind::Pyram5 || e.kind == ElementKind::Pyram13 {
+                5
+            } else {
+                nn
+            },
+        )?;
+        let (mut pos, mut ids) = (em.corners, em.ids);
+        if matches!(e.kind, ElementKind::Pyram5 | ElementKind::Pyram13) {
+            // a hexahedron whose top face collapses to the apex
+            let apex = pos[4];
+            pos.truncate(4);
+            ids.truncate(4);
+            for _ in 0..4 {
+                pos.push(apex);
+                ids.push(u32::MAX);
+            }
+        }
+        if model.property(e.pid).is_none() && model.foreign.contains_key(&e.pid) {
+            continue;
+        }
+        let prop = model.property(e.pid).ok_or(MassError::MissingProperty {
+            element: e.id,
+            property: e.pid,
+        })?;
+        // mass per unit measure at a point: shells need the thickness field
+        let (layers, nsm, elem_t) = match &prop.mass {
+            PropertyMass::Area {
+                layers,
+                nsm,
+                element_thickness,
+            } => (layers.clone(), *nsm, *element_thickness),
+            PropertyMass::Solid { mid } => (vec![(*mid, 1.0)], 0.0, false),
+            _ => continue,
+        };
+        let corner_t: Option<[f64; 4]> = match (&e.data, elem_t) {
+            (ElementData::Shell(s), true) => s.thickness.as_ref().map(|t| {
+                let base = layers.first().map_or(0.0, |l| l.1);
+                let mut out = [base; 4];
+                for (k, v) in t.iter().enumerate() {
+                    if let Some(v) = v {
+                        out[k] = if s.tflag == 1 { v * base } else { *v };
+                    }
+                }
+                out
+            }),
+            _ => None,
+        };
+        let mut samples = Vec::new();
+        for q in geom.rule() {
+            geom.eval(q.xi, &mut n, &mut d);
+            let jac = if geom.is_surface() {
+                let mut a = Vector3::zeros();
+                let mut b = Vector3::zeros();
+                for i in 0..nn {
+                    a += d[0][i] * pos[i].coords;
+                    b += d[1][i] * pos[i].coords;
+                }
+                a.cross(&b).norm()
+            } else {
+                let mut j = Matrix3::zeros();
+                for i in 0..nn {
+                    for k in 0..3 {
+                        j.set_column(k, &(j.column(k) + d[k][i] * pos[i].coords));
+                    }
+                }
+                j.determinant().abs()
+            };
+            let mu = if geom.is_surface() {
+                let t_here = corner_t.map(|ct| {
+                    // linear (triangle) or bilinear (quad) interpolation of corner thicknesses
+                    let mut nl = [0.0; 10];
+                    let mut dl = [[0.0; 10]; 3];
+                    if matches!(geom, Geometry::Tri3 | Geometry::Tri6) {
+                        Geometry::Tri3.eval(q.xi, &mut nl, &mut dl);
+                        (0..3).map(|i| nl[i] * ct[i]).sum::<f64>()
+                    } else {
+                        Geometry::Quad4.eval(q.xi, &mut nl, &mut dl);
+                        (0..4).map(|i| nl[i] * ct[i]).sum::<f64>()
+                    }
+                });
+                let structural: f64 = layers
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &(mid, t))| rho(mid) * if k == 0 { t_here.unwrap_or(t) } else { t })
+                    .sum();
+                structural + nsm + extra
+            } else {
+                layers.iter().map(|&(mid, _)| rho(mid)).sum::<f64>()
+            };
+            samples.push((q.w * jac * mu, n[..nn].to_vec()));
+        }
+        let masses = lump(&pos, &samples);
+        let category = if geom.is_surface() { "shell" } else { "solid" };
+        let total: f64 = masses.iter().sum();
+        *out.breakdown.entry(category).or_insert(0.0) += total;
+        // virtual nodes: split to the edge ends; collapsed apex: to the apex
+        let edges: &[(usize, usize)] = match e.kind {
+            ElementKind::Tria6 => &[(0, 1), (1, 2), (2, 0)],
+            ElementKind::Quad8 => &[(0, 1), (1, 2), (2, 3), (3, 0)],
+            ElementKind::Tetra10 => &[(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)],
+            _ => &[],
+        };
+        let first_mid = e.kind.corners();
+        for (i, m) in masses.iter().enumerate() {
+            let id = ids[i];
+            if id == u32::MAX {
+                *lumped.entry(e.nodes[4]).or_insert(0.0) += m;
+            } else if id == 0 {
+                let (a, b) = edges[i - first_mid];
+                *lumped.entry(ids[a]).or_insert(0.0) += 0.5 * m;
+                *lumped.entry(ids[b]).or_insert(0.0) += 0.5 * m;
+            } else {
+                *lumped.entry(id).or_insert(0.0) += m;
+            }
+        }
+    }
+
+    point_masses(model, &mut out, &mut warnings);
+
+    let mut nodal: Vec<MassItem> = lumped
+        .into_iter()
+        .filter_map(|(node, mass)| {
+            model.position(node).map(|p| MassItem {
+                node,
+                mass,
+                position_model: p,
+                inertia_model: Matrix3::zeros(),
+            })
+        })
+        .collect();
+    nodal.sort_by_key(|m| m.node);
+    out.nodal = nodal;
+    if !nsm_extra.is_empty() {
+        out.breakdown.entry("nsm").or_insert(0.0);
+    }
+    out.warnings = warnings;
+    Ok(out)
+}
+
+/// Area (m²) of a shell element or length (m) of a line element; `None` for solids.
+pub fn element_measure(model: &Model, e: &Element) -> Result<Option<f64>, MassError> {
+    if e.kind.is_line() {
+        let (a, b) = line_ends(model, e)?;
+        return Ok(Some((b - a).norm()));
+    }
+    if !e.kind.is_shell() {
+        return Ok(None);
+    }
+    let Some(geom) = Geometry::of(e.kind) else {
+        return Ok(None);
+    };
+    let nn = geom.nodes();
+    let em = node_positions(model, e, nn)?;
+    let mut n = [0.0; 10];
+    let mut d = [[0.0; 10]; 3];
+    let mut area = 0.0;
+    for q in geom.rule() {
+        geom.eval(q.xi, &mut n, &mut d);
+        let mut a = Vector3::zeros();
+        let mut b = Vector3::zeros();
+        for i in 0..nn {
+            a += d[0][i] * em.corners[i].coords;
+            b += d[1][i] * em.corners[i].coords;
+        }
+        area += q.w * a.cross(&b).norm();
+    }
+    Ok(Some(area))
+}
+
+/// Orientation vector of a bar/beam in the basic frame (for element-frame offsets).
+fn orientation_model(
+    model: &Model,
+    e: &Element,
+    a: Point3<f64>,
+    v: &Orientation,
+) -> Option<Vector3<f64>> {
+    match v {
+        Orientation::Vector(x) => {
+            let cd = model.node(e.nodes[0]).map_or(0, |n| n.cd);
+            let axes = model
+                .coord(cd)
+                .map_or(Matrix3::identity(), |c| c.axes_at(a));
+            Some(axes * Vector3::new(x[0], x[1], x[2]))
+        }
+        Orientation::Grid(g) => model.position(*g).map(|p| p - a),
+        Orientation::None => None,
+    }
+}
+
+/// End points of a line element with its offsets (m, basic).
+fn line_ends(model: &Model, e: &Element) -> Result<(Point3<f64>, Point3<f64>), MassError> {
+    let pa = model.position(e.nodes[0]).ok_or(MassError::MissingNode {
+        element: e.id,
+        node: e.nodes[0],
+    })?;
+    let pb = model.position(e.nodes[1]).ok_or(MassError::MissingNode {
+        element: e.id,
+        node: e.nodes[1],
+    })?;
+    let ElementData::Line(d) = &e.data else {
+        return Ok((pa, pb));
+    };
+    if d.offsets == [[0.0; 3]; 2] {
+        return Ok((pa, pb));
+    }
+    let offt = d.offt.as_deref().unwrap_or("GGG").to_ascii_uppercase();
+    let offt = if offt.len() == 3 {
+        offt
+    } else {
+        "GGG".to_string()
+    };
+    let mut ends = [pa, pb];
+    for (k, end) in ends.iter_mut().enumerate() {
+        let w = Vector3::new(d.offsets[k][0], d.offsets[k][1], d.offsets[k][2]);
+        let code = offt.as_bytes()[k + 1];
+        let wv = if code == b'E' {
+            let x = (pb - pa).normalize();
+            match orientation_model(model, e, pa, &d.orientation) {
+                Some(v) if x.cross(&v).norm() > 0.0 => {
+                    let z = x.cross(&v).normalize();
+                    let y = z.cross(&x);
+                    Matrix3::from_columns(&[x, y, z]) * w
+                }
+                _ => w,
+            }
+        } else {
+            let node = model.node(e.nodes[k]);
+            let cd = node.map_or(0, |n| n.cd);
+            model
+                .coord(cd)
+                .map_or(Matrix3::identity(), |c| c.axes_at(*end))
+                * w
+        };
+        *end += wv;
+    }
+    Ok((ends[0], ends[1]))
+}
+
+fn line_mass(
+    model: &Model,
+    e: &Element,
+    extra_nsm: f64,
+    lumped: &mut HashMap<Id, f64>,
+    out: &mut MassModel,
+    warnings: &mut Vec<String>,
+) -> Result<(), MassError> {
+    let (a, b) = line_ends(model, e)?;
+    let length = (b - a).norm();
+    // mass per length μ(s), s ∈ [0, 1], linear between stations
+    let stations: Vec<(f64, f64)> = match &e.data {
+        ElementData::Conrod(c) => {
+            let rho = model.material(c.mid).map_or(0.0, |m| m.rho);
+            vec![(0.0, rho * c.area + c.nsm), (1.0, rho * c.area + c.nsm)]
+        }
+        _ if model.property(e.pid).is_none() && model.foreign.contains_key(&e.pid) => return Ok(()),
+        _ => {
+            let prop = model.property(e.pid).ok_or(MassError::MissingProperty {
+                element: e.id,
+                property: e.pid,
+            })?;
+            match &prop.mass {
+                PropertyMass::Line { mid, stations } => {
+                    let rho = model.material(*mid).map_or(0.0, |m| m.rho);
+                    let mut st: Vec<(f64, f64)> = stations
+                        .iter()
+                        .map(|s| (s.x_rel, rho * s.area + s.nsm))
+                        .collect();
+                    if st.len() == 1 {
+                        st.push((1.0, st[0].1));
+                    }
+                    st
+                }
+                _ => {
+                    warnings.push(format!(
+                        "{} {}: property {} ({}) holds no line mass; element ignored",
+                        e.card.name(),
+                        e.id,
+                        prop.id,
+                        prop.card
+                    ));
+                    return Ok(());
+                }
+            }
+        }
+    };
+    // ∫ μ ds and ∫ s μ ds by the trapezoid of each linear piece (exact)
+    let (mut m0, mut m1) = (0.0, 0.0);
+    let mut prev = (0.0, stations[0].1);
+    let mut pts = stations.clone();
+    if pts.last().map(|p| p.0) != Some(1.0) {
+        let last = pts.last().unwrap().1;
+        pts.push((1.0, last));
+    }
+    for &(s, mu) in &pts {
+        let (s0, mu0) = prev;
+        let h = s - s0;
+        if h > 0.0 {
+            m0 += 0.5 * h * (mu0 + mu);
+            // ∫ s μ over the piece, μ linear: h/6 (s0 (2 mu0 + mu) + s (mu0 + 2 mu))
+            m1 += h / 6.0 * (s0 * (2.0 * mu0 + mu) + s * (mu0 + 2.0 * mu));
+        }
+        prev = (s, mu);
+    }
+    m0 += extra_nsm;
+    m1 += 0.5 * extra_nsm;
+    let mass_b = m1 * length;
+    let mass_a = (m0 - m1) * length;
+    *out.breakdown.entry("line").or_insert(0.0) += mass_a + mass_b;
+    for (k, (m, end)) in [(mass_a, a), (mass_b, b)].into_iter().enumerate() {
+        let node = e.nodes[k];
+        let p = model.position(node).ok_or(MassError::MissingNode {
+            element: e.id,
+            node,
+        })?;
+        if (end - p).norm() == 0.0 {
+            *lumped.entry(node).or_insert(0.0) += m;
+        } else {
+            out.attached.push(MassItem {
+                node,
+                mass: m,
+                position_model: end,
+                inertia_model: Matrix3::zeros(),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn point_masses(model: &Model, out: &mut MassModel, warnings: &mut Vec<String>) {
+    let mut cmass_isotropic = 0usize;
+    let mut cmass_ignored = 0usize;
+    for pm in &model.point_masses {
+        let Some(node) = model.node(pm.node) else {
+            cmass_ignored += usize::from(matches!(pm.kind, PointMassKind::Cmass2 { .. }));
+            continue;
+        };
+        let p = node.position_model;
+        match &pm.kind {
+            PointMassKind::Conm2 {
+                cid,
+                mass,
+                offset,
+                inertia,
+            } => {
+                let off = Vector3::new(offset[0], offset[1], offset[2]);
+                let (pos, axes) = match *cid {
+                    -1 => (Point3::from(off), Matrix3::identity()),
+                    0 => (p + off, Matrix3::identity()),
+                    c => {
+                        let axes = model
+                            .coord(c as Id)
+                            .map_or(Matrix3::identity(), |s| s.axes_at(p));
+                        (p + axes * off, axes)
+                    }
+                };
+                let [i11, i21, i22, i31, i32, i33] = *inertia;
+                let local = Matrix3::new(i11, -i21, -i31, -i21, i22, -i32, -i31, -i32, i33);
+                let inertia_model = axes * local * axes.transpose();
+                *out.breakdown.entry("point").or_insert(0.0) += mass;
+                out.attached.push(MassItem {
+                    node: pm.node,
+                    mass: *mass,
+                    position_model: pos,
+                    inertia_model,
+                });
+            }
+            PointMassKind::Conm1 { cid, m } => {
+                let mut full = Matrix6::zeros();
+                let mut k = 0;
+                for r in 0..6 {
+                    for c in 0..=r {
+                        full[(r, c)] = m[k];
+                        full[(c, r)] = m[k];
+                        k += 1;
+                    }
+                }
+                let axes = model
+                    .coord(*cid)
+                    .map_or(Matrix3::identity(), |s| s.axes_at(p));
+                let mut t6 = Matrix6::zeros();
+                t6.fixed_view_mut::<3, 3>(0, 0).copy_from(&axes);
+                t6.fixed_view_mut::<3, 3>(3, 3).copy_from(&axes);
+                let mb = t6 * full * t6.transpose();
+                let mtt = mb.fixed_view::<3, 3>(0, 0).into_owned();
+                let mass = mtt.trace() / 3.0;
+                if (mtt - mass * Matrix3::identity()).norm()
+                    > 1e-9 * mass.abs().max(f64::MIN_POSITIVE)
+                {
+                    warnings.push(format!("CONM1 {}: translational mass is not isotropic; its mean {mass:.6e} kg is used", pm.id));
+                }
+                if mass <= 0.0 {
+                    continue;
+                }
+                let mrt = mb.fixed_view::<3, 3>(3, 0).into_owned();
+                let c = Vector3::new(mrt[(2, 1)], mrt[(0, 2)], mrt[(1, 0)]) / mass;
+                let s = skew(&c);
+                let j_own = mb.fixed_view::<3, 3>(3, 3).into_owned() + mass * s * s;
+                *out.breakdown.entry("point").or_insert(0.0) += mass;
+                out.attached.push(MassItem {
+                    node: pm.node,
+                    mass,
+                    position_model: p + c,
+                    inertia_model: j_own,
+                });
+            }
+            PointMassKind::Cmass2 { mass, c1, g2, .. } => {
+                if *g2 == 0 && (1..=3).contains(c1) {
+                    cmass_isotropic += 1;
+                    *out.breakdown.entry("point").or_insert(0.0) += mass;
+                    out.attached.push(MassItem {
+                        node: pm.node,
+                        mass: *mass,
+                        position_model: p,
+                        inertia_model: Matrix3::zeros(),
+                    });
+                } else {
+                    cmass_ignored += 1;
+                }
+            }
+        }
+    }
+    if cmass_isotropic > 0 {
+        warnings.push(format!(
+            "{cmass_isotropic} grounded translational CMASS2 scalar masses are counted as isotropic point masses at their grid"
+        ));
+    }
+    if cmass_ignored > 0 {
+        warnings.push(format!(
+            "{cmass_ignored} CMASS2 scalar masses couple two points, act on rotations or sit on scalar points: they add no rigid-body mass and are left out"
+        ));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hrz_lumping_keeps_mass_and_first_moment_and_stays_positive() {
+        // a distorted 8-node quad: row sum gives negative corners
+        let pos: Vec<Point3<f64>> = [
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.5, 1.5),
+            (0.0, 1.0),
+            (1.0, -0.1),
+            (2.3, 0.7),
+            (1.2, 1.3),
+            (0.0, 0.5),
+        ]
+        .iter()
+        .map(|&(x, y)| Point3::new(x, y, 0.0))
+        .collect();
+        let g = Geometry::Quad8;
+        let mut n = [0.0; 10];
+        let mut d = [[0.0; 10]; 3];
+        let mut samples = Vec::new();
+        let mut exact_first = Vector3::zeros();
+        let mut exact_mass = 0.0;
+        for q in g.rule() {
+            g.eval(q.xi, &mut n, &mut d);
+            let mut a = Vector3::zeros();
+            let mut b = Vector3::zeros();
+            let mut x = Vector3::zeros();
+            for i in 0..8 {
+                a += d[0][i] * pos[i].coords;
+                b += d[1][i] * pos[i].coords;
+                x += n[i] * pos[i].coords;
+            }
+            let w = q.w * a.cross(&b).norm() * 7.85;
+            exact_mass += w;
+            exact_first += w * x;
+            samples.push((w, n[..8].to_vec()));
+        }
+        let m = lump(&pos, &samples);
+        assert!(m.iter().all(|&v| v >= 0.0), "{m:?}");
+        let total: f64 = m.iter().sum();
+        let first = pos
+            .iter()
+            .zip(&m)
+            .fold(Vector3::zeros(), |a, (p, mi)| a + *mi * p.coords);
+        assert!((total - exact_mass).abs() < 1e-12 * exact_mass);
+        assert!((first - exact_first).norm() < 1e-12 * exact_first.norm());
+    }
+}

@@ -1,0 +1,854 @@
+//! The format-neutral finite-element model every later stage works on.
+//!
+//! Readers (`bdf`, later `inp`) fill a [`Model`]; its physical values are SI (m, kg, s, N)
+//! once [`Model::scale_to_si`] has run, which the readers do before returning. Node
+//! positions are kept both as given (in their input coordinate system, for writing
+//! back) and resolved into the basic (model) frame.
+
+mod check;
+pub mod coord;
+pub mod mass;
+pub mod shape;
+
+use std::collections::{BTreeMap, HashMap};
+
+use nalgebra::Point3;
+
+pub use coord::{CoordDef, CoordKind, CoordSystem, Frame};
+
+use crate::source::{SourceMap, Span};
+use crate::units::UnitSystem;
+
+/// An entity id as in the deck (grid, element, property, material, coordinate system).
+pub type Id = u32;
+
+/// The file format a model was read from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DeckFormat {
+    /// Nastran bulk data.
+    Bdf,
+    /// Abaqus / CalculiX input.
+    Inp,
+}
+
+impl DeckFormat {
+    /// Lower-case name (`bdf`, `inp`).
+    pub fn name(self) -> &'static str {
+        match self {
+            DeckFormat::Bdf => "bdf",
+            DeckFormat::Inp => "inp",
+        }
+    }
+}
+
+/// A grid point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Node {
+    /// Grid id.
+    pub id: Id,
+    /// Input coordinate system (0 = basic).
+    pub cp: Id,
+    /// Coordinates as given in `cp` (lengths in m after scaling; angles in degrees).
+    pub x_input: [f64; 3],
+    /// Displacement (output) coordinate system; loads at this node are given in it.
+    pub cd: Id,
+    /// Position in the basic (model) frame, m (valid once the model is resolved).
+    pub position_model: Point3<f64>,
+    /// Where the card is.
+    pub span: Span,
+}
+
+/// Element type, format-neutral.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ElementKind {
+    /// 3-node shell.
+    Tria3,
+    /// 6-node shell (corners, then mid-sides 1-2, 2-3, 3-1).
+    Tria6,
+    /// 4-node shell.
+    Quad4,
+    /// 8-node shell (corners, then mid-sides 1-2, 2-3, 3-4, 4-1).
+    Quad8,
+    /// 4-node shear panel.
+    Shear,
+    /// 2-node bar (CBAR).
+    Bar,
+    /// 2-node beam (CBEAM).
+    Beam,
+    /// 2-node rod with a property (CROD).
+    Rod,
+    /// 2-node rod with its own section (CONROD).
+    Conrod,
+    /// 4-node tetrahedron.
+    Tetra4,
+    /// 10-node tetrahedron.
+    Tetra10,
+    /// 5-node pyramid.
+    Pyram5,
+    /// 13-node pyramid.
+    Pyram13,
+    /// 6-node pentahedron (wedge).
+    Penta6,
+    /// 15-node pentahedron.
+    Penta15,
+    /// 8-node hexahedron.
+    Hexa8,
+    /// 20-node hexahedron.
+    Hexa20,
+}
+
+impl ElementKind {
+    /// True for shell-like surface elements.
+    pub fn is_shell(self) -> bool {
+        matches!(
+            self,
+            ElementKind::Tria3
+                | ElementKind::Tria6
+                | ElementKind::Quad4
+                | ElementKind::Quad8
+                | ElementKind::Shear
+        )
+    }
+
+    /// True for two-node line elements.
+    pub fn is_line(self) -> bool {
+        matches!(
+            self,
+            ElementKind::Bar | ElementKind::Beam | ElementKind::Rod | ElementKind::Conrod
+        )
+    }
+
+    /// True for volume elements.
+    pub fn is_solid(self) -> bool {
+        !self.is_shell() && !self.is_line()
+    }
+
+    /// Number of corner nodes (the straight-edged geometry).
+    pub fn corners(self) -> usize {
+        use ElementKind::*;
+        match self {
+            Tria3 | Tria6 => 3,
+            Quad4 | Quad8 | Shear | Tetra4 | Tetra10 => 4,
+            Bar | Beam | Rod | Conrod => 2,
+            Pyram5 | Pyram13 => 5,
+            Penta6 | Penta15 => 6,
+            Hexa8 | Hexa20 => 8,
+        }
+    }
+}
+
+/// The card an element was read from (kept so that it is written back the same way).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[allow(missing_docs)]
+pub enum ElementCard {
+    CQUAD4,
+    CQUADR,
+    CTRIA3,
+    CTRIAR,
+    CQUAD8,
+    CTRIA6,
+    CSHEAR,
+    CBAR,
+    CBEAM,
+    CROD,
+    CONROD,
+    CHEXA,
+    CPENTA,
+    CTETRA,
+    CPYRAM,
+}
+
+impl ElementCard {
+    /// The card name.
+    pub fn name(self) -> &'static str {
+        use ElementCard::*;
+        match self {
+            CQUAD4 => "CQUAD4",
+            CQUADR => "CQUADR",
+            CTRIA3 => "CTRIA3",
+            CTRIAR => "CTRIAR",
+            CQUAD8 => "CQUAD8",
+            CTRIA6 => "CTRIA6",
+            CSHEAR => "CSHEAR",
+            CBAR => "CBAR",
+            CBEAM => "CBEAM",
+            CROD => "CROD",
+            CONROD => "CONROD",
+            CHEXA => "CHEXA",
+            CPENTA => "CPENTA",
+            CTETRA => "CTETRA",
+            CPYRAM => "CPYRAM",
+        }
+    }
+}
+
+/// Material orientation of a shell: an angle or a material coordinate system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ThetaOrMcid {
+    /// Angle in degrees.
+    Theta(f64),
+    /// Coordinate system id.
+    Mcid(Id),
+}
+
+/// Shell element data beyond the connectivity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShellData {
+    /// Material orientation.
+    pub theta_mcid: ThetaOrMcid,
+    /// Offset of the reference plane (m), `None` when blank.
+    pub zoffs: Option<f64>,
+    /// TFLAG: 0 thicknesses are values, 1 they are factors of the property's thickness.
+    pub tflag: u8,
+    /// Thickness at each corner (m or factor), `None` for "use the property's".
+    pub thickness: Option<Box<[Option<f64>; 4]>>,
+}
+
+/// Orientation of a bar or beam: a vector or a grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Orientation {
+    /// Vector X1, X2, X3 (in the displacement system of end A, per OFFT).
+    Vector([f64; 3]),
+    /// Grid G0 (the vector from end A to G0).
+    Grid(Id),
+    /// Not given (CROD-like use).
+    None,
+}
+
+/// Bar/beam data beyond the connectivity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineData {
+    /// Orientation vector or grid.
+    pub orientation: Orientation,
+    /// OFFT (`GGG` default) or, for CBEAM, BIT: kept as text.
+    pub offt: Option<Box<str>>,
+    /// Pin flags at A and B (0 = none).
+    pub pins: [u32; 2],
+    /// Offset vectors at A and B (m), in the frame that OFFT names (default: the
+    /// displacement system of the grid).
+    pub offsets: [[f64; 3]; 2],
+    /// CBEAM scalar points SA, SB (0 = none).
+    pub scalar_points: [Id; 2],
+}
+
+/// CONROD's own section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConrodData {
+    /// Material id.
+    pub mid: Id,
+    /// Area (m²).
+    pub area: f64,
+    /// Torsion constant (m⁴).
+    pub j: f64,
+    /// Torsional stress coefficient (m).
+    pub c: f64,
+    /// Non-structural mass per length (kg/m).
+    pub nsm: f64,
+}
+
+/// Element data that depends on the element family.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ElementData {
+    /// Nothing beyond nodes (solids, CSHEAR, CROD).
+    None,
+    /// Shell orientation, offset and thicknesses.
+    Shell(ShellData),
+    /// Bar or beam orientation, pins and offsets.
+    Line(Box<LineData>),
+    /// CONROD section.
+    Conrod(Box<ConrodData>),
+}
+
+/// One element.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Element {
+    /// Element id.
+    pub id: Id,
+    /// Element type.
+    pub kind: ElementKind,
+    /// The card it came from.
+    pub card: ElementCard,
+    /// Property id (0 for CONROD).
+    pub pid: Id,
+    /// Node ids in card order; 0 marks an omitted mid-side node.
+    pub nodes: Vec<Id>,
+    /// Family-specific data.
+    pub data: ElementData,
+    /// Where the card is.
+    pub span: Span,
+}
+
+/// A ply of a composite shell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ply {
+    /// Global ply id (PCOMPG), else 0.
+    pub global_id: Id,
+    /// Material.
+    pub mid: Id,
+    /// Thickness (m).
+    pub t: f64,
+    /// Orientation (degrees).
+    pub theta: f64,
+    /// Stress output request (`YES`/`NO`), as given.
+    pub sout: Option<Box<str>>,
+}
+
+/// A beam cross-section station (for mass: area and non-structural mass).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Station {
+    /// Position along the element as a fraction of its length (0 = end A).
+    pub x_rel: f64,
+    /// Area (m²).
+    pub area: f64,
+    /// Non-structural mass per length (kg/m).
+    pub nsm: f64,
+}
+
+/// How a property contributes mass.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PropertyMass {
+    /// Shell: mass per area = Σ ρ(mid)·t + nsm. One layer for PSHELL/PSHEAR, one per ply
+    /// for PCOMP/PCOMPG (a symmetric laminate lists each ply twice).
+    Area {
+        /// (material, thickness m) per layer.
+        layers: Vec<(Id, f64)>,
+        /// Non-structural mass per area (kg/m²).
+        nsm: f64,
+        /// True when element corner thicknesses may replace the layer thickness (PSHELL).
+        element_thickness: bool,
+    },
+    /// Line: mass per length = ρ(mid)·A(x) + nsm(x), linear between stations.
+    Line {
+        /// Material.
+        mid: Id,
+        /// Stations, sorted by `x_rel`, at least one.
+        stations: Vec<Station>,
+    },
+    /// Solid: density of `mid`.
+    Solid {
+        /// Material.
+        mid: Id,
+    },
+    /// A property seaload reads but that holds no mass information it uses.
+    None,
+}
+
+/// One property card.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Property {
+    /// Property id.
+    pub id: Id,
+    /// Card name (`PSHELL`, `PCOMP`, `PBARL`, ...).
+    pub card: &'static str,
+    /// Mass rule.
+    pub mass: PropertyMass,
+    /// Materials it names (for reference checks).
+    pub materials: Vec<Id>,
+    /// The card's fields as written in the deck (deck units), for writing back.
+    pub raw: Vec<Box<str>>,
+    /// Where the card is.
+    pub span: Span,
+}
+
+/// One material card.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    /// Material id.
+    pub id: Id,
+    /// Card name (`MAT1`, `MAT8`, ...).
+    pub card: &'static str,
+    /// Mass density (kg/m³ after scaling, WTMASS included); 0 when blank.
+    pub rho: f64,
+    /// Young's modulus (Pa), MAT1 only.
+    pub e: Option<f64>,
+    /// Shear modulus (Pa), MAT1 only.
+    pub g: Option<f64>,
+    /// Poisson's ratio, MAT1 only.
+    pub nu: Option<f64>,
+    /// The card's fields as written in the deck (deck units), for writing back.
+    pub raw: Vec<Box<str>>,
+    /// Where the card is.
+    pub span: Span,
+}
+
+/// A concentrated mass element.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PointMassKind {
+    /// CONM2: mass with an offset and an inertia about its own centre of gravity.
+    Conm2 {
+        /// CID: -1 offset is the absolute position in basic, 0 offset in basic, >0 in CID.
+        cid: i64,
+        /// Mass (kg).
+        mass: f64,
+        /// Offset X1, X2, X3 (m), see `cid`.
+        offset: [f64; 3],
+        /// I11, I21, I22, I31, I32, I33 (kg·m²) about the mass's own CG, in CID (basic
+        /// when `cid` ≤ 0). Nastran's sign: the inertia tensor has −I21, −I31, −I32 off the
+        /// diagonal.
+        inertia: [f64; 6],
+    },
+    /// CONM1: a 6×6 mass matrix at the grid (lower triangle by rows, M11, M21, M22, ...),
+    /// in CID (kg, kg·m, kg·m²).
+    Conm1 {
+        /// Coordinate system of the matrix (0 = basic).
+        cid: Id,
+        /// Lower triangle, 21 values.
+        m: Box<[f64; 21]>,
+    },
+    /// CMASS2: a scalar mass between components of two grids (either may be absent).
+    Cmass2 {
+        /// Mass (kg).
+        mass: f64,
+        /// Component of `node` (1-6, 0 for a scalar point).
+        c1: u8,
+        /// Second grid (0 = grounded).
+        g2: Id,
+        /// Its component.
+        c2: u8,
+    },
+}
+
+/// A concentrated mass on a grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointMass {
+    /// Element id.
+    pub id: Id,
+    /// The grid it is attached to (G1 for CMASS2; 0 when absent).
+    pub node: Id,
+    /// The mass definition.
+    pub kind: PointMassKind,
+    /// Where the card is.
+    pub span: Span,
+}
+
+/// A non-structural-mass card (NSM, NSM1, NSML, NSML1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NsmCard {
+    /// Set id (selected by case control `NSM = SID`).
+    pub sid: Id,
+    /// Card name.
+    pub card: &'static str,
+    /// What the ids name: `PSHELL`, `PCOMP`, `PBAR`, `PBARL`, `PBEAM`, `PBEAML`, `PROD`,
+    /// `PSHEAR`, `ELEMENT`, `CONROD`, or an element card name.
+    pub target: Box<str>,
+    /// (id, value) pairs; `None` id means ALL. Value per area (kg/m²) or per length (kg/m)
+    /// for NSM/NSM1, total mass (kg) spread over the set for NSML/NSML1.
+    pub entries: Vec<(Option<Id>, f64)>,
+    /// Where the card is.
+    pub span: Span,
+}
+
+/// A single-point constraint or load card kept for writing back.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LoadCard {
+    /// SPC: (grid, components, enforced value) triples.
+    Spc {
+        /// Set id.
+        sid: Id,
+        /// (grid, components as digits, value m or rad).
+        entries: Vec<(Id, Box<str>, f64)>,
+    },
+    /// SPC1: components on a list of grids.
+    Spc1 {
+        /// Set id.
+        sid: Id,
+        /// Components as digits.
+        components: Box<str>,
+        /// Grids.
+        grids: Vec<Id>,
+    },
+    /// FORCE (N) or MOMENT (N·m): `f * n` in CID at grid `g`.
+    Force {
+        /// True for MOMENT.
+        moment: bool,
+        /// Set id.
+        sid: Id,
+        /// Grid.
+        g: Id,
+        /// Coordinate system.
+        cid: Id,
+        /// Scale (N or N·m).
+        f: f64,
+        /// Direction components.
+        n: [f64; 3],
+    },
+    /// GRAV: acceleration `a * n` in CID (m/s²).
+    Grav {
+        /// Set id.
+        sid: Id,
+        /// Coordinate system.
+        cid: Id,
+        /// Scale (m/s²).
+        a: f64,
+        /// Direction.
+        n: [f64; 3],
+        /// MB flag.
+        mb: i64,
+    },
+    /// LOAD: combination S·Σ Si·Li.
+    Load {
+        /// Set id.
+        sid: Id,
+        /// Overall scale.
+        s: f64,
+        /// (scale, load set) pairs.
+        terms: Vec<(f64, Id)>,
+    },
+}
+
+/// A rigid element kept for writing back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidElement {
+    /// Element id.
+    pub id: Id,
+    /// Card name (`RBE2`, `RBE3`).
+    pub card: &'static str,
+    /// The card's fields as written in the deck.
+    pub raw: Vec<Box<str>>,
+    /// Grids it names (for reference checks).
+    pub nodes: Vec<Id>,
+    /// Where the card is.
+    pub span: Span,
+}
+
+/// PARAM values seaload uses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Params {
+    /// PARAM,WTMASS (default 1).
+    pub wtmass: f64,
+    /// PARAM,GRDPNT (reference grid of the weight generator; `None` when absent).
+    pub grdpnt: Option<i64>,
+    /// Every PARAM as read (name → fields), for writing back.
+    pub raw: BTreeMap<String, Vec<Box<str>>>,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            wtmass: 1.0,
+            grdpnt: None,
+            raw: BTreeMap::new(),
+        }
+    }
+}
+
+/// A format-neutral structural model.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// Format it was read from.
+    pub format: DeckFormat,
+    /// The deck's unit system (values here are SI).
+    pub units: UnitSystem,
+    /// The files read.
+    pub sources: SourceMap,
+    /// Grid points, in reading order.
+    pub nodes: Vec<Node>,
+    /// Coordinate systems (not the basic one).
+    pub coords: Vec<CoordSystem>,
+    /// Elements, in reading order.
+    pub elements: Vec<Element>,
+    /// Properties.
+    pub properties: Vec<Property>,
+    /// Materials.
+    pub materials: Vec<Material>,
+    /// Concentrated masses.
+    pub point_masses: Vec<PointMass>,
+    /// Non-structural-mass cards.
+    pub nsm: Vec<NsmCard>,
+    /// The NSM set selected by case control (`NSM = n`), if any.
+    pub nsm_set: Option<Id>,
+    /// Constraints and loads.
+    pub loads: Vec<LoadCard>,
+    /// Rigid elements.
+    pub rigid: Vec<RigidElement>,
+    /// PARAMs.
+    pub params: Params,
+    /// Cards read but not supported: name → count.
+    pub unsupported: BTreeMap<String, usize>,
+    /// Facts worth a user's attention that are not errors.
+    pub warnings: Vec<String>,
+    /// Ids of property and material cards that seaload does not read (id → card name):
+    /// elements naming them are kept, with a warning, and carry no mass.
+    pub foreign: BTreeMap<Id, String>,
+    /// Scalar points (SPOINT): scalar masses on them add no rigid-body mass.
+    pub scalar_points: std::collections::BTreeSet<Id>,
+    node_index: HashMap<Id, u32>,
+    element_index: HashMap<Id, u32>,
+    property_index: HashMap<Id, u32>,
+    material_index: HashMap<Id, u32>,
+    coord_index: HashMap<Id, u32>,
+}
+
+impl Model {
+    /// An empty model.
+    pub fn new(format: DeckFormat, units: UnitSystem) -> Model {
+        Model {
+            format,
+            units,
+            sources: SourceMap::new(),
+            nodes: Vec::new(),
+            coords: Vec::new(),
+            elements: Vec::new(),
+            properties: Vec::new(),
+            materials: Vec::new(),
+            point_masses: Vec::new(),
+            nsm: Vec::new(),
+            nsm_set: None,
+            loads: Vec::new(),
+            rigid: Vec::new(),
+            params: Params::default(),
+            unsupported: BTreeMap::new(),
+            warnings: Vec::new(),
+            foreign: BTreeMap::new(),
+            scalar_points: Default::default(),
+            node_index: HashMap::new(),
+            element_index: HashMap::new(),
+            property_index: HashMap::new(),
+            material_index: HashMap::new(),
+            coord_index: HashMap::new(),
+        }
+    }
+
+    /// Rebuilds the id → index maps. Returns the ids that occur more than once per
+    /// kind, as (kind, id, indices).
+    pub fn build_indices(&mut self) -> Vec<(&'static str, Id, Vec<usize>)> {
+        fn index<T>(
+            items: &[T],
+            id: impl Fn(&T) -> Id,
+            kind: &'static str,
+            dups: &mut Vec<(&'static str, Id, Vec<usize>)>,
+        ) -> HashMap<Id, u32> {
+            let mut map: HashMap<Id, u32> = HashMap::with_capacity(items.len());
+            let mut extra: BTreeMap<Id, Vec<usize>> = BTreeMap::new();
+            for (i, it) in items.iter().enumerate() {
+                let k = id(it);
+                if let Some(&first) = map.get(&k) {
+                    extra
+                        .entry(k)
+                        .or_insert_with(|| vec![first as usize])
+                        .push(i);
+                } else {
+                    map.insert(k, i as u32);
+                }
+            }
+            dups.extend(extra.into_iter().map(|(k, v)| (kind, k, v)));
+            map
+        }
+        let mut dups = Vec::new();
+        self.node_index = index(&self.nodes, |n| n.id, "GRID", &mut dups);
+        // Elements and concentrated masses share one id space in Nastran.
+        self.element_index = index(&self.elements, |e| e.id, "element", &mut dups);
+        self.property_index = index(&self.properties, |p| p.id, "property", &mut dups);
+        self.material_index = index(&self.materials, |m| m.id, "material", &mut dups);
+        self.coord_index = index(&self.coords, |c| c.id, "coordinate system", &mut dups);
+        dups
+    }
+
+    /// The node with id `id`.
+    pub fn node(&self, id: Id) -> Option<&Node> {
+        self.node_index.get(&id).map(|&i| &self.nodes[i as usize])
+    }
+
+    /// The element with id `id`.
+    pub fn element(&self, id: Id) -> Option<&Element> {
+        self.element_index
+            .get(&id)
+            .map(|&i| &self.elements[i as usize])
+    }
+
+    /// The property with id `id`.
+    pub fn property(&self, id: Id) -> Option<&Property> {
+        self.property_index
+            .get(&id)
+            .map(|&i| &self.properties[i as usize])
+    }
+
+    /// The material with id `id`.
+    pub fn material(&self, id: Id) -> Option<&Material> {
+        self.material_index
+            .get(&id)
+            .map(|&i| &self.materials[i as usize])
+    }
+
+    /// The coordinate system with id `id` (`None` for 0, the basic system).
+    pub fn coord(&self, id: Id) -> Option<&CoordSystem> {
+        self.coord_index.get(&id).map(|&i| &self.coords[i as usize])
+    }
+
+    /// Number of elements per type name (card names, e.g. `CQUAD4`), concentrated
+    /// masses included.
+    pub fn element_counts(&self) -> BTreeMap<String, usize> {
+        let mut counts = BTreeMap::new();
+        for e in &self.elements {
+            *counts.entry(e.card.name().to_string()).or_insert(0) += 1;
+        }
+        for m in &self.point_masses {
+            let name = match m.kind {
+                PointMassKind::Conm2 { .. } => "CONM2",
+                PointMassKind::Conm1 { .. } => "CONM1",
+                PointMassKind::Cmass2 { .. } => "CMASS2",
+            };
+            *counts.entry(name.to_string()).or_insert(0) += 1;
+        }
+        counts
+    }
+
+    /// Position (m, basic frame) of node `id`, or `None` if there is no such node.
+    pub fn position(&self, id: Id) -> Option<Point3<f64>> {
+        self.node(id).map(|n| n.position_model)
+    }
+
+    /// Multiplies every dimensional value by the SI value of its deck unit, and every mass
+    /// input by `wtmass` too. Readers call this once, after reading all cards in deck units.
+    pub fn scale_to_si(&mut self) {
+        let u = self.units;
+        let l = u.length_m;
+        let w = self.params.wtmass;
+        let m = u.mass_kg * w;
+        let rho = u.density_kg_m3() * w;
+        let area_mass = m / (l * l);
+        let line_mass = m / l;
+        let inertia = u.inertia_kg_m2() * w;
+        let force = u.force_n();
+        let accel = u.acceleration_m_s2();
+
+        let scale3 = |x: &mut [f64; 3]| x.iter_mut().for_each(|v| *v *= l);
+        let scale_pos = |kind: CoordKind, x: &mut [f64; 3]| match kind {
+            CoordKind::Rectangular => x.iter_mut().for_each(|v| *v *= l),
+            CoordKind::Cylindrical => {
+                x[0] *= l;
+                x[2] *= l;
+            }
+            CoordKind::Spherical => x[0] *= l,
+        };
+        let kinds: HashMap<Id, CoordKind> = self.coords.iter().map(|c| (c.id, c.kind)).collect();
+        for n in &mut self.nodes {
+            scale_pos(
+                kinds.get(&n.cp).copied().unwrap_or(CoordKind::Rectangular),
+                &mut n.x_input,
+            );
+        }
+        for c in &mut self.coords {
+            if let CoordDef::Points { rid, a, b, c: cc } = &mut c.def {
+                let k = kinds.get(rid).copied().unwrap_or(CoordKind::Rectangular);
+                scale_pos(k, a);
+                scale_pos(k, b);
+                scale_pos(k, cc);
+            }
+        }
+        for e in &mut self.elements {
+            match &mut e.data {
+                ElementData::Shell(s) => {
+                    if let Some(z) = &mut s.zoffs {
+                        *z *= l;
+                    }
+                    if s.tflag == 0 {
+                        if let Some(t) = &mut s.thickness {
+                            t.iter_mut().flatten().for_each(|v| *v *= l);
+                        }
+                    }
+                }
+                ElementData::Line(d) => {
+                    if let Orientation::Vector(v) = &mut d.orientation {
+                        // a direction: no unit, but keep its magnitude meaningful in m
+                        scale3(v);
+                    }
+                    scale3(&mut d.offsets[0]);
+                    scale3(&mut d.offsets[1]);
+                }
+                ElementData::Conrod(c) => {
+                    c.area *= l * l;
+                    c.j *= l.powi(4);
+                    c.c *= l;
+                    c.nsm *= line_mass;
+                }
+                ElementData::None => {}
+            }
+        }
+        for p in &mut self.properties {
+            match &mut p.mass {
+                PropertyMass::Area { layers, nsm, .. } => {
+                    layers.iter_mut().for_each(|(_, t)| *t *= l);
+                    *nsm *= area_mass;
+                }
+                PropertyMass::Line { stations, .. } => {
+                    for s in stations {
+                        s.area *= l * l;
+                        s.nsm *= line_mass;
+                    }
+                }
+                PropertyMass::Solid { .. } | PropertyMass::None => {}
+            }
+        }
+        for mat in &mut self.materials {
+            mat.rho *= rho;
+            let stress = force / (l * l);
+            if let Some(e) = &mut mat.e {
+                *e *= stress;
+            }
+            if let Some(g) = &mut mat.g {
+                *g *= stress;
+            }
+        }
+        for pm in &mut self.point_masses {
+            match &mut pm.kind {
+                PointMassKind::Conm2 {
+                    mass,
+                    offset,
+                    inertia: i,
+                    ..
+                } => {
+                    *mass *= m;
+                    scale3(offset);
+                    i.iter_mut().for_each(|v| *v *= inertia);
+                }
+                PointMassKind::Conm1 { m: mm, .. } => {
+                    // rows/cols 1-3 translational (mass), 4-6 rotational (inertia)
+                    let mut k = 0;
+                    for r in 0..6 {
+                        for c in 0..=r {
+                            let f = match (r < 3, c < 3) {
+                                (true, true) => m,
+                                (false, false) => inertia,
+                                _ => m * l,
+                            };
+                            mm[k] *= f;
+                            k += 1;
+                        }
+                    }
+                }
+                PointMassKind::Cmass2 { mass, c1, .. } => {
+                    *mass *= if *c1 >= 4 { inertia } else { m };
+                }
+            }
+        }
+        for n in &mut self.nsm {
+            let per = if n.card.starts_with("NSML") {
+                m
+            } else if matches!(
+                &*n.target,
+                "PBAR"
+                    | "PBARL"
+                    | "PBEAM"
+                    | "PBEAML"
+                    | "PROD"
+                    | "CONROD"
+                    | "CBAR"
+                    | "CBEAM"
+                    | "CROD"
+            ) {
+                line_mass
+            } else {
+                area_mass
+            };
+            n.entries.iter_mut().for_each(|(_, v)| *v *= per);
+        }
+        for ld in &mut self.loads {
+            match ld {
+                LoadCard::Spc { .. } | LoadCard::Spc1 { .. } | LoadCard::Load { .. } => {}
+                LoadCard::Force { moment, f, .. } => *f *= if *moment { force * l } else { force },
+                LoadCard::Grav { a, .. } => *a *= accel,
+            }
+        }
+    }
+}

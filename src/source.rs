@@ -1,0 +1,303 @@
+//! Source files, byte spans and line/column lookup for messages.
+//!
+//! Readers keep byte offsets ([`Span`]); a line and column (1-based) are computed only
+//! when a message is shown, from the file's line index.
+
+use std::path::{Path, PathBuf};
+
+/// Index of a file in a [`SourceMap`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub struct FileId(pub u32);
+
+/// A byte range in one source file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Span {
+    /// The file.
+    pub file: FileId,
+    /// First byte.
+    pub start: u32,
+    /// One past the last byte.
+    pub end: u32,
+}
+
+impl Span {
+    /// A span in `file` from `start` to `end` (bytes).
+    pub fn new(file: FileId, start: usize, end: usize) -> Span {
+        Span {
+            file,
+            start: start as u32,
+            end: end as u32,
+        }
+    }
+}
+
+/// One source file: its path as given (or resolved from an INCLUDE) and its bytes.
+#[derive(Debug, Clone)]
+pub struct SourceFile {
+    /// Path as shown in messages.
+    pub path: PathBuf,
+    /// The file's bytes (decks are ASCII, but comments may hold anything).
+    pub bytes: Vec<u8>,
+    line_starts: Vec<u32>,
+}
+
+impl SourceFile {
+    /// Wraps bytes read from `path`.
+    pub fn new(path: PathBuf, bytes: Vec<u8>) -> SourceFile {
+        SourceFile {
+            path,
+            bytes,
+            line_starts: Vec::new(),
+        }
+    }
+
+    fn ensure_index(&mut self) {
+        if self.line_starts.is_empty() {
+            self.line_starts.push(0);
+            for (i, &b) in self.bytes.iter().enumerate() {
+                if b == b'\n' {
+                    self.line_starts.push(i as u32 + 1);
+                }
+            }
+        }
+    }
+
+    /// 1-based line and column of byte `offset` (the column counts bytes).
+    pub fn line_col(&self, offset: u32) -> (usize, usize) {
+        let starts = if self.line_starts.is_empty() {
+            // Index not built: scan (used only for messages).
+            let mut line = 1;
+            let mut start = 0usize;
+            for (i, &b) in self.bytes.iter().enumerate().take(offset as usize) {
+                if b == b'\n' {
+                    line += 1;
+                    start = i + 1;
+                }
+            }
+            return (line, offset as usize - start + 1);
+        } else {
+            &self.line_starts
+        };
+        let line = match starts.binary_search(&offset) {
+            Ok(i) => i,
+            Err(i) => i - 1,
+        };
+        (line + 1, (offset - starts[line]) as usize + 1)
+    }
+
+    /// The text of the line holding byte `offset`, without its line end.
+    pub fn line_text(&self, offset: u32) -> String {
+        let o = (offset as usize).min(self.bytes.len());
+        let start = self.bytes[..o]
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |p| p + 1);
+        let end = self.bytes[o..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(self.bytes.len(), |p| o + p);
+        let mut s = String::from_utf8_lossy(&self.bytes[start..end]).into_owned();
+        if s.ends_with('\r') {
+            s.pop();
+        }
+        s
+    }
+}
+
+/// A resolved place in a file, for messages.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    /// The file's path.
+    pub path: PathBuf,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column (bytes).
+    pub column: usize,
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}:{}", self.path.display(), self.line, self.column)
+    }
+}
+
+/// Every file read for one model (the main deck and its INCLUDEs).
+#[derive(Debug, Clone, Default)]
+pub struct SourceMap {
+    files: Vec<SourceFile>,
+}
+
+impl SourceMap {
+    /// An empty map.
+    pub fn new() -> SourceMap {
+        SourceMap::default()
+    }
+
+    /// Adds a file and returns its id.
+    pub fn add(&mut self, file: SourceFile) -> FileId {
+        self.files.push(file);
+        FileId(self.files.len() as u32 - 1)
+    }
+
+    /// The file with id `id`.
+    pub fn file(&self, id: FileId) -> &SourceFile {
+        &self.files[id.0 as usize]
+    }
+
+    /// All files, in the order they were read.
+    pub fn files(&self) -> &[SourceFile] {
+        &self.files
+    }
+
+    /// Builds the line index of every file (call before resolving many spans).
+    pub fn index_lines(&mut self) {
+        for f in &mut self.files {
+            f.ensure_index();
+        }
+    }
+
+    /// The path of file `id`.
+    pub fn path(&self, id: FileId) -> &Path {
+        &self.files[id.0 as usize].path
+    }
+
+    /// File, line and column of the start of `span`.
+    pub fn location(&self, span: Span) -> Location {
+        let f = self.file(span.file);
+        let (line, column) = f.line_col(span.start);
+        Location {
+            path: f.path.clone(),
+            line,
+            column,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_and_column() {
+        let mut map = SourceMap::new();
+        let id = map.add(SourceFile::new("a.bdf".into(), b"ab\ncde\n\nf".to_vec()));
+        let span = |s| Span::new(id, s, s + 1);
+        assert_eq!(map.location(span(0)).to_string(), "a.bdf:1:1");
+        assert_eq!(map.location(span(4)).to_string(), "a.bdf:2:2");
+        map.index_lines();
+        assert_eq!(map.location(span(4)).to_string(), "a.bdf:2:2");
+        assert_eq!(map.location(span(8)).to_string(), "a.bdf:4:1");
+        assert_eq!(map.file(id).line_text(5), "cde");
+    }
+}
+
+/// A message about the input, with where it applies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnostic {
+    /// Where (absent for whole-file problems such as a file that cannot be read).
+    pub span: Option<Span>,
+    /// The file, when there is no span.
+    pub path: Option<PathBuf>,
+    /// Card or keyword name.
+    pub card: Option<String>,
+    /// Field index and name.
+    pub field: Option<(usize, String)>,
+    /// What was expected and what was found.
+    pub message: String,
+    /// Other places the message refers to (the first definition of a duplicate id ...).
+    pub notes: Vec<(Span, String)>,
+}
+
+impl Diagnostic {
+    /// A message at `span`.
+    pub fn at(span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            span: Some(span),
+            path: None,
+            card: None,
+            field: None,
+            message: message.into(),
+            notes: Vec::new(),
+        }
+    }
+
+    /// A message about a whole file.
+    pub fn file(path: &Path, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            span: None,
+            path: Some(path.to_path_buf()),
+            card: None,
+            field: None,
+            message: message.into(),
+            notes: Vec::new(),
+        }
+    }
+
+    /// Names the card.
+    pub fn with_card(mut self, card: impl Into<String>) -> Diagnostic {
+        self.card = Some(card.into());
+        self
+    }
+
+    /// Renders the message as `file:line:column: CARD field N (NAME): message`, with
+    /// notes on the following lines.
+    pub fn render(&self, sources: &SourceMap) -> String {
+        let mut s = String::new();
+        match (self.span, &self.path) {
+            (Some(sp), _) => s.push_str(&sources.location(sp).to_string()),
+            (None, Some(p)) => s.push_str(&p.display().to_string()),
+            (None, None) => s.push_str("<input>"),
+        }
+        s.push_str(": ");
+        if let Some(c) = &self.card {
+            s.push_str(c);
+            if let Some((i, n)) = &self.field {
+                s.push_str(&format!(" field {i} ({n})"));
+            }
+            s.push_str(": ");
+        }
+        s.push_str(&self.message);
+        for (sp, note) in &self.notes {
+            s.push_str(&format!("\n  {}: note: {}", sources.location(*sp), note));
+        }
+        s
+    }
+}
+
+/// Errors found while reading a model, with the files they point into.
+#[derive(Debug, Clone)]
+pub struct ReadError {
+    /// The files read (for line and column).
+    pub sources: SourceMap,
+    /// One or more problems, in file order.
+    pub diagnostics: Vec<Diagnostic>,
+    /// How many further problems were found but not kept.
+    pub more: usize,
+}
+
+impl std::fmt::Display for ReadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        for (i, d) in self.diagnostics.iter().enumerate() {
+            if i > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "{}", d.render(&self.sources))?;
+        }
+        if self.more > 0 {
+            write!(f, "\n... and {} more", self.more)?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for ReadError {}
+
+impl SourceMap {
+    /// Replaces the bytes of file `id` (readers add a file before reading it and hand
+    /// its bytes over when done).
+    pub fn set_bytes(&mut self, id: FileId, bytes: Vec<u8>) {
+        let f = &mut self.files[id.0 as usize];
+        f.bytes = bytes;
+        f.line_starts.clear();
+    }
+}
