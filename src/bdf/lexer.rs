@@ -377,8 +377,55 @@ impl<'a> Lexer<'a> {
                     ),
                 });
             }
+            if let Some(gap) = self.bytes[hs..name_end]
+                .iter()
+                .position(|&b| b == b' ' || b == b'\t')
+            {
+                let first: String = self.bytes[hs..hs + gap]
+                    .iter()
+                    .map(|b| b.to_ascii_uppercase() as char)
+                    .collect();
+                if !super::cards::is_supported(&first) {
+                    // a card seaload does not read, written in a form of its own (DEQATN
+                    // holds an equation): only its name matters, for the count
+                    card.name = first;
+                    card.fields.truncate(1);
+                    card.fields[0] = Field {
+                        start: hs as u32,
+                        end: (hs + gap) as u32,
+                        owned: false,
+                    };
+                    self.skip_continuations(card);
+                    return Ok(Some(Item::Card));
+                }
+                return Err(LexError {
+                    offset: (hs + gap) as u32,
+                    message: format!(
+                        "field 1 {:?} holds more than a card name: fixed-format fields are 8 columns wide (or separate fields with commas)",
+                        String::from_utf8_lossy(&self.bytes[hs..name_end])
+                    ),
+                });
+            }
             card.end = line.end as u32;
-            // continuation lines
+            self.read_continuations(card);
+            // drop trailing blanks
+            while card.fields.len() > 1 && card.fields.last().is_some_and(|f| f.start == f.end) {
+                card.fields.pop();
+            }
+            return Ok(Some(Item::Card));
+        }
+    }
+
+    /// Skips the continuation lines of a card whose fields are not read.
+    fn skip_continuations(&mut self, card: &mut RawCard) {
+        let keep = std::mem::take(&mut card.fields);
+        self.read_continuations(card);
+        card.fields = keep;
+    }
+
+    /// Appends the continuation lines that follow to `card`.
+    fn read_continuations(&mut self, card: &mut RawCard) {
+        {
             loop {
                 let Some(next) = self.peek_line() else { break };
                 let nc = self.content(next);
@@ -398,11 +445,6 @@ impl<'a> Lexer<'a> {
                 self.split_line(nc, &mut card.fields, false);
                 card.end = next.end as u32;
             }
-            // drop trailing blanks
-            while card.fields.len() > 1 && card.fields.last().is_some_and(|f| f.start == f.end) {
-                card.fields.pop();
-            }
-            return Ok(Some(Item::Card));
         }
     }
 

@@ -64,7 +64,8 @@ pub struct MassModel {
     pub nodal: Vec<MassItem>,
     /// Concentrated masses and offset beam ends, with their own inertia.
     pub attached: Vec<MassItem>,
-    /// Mass per origin (`shell`, `line`, `solid`, `point`, `nsm`) in kg.
+    /// Mass per card type (`CQUAD4`, `CBAR`, `CONM2`, ...) in kg, non-structural mass
+    /// included in the element it is on.
     pub breakdown: BTreeMap<&'static str, f64>,
     /// Remarks: masses approximated or ignored, with the cards that caused them.
     pub warnings: Vec<String>,
@@ -469,9 +470,8 @@ pub fn mass_model(model: &Model) -> Result<MassModel, MassError> {
             samples.push((q.w * jac * mu, n[..nn].to_vec()));
         }
         let masses = lump(&pos, &samples);
-        let category = if geom.is_surface() { "shell" } else { "solid" };
         let total: f64 = masses.iter().sum();
-        *out.breakdown.entry(category).or_insert(0.0) += total;
+        *out.breakdown.entry(e.card.name()).or_insert(0.0) += total;
         // virtual nodes: split to the edge ends; collapsed apex: to the apex
         let edges: &[(usize, usize)] = match e.kind {
             ElementKind::Tria6 => &[(0, 1), (1, 2), (2, 0)],
@@ -509,9 +509,6 @@ pub fn mass_model(model: &Model) -> Result<MassModel, MassError> {
         .collect();
     nodal.sort_by_key(|m| m.node);
     out.nodal = nodal;
-    if !nsm_extra.is_empty() {
-        out.breakdown.entry("nsm").or_insert(0.0);
-    }
     out.warnings = warnings;
     Ok(out)
 }
@@ -684,7 +681,7 @@ fn line_mass(
     m1 += 0.5 * extra_nsm;
     let mass_b = m1 * length;
     let mass_a = (m0 - m1) * length;
-    *out.breakdown.entry("line").or_insert(0.0) += mass_a + mass_b;
+    *out.breakdown.entry(e.card.name()).or_insert(0.0) += mass_a + mass_b;
     for (k, (m, end)) in [(mass_a, a), (mass_b, b)].into_iter().enumerate() {
         let node = e.nodes[k];
         let p = model.position(node).ok_or(MassError::MissingNode {
@@ -735,7 +732,7 @@ fn point_masses(model: &Model, out: &mut MassModel, warnings: &mut Vec<String>) 
                 let [i11, i21, i22, i31, i32, i33] = *inertia;
                 let local = Matrix3::new(i11, -i21, -i31, -i21, i22, -i32, -i31, -i32, i33);
                 let inertia_model = axes * local * axes.transpose();
-                *out.breakdown.entry("point").or_insert(0.0) += mass;
+                *out.breakdown.entry("CONM2").or_insert(0.0) += mass;
                 out.attached.push(MassItem {
                     node: pm.node,
                     mass: *mass,
@@ -774,7 +771,7 @@ fn point_masses(model: &Model, out: &mut MassModel, warnings: &mut Vec<String>) 
                 let c = Vector3::new(mrt[(2, 1)], mrt[(0, 2)], mrt[(1, 0)]) / mass;
                 let s = skew(&c);
                 let j_own = mb.fixed_view::<3, 3>(3, 3).into_owned() + mass * s * s;
-                *out.breakdown.entry("point").or_insert(0.0) += mass;
+                *out.breakdown.entry("CONM1").or_insert(0.0) += mass;
                 out.attached.push(MassItem {
                     node: pm.node,
                     mass,
@@ -785,7 +782,7 @@ fn point_masses(model: &Model, out: &mut MassModel, warnings: &mut Vec<String>) 
             PointMassKind::Cmass2 { mass, c1, g2, .. } => {
                 if *g2 == 0 && (1..=3).contains(c1) {
                     cmass_isotropic += 1;
-                    *out.breakdown.entry("point").or_insert(0.0) += mass;
+                    *out.breakdown.entry("CMASS2").or_insert(0.0) += mass;
                     out.attached.push(MassItem {
                         node: pm.node,
                         mass: *mass,

@@ -1,0 +1,436 @@
+//! Integration tests of the BDF reader: formats, numbers, INCLUDE, errors, units, mass,
+//! and the read → write → read round trip. Expected values are worked out by hand in
+//! the comments.
+
+use std::path::Path;
+
+use approx::assert_relative_eq;
+use seaload::bdf::{FieldWidth, ReadOptions, read_bdf, read_bdf_bytes, write_bdf};
+use seaload::model::mass::mass_model;
+use seaload::model::{ElementKind, Model};
+use seaload::units::UnitSystem;
+
+fn read(text: &str) -> Model {
+    match read_bdf_bytes("test.bdf", text.as_bytes(), &ReadOptions::default()) {
+        Ok(m) => m,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+fn error(text: &str) -> String {
+    match read_bdf_bytes("test.bdf", text.as_bytes(), &ReadOptions::default()) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e.to_string(),
+    }
+}
+
+const PLATE_TAIL: &str =
+    "PSHELL  1       1       .01\nMAT1    1       2.1+11          .3      7850.\n";
+
+#[test]
+fn small_large_free_and_tab_formats_give_the_same_grid() {
+    let decks = [
+        "GRID    7       0       1.5     -2.     3.25\n",
+        "GRID*   7               0               1.5             -2.\n*       3.25\n",
+        "GRID,7,0,1.5,-2.,3.25\n",
+        "grid\t7\t0\t1.5\t-2.\t3.25\n",
+        "GRID*,7,0,1.5,-2.\n*,3.25\n",
+    ];
+    for d in decks {
+        let m = read(d);
+        let p = m.node(7).unwrap().position_model;
+        assert_eq!([p.x, p.y, p.z], [1.5, -2.0, 3.25], "{d:?}");
+    }
+}
+
+#[test]
+fn continuation_by_marker_by_blank_field_and_free_long_line() {
+    // CORD2R origin (1,0,0), z axis towards (1,0,1), xz plane through (2,0,0): a shift by 1 in x
+    let decks = [
+        "CORD2R  3               1.      0.      0.      1.      0.      1.      +C1\n+C1     2.      0.      0.\nGRID    1       3       1.      2.      3.\n",
+        "CORD2R  3               1.      0.      0.      1.      0.      1.\n        2.      0.      0.\nGRID    1       3       1.      2.      3.\n",
+        "CORD2R,3,,1.,0.,0.,1.,0.,1.,2.,0.,0.\nGRID,1,3,1.,2.,3.\n",
+        "CORD2R,3,,1.,0.,0.,1.,0.,1.\n$ a comment between continuation lines\n,2.,0.,0.\nGRID,1,3,1.,2.,3.\n",
+    ];
+    for d in decks {
+        let m = read(d);
+        let p = m.node(1).unwrap().position_model;
+        assert_relative_eq!(p.x, 2.0, epsilon = 1e-12);
+        assert_relative_eq!(p.y, 2.0, epsilon = 1e-12);
+        assert_relative_eq!(p.z, 3.0, epsilon = 1e-12);
+    }
+}
+
+#[test]
+fn executive_and_case_control_are_skipped_and_enddata_ends() {
+    let m = read(
+        "SOL 101\nCEND\nTITLE = x\nSUBCASE 1\n  LOAD = 1\nBEGIN BULK\nGRID    1       0       0.      0.      0.\nGRID,2\nENDDATA\nGRID,3\n",
+    );
+    assert_eq!(m.nodes.len(), 2);
+    let e = error("GRID 1 0 0. 0. 0.\n");
+    assert!(
+        e.contains("test.bdf:1:5: field 1 \"GRID 1 0\" holds more than a card name"),
+        "{e}"
+    );
+}
+
+#[test]
+fn nastran_numbers() {
+    let m = read("GRID,1,,1.-3,.5,7.\nGRID,2,,1+5,1.0D+01,-2.5E-1\n");
+    let a = m.node(1).unwrap().position_model;
+    let b = m.node(2).unwrap().position_model;
+    assert_eq!([a.x, a.y, a.z], [1e-3, 0.5, 7.0]);
+    assert_eq!([b.x, b.y, b.z], [1e5, 10.0, -0.25]);
+}
+
+#[test]
+fn integer_in_a_real_field_is_an_error_with_line_and_column() {
+    let e = error("$ header\nGRID    1               10      0.      0.\n");
+    assert!(
+        e.starts_with(
+            "test.bdf:2:25: GRID field 3 (X1): expected a real, found the integer \"10\""
+        ),
+        "{e}"
+    );
+    let e = error("CQUAD4  1       1       1       1.5     3       4\n");
+    assert!(
+        e.contains("test.bdf:1:33: CQUAD4 field 4 (G2): expected an integer, found \"1.5\""),
+        "{e}"
+    );
+}
+
+#[test]
+fn duplicates_and_missing_references_are_all_reported() {
+    let e = error(&format!(
+        "GRID,1,,0.,0.,0.\nGRID,1,,1.,0.,0.\nGRID,1,,2.,0.,0.\nCQUAD4,5,1,1,2,3,4\nCTRIA3,6,9,1,1,1\n{PLATE_TAIL}PSHELL,2,77,.1\n"
+    ));
+    // both later GRID 1 cards, with the first one noted
+    assert_eq!(e.matches("duplicate GRID id 1").count(), 2, "{e}");
+    assert!(
+        e.contains("test.bdf:2:1: duplicate GRID id 1\n  test.bdf:1:1: note: first defined here"),
+        "{e}"
+    );
+    for missing in ["grid 2 (G2)", "grid 3 (G3)", "grid 4 (G4)"] {
+        assert!(
+            e.contains(&format!(
+                "test.bdf:4:1: CQUAD4: element 5 names {missing}, which does not exist"
+            )),
+            "{e}"
+        );
+    }
+    assert!(
+        e.contains("test.bdf:5:1: CTRIA3: element 6 names property 9, which does not exist"),
+        "{e}"
+    );
+    assert!(
+        e.contains("PSHELL: property 2 names material 77, which does not exist"),
+        "{e}"
+    );
+}
+
+#[test]
+fn replication_shorthand() {
+    let m = read("GRID, 1,, 0.0, 0.0, 0.0\n=,*1,,*.5,==\n=3\n");
+    assert_eq!(m.nodes.len(), 5);
+    let p = m.node(5).unwrap().position_model;
+    assert_relative_eq!(p.x, 2.0, epsilon = 1e-12);
+}
+
+#[test]
+fn include_relative_quoted_split_and_cycles() {
+    let dir = tempdir("include");
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    std::fs::write(
+        dir.join("main.bdf"),
+        "BEGIN BULK\nINCLUDE 'sub/\n  part.bdf'\nENDDATA\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("sub/part.bdf"),
+        "GRID,1,,0.,0.,0.\ninclude leaf.bdf\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("sub/leaf.bdf"), "GRID,2,,1.,0.,0.\n").unwrap();
+    let m = read_bdf(&dir.join("main.bdf"), &ReadOptions::default()).unwrap();
+    assert_eq!(m.nodes.len(), 2);
+    assert_eq!(m.sources.files().len(), 3);
+
+    std::fs::write(dir.join("a.bdf"), "GRID,1,,0.,0.,0.\nINCLUDE 'b.bdf'\n").unwrap();
+    std::fs::write(dir.join("b.bdf"), "INCLUDE 'a.bdf'\n").unwrap();
+    let e = read_bdf(&dir.join("a.bdf"), &ReadOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("b.bdf:1:1: INCLUDE: INCLUDE cycle:"), "{e}");
+
+    std::fs::write(dir.join("deep.bdf"), "INCLUDE 'deep2.bdf'\n").unwrap();
+    std::fs::write(dir.join("deep2.bdf"), "INCLUDE 'deep3.bdf'\n").unwrap();
+    std::fs::write(dir.join("deep3.bdf"), "GRID,1\n").unwrap();
+    let opts = ReadOptions {
+        max_include_depth: 1,
+        ..Default::default()
+    };
+    let e = read_bdf(&dir.join("deep.bdf"), &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("INCLUDE nesting deeper than 1 files"), "{e}");
+
+    std::fs::write(dir.join("missing.bdf"), "INCLUDE 'nowhere.bdf'\n").unwrap();
+    let e = read_bdf(&dir.join("missing.bdf"), &ReadOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("missing.bdf:1:1: INCLUDE: cannot find \"nowhere.bdf\""),
+        "{e}"
+    );
+
+    // a logical symbol, resolved from the options (the CLI fills them from the environment)
+    std::fs::write(dir.join("sym.bdf"), "INCLUDE 'PARTS:leaf.bdf'\n").unwrap();
+    let mut opts = ReadOptions::default();
+    opts.symbols
+        .insert("PARTS".into(), dir.join("sub").display().to_string());
+    assert_eq!(
+        read_bdf(&dir.join("sym.bdf"), &opts).unwrap().nodes.len(),
+        1
+    );
+}
+
+#[test]
+fn unsupported_cards_are_counted_by_name() {
+    let m = read("GRID,1,,0.,0.,0.\nCELAS2,1,1.,1,1\nCELAS2,2,1.,1,2\nEIGRL,1,,,5\n");
+    assert_eq!(m.unsupported.get("CELAS2"), Some(&2));
+    assert_eq!(m.unsupported.get("EIGRL"), Some(&1));
+}
+
+fn tempdir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("seaload-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A 2 × 1 m plate of 4 quads, 10 mm steel, in the given units (lengths scaled by `l`,
+/// density by `rho`).
+fn plate(l: f64, rho: f64, extra: &str) -> String {
+    let mut s = String::new();
+    let mut id = 1;
+    for j in 0..3 {
+        for i in 0..3 {
+            s.push_str(&format!(
+                "GRID,{id},,{:?},{:?},0.\n",
+                i as f64 * 1.0 * l,
+                j as f64 * 0.5 * l
+            ));
+            id += 1;
+        }
+    }
+    let mut e = 1;
+    for j in 0..2 {
+        for i in 0..2 {
+            let n1 = j * 3 + i + 1;
+            s.push_str(&format!(
+                "CQUAD4,{e},1,{},{},{},{}\n",
+                n1,
+                n1 + 1,
+                n1 + 4,
+                n1 + 3
+            ));
+            e += 1;
+        }
+    }
+    s.push_str(&format!(
+        "PSHELL,1,1,{:?}\nMAT1,1,2.1+11,,.3,{:?}\n{extra}",
+        0.01 * l,
+        rho
+    ));
+    s
+}
+
+#[test]
+fn shell_mass_is_rho_t_area_and_cg_is_the_centroid() {
+    let m = read(&plate(1.0, 7850.0, ""));
+    let p = mass_model(&m).unwrap().properties();
+    // 7850 kg/m³ · 0.01 m · 2 m² = 157 kg at (1, 0.5, 0)
+    assert_relative_eq!(p.total, 157.0, max_relative = 1e-14);
+    assert_relative_eq!(p.cg_model.x, 1.0, max_relative = 1e-14);
+    assert_relative_eq!(p.cg_model.y, 0.5, max_relative = 1e-14);
+}
+
+#[test]
+fn units_and_wtmass_are_honoured() {
+    // the same plate in mm-t-s: ρ = 7.85e-9 t/mm³
+    let text = plate(1000.0, 7.85e-9, "");
+    let opts = ReadOptions {
+        units: UnitSystem::MM_T_S,
+        ..Default::default()
+    };
+    let m = read_bdf_bytes("mm.bdf", text.as_bytes(), &opts).unwrap();
+    let p = mass_model(&m).unwrap().properties();
+    assert_relative_eq!(p.total, 157.0, max_relative = 1e-12);
+    assert_relative_eq!(p.cg_model.x, 1.0, max_relative = 1e-12);
+    // densities entered in a weight unit, scaled by WTMASS
+    let m = read(&plate(
+        1.0,
+        7850.0 * 9.81,
+        "PARAM,WTMASS,0.10193679918450561\n",
+    ));
+    assert_relative_eq!(
+        mass_model(&m).unwrap().properties().total,
+        157.0,
+        max_relative = 1e-12
+    );
+}
+
+#[test]
+fn conm2_offset_cid_and_inertia() {
+    // CID 4 is rotated 90° about z: its x is the basic y. Offset (1, 0, 0) in CID 4 → (0, 1, 0).
+    let m = read(
+        "GRID,1,,2.,0.,0.\nCORD2R,4,,0.,0.,0.,0.,0.,1.,0.,1.,0.\n\
+         CONM2,10,1,4,3.,1.,0.,0.,,10.,,20.,,,30.\n",
+    );
+    let mm = mass_model(&m).unwrap();
+    let p = mm.properties();
+    assert_relative_eq!(p.total, 3.0);
+    assert_relative_eq!(p.cg_model.x, 2.0, epsilon = 1e-12);
+    assert_relative_eq!(p.cg_model.y, 1.0, epsilon = 1e-12);
+    // inertia I11 = 10 about CID-x (basic y), I22 = 20 about CID-y (basic −x)
+    assert_relative_eq!(p.inertia_cg_model[(1, 1)], 10.0, epsilon = 1e-9);
+    assert_relative_eq!(p.inertia_cg_model[(0, 0)], 20.0, epsilon = 1e-9);
+    assert_relative_eq!(p.inertia_cg_model[(2, 2)], 30.0, epsilon = 1e-9);
+    // rigid-body matrix about the origin: coupling m [r]× with r = (2, 1, 0)
+    let m6 = mm.rigid_body_matrix(nalgebra::Point3::origin());
+    assert_relative_eq!(m6[(5, 1)], 3.0 * 2.0, epsilon = 1e-12); // yaw from sway: m·x
+    assert_relative_eq!(m6[(5, 0)], -3.0 * 1.0, epsilon = 1e-12); // yaw from surge: −m·y
+}
+
+#[test]
+fn bars_with_pbarl_and_offsets() {
+    // a 2 m BAR 0.1 × 0.2 steel: 7850 · 0.02 · 2 = 314 kg, offset 0.5 m up at both ends
+    let m = read(
+        "GRID,1,,0.,0.,0.\nGRID,2,,2.,0.,0.\nCBAR,1,1,1,2,0.,0.,1.,,,,0.,0.,.5,0.,0.,.5\n\
+         PBARL,1,1,,BAR,,,,,.1,.2\nMAT1,1,2.1+11,,.3,7850.\n",
+    );
+    let p = mass_model(&m).unwrap().properties();
+    assert_relative_eq!(p.total, 314.0, max_relative = 1e-12);
+    assert_relative_eq!(p.cg_model.z, 0.5, max_relative = 1e-12);
+    assert_relative_eq!(p.cg_model.x, 1.0, max_relative = 1e-12);
+}
+
+#[test]
+fn solids_and_composites() {
+    // unit cube of CHEXA, ρ = 2: 2 kg at (0.5, 0.5, 0.5); a tetra of volume 1/6 beside it
+    let mut s = String::new();
+    let corners = [
+        (0., 0., 0.),
+        (1., 0., 0.),
+        (1., 1., 0.),
+        (0., 1., 0.),
+        (0., 0., 1.),
+        (1., 0., 1.),
+        (1., 1., 1.),
+        (0., 1., 1.),
+    ];
+    for (i, c) in corners.iter().enumerate() {
+        s.push_str(&format!("GRID,{},,{:?},{:?},{:?}\n", i + 1, c.0, c.1, c.2));
+    }
+    s.push_str("CHEXA,1,1,1,2,3,4,5,6,7,8\nPSOLID,1,1\nMAT1,1,1.+9,,.3,2.\n");
+    let m = read(&s);
+    let p = mass_model(&m).unwrap().properties();
+    assert_relative_eq!(p.total, 2.0, max_relative = 1e-12);
+    assert_relative_eq!(p.cg_model.z, 0.5, max_relative = 1e-12);
+    // inertia of the 8 corner masses (0.25 kg each at ±0.5): Σ m (y² + z²) = 8 · 0.25 · 0.5
+    assert_relative_eq!(p.inertia_cg_model[(0, 0)], 1.0, max_relative = 1e-12);
+
+    let m = read(
+        "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,0.,1.,0.\nCTRIA3,1,5,1,2,3\n\
+         PCOMP,5,,.5,,,,,SYM\n,1,.1,0.,,2,.2,45.\nMAT8,1,1.+9,1.+9,.3,1.+8,,,1000.\nMAT8,2,1.+9,1.+9,.3,1.+8,,,500.\n",
+    );
+    // symmetric laminate: 2·(1000·0.1 + 500·0.2) + 0.5 = 400.5 kg/m², area 0.5
+    assert_relative_eq!(
+        mass_model(&m).unwrap().properties().total,
+        200.25,
+        max_relative = 1e-12
+    );
+}
+
+#[test]
+fn element_kinds_from_grid_count() {
+    let mut s = String::new();
+    for i in 1..=10 {
+        s.push_str(&format!(
+            "GRID,{i},,{:?},{:?},{:?}\n",
+            (i % 2) as f64,
+            (i % 3) as f64,
+            (i / 4) as f64
+        ));
+    }
+    s.push_str(
+        "CTETRA,1,1,1,2,3,4\nCTETRA,2,1,1,2,3,4,5,6,7,8\n,9,10\nPSOLID,1,1\nMAT1,1,1.+9,,.3,1.\n",
+    );
+    let m = read(&s);
+    assert_eq!(m.element(1).unwrap().kind, ElementKind::Tetra4);
+    assert_eq!(m.element(2).unwrap().kind, ElementKind::Tetra10);
+}
+
+fn round_trip(m: &Model, width: FieldWidth) -> Model {
+    let mut buf = Vec::new();
+    write_bdf(m, &mut buf, width).unwrap();
+    let opts = ReadOptions {
+        units: m.units,
+        ..Default::default()
+    };
+    match read_bdf_bytes("written.bdf", &buf, &opts) {
+        Ok(m) => m,
+        Err(e) => panic!("{e}\n{}", String::from_utf8_lossy(&buf)),
+    }
+}
+
+fn assert_same(a: &Model, b: &Model, tol: f64) {
+    assert_eq!(a.nodes.len(), b.nodes.len());
+    assert_eq!(a.element_counts(), b.element_counts());
+    assert_eq!(a.properties.len(), b.properties.len());
+    assert_eq!(a.materials.len(), b.materials.len());
+    for n in &a.nodes {
+        let m = b.node(n.id).unwrap();
+        assert_eq!((n.cp, n.cd), (m.cp, m.cd));
+        assert!(
+            (n.position_model - m.position_model).norm()
+                <= tol * (1.0 + n.position_model.coords.norm()),
+            "grid {}",
+            n.id
+        );
+    }
+    for e in &a.elements {
+        let f = b.element(e.id).unwrap();
+        assert_eq!(
+            (e.kind, e.pid, &e.nodes),
+            (f.kind, f.pid, &f.nodes),
+            "element {}",
+            e.id
+        );
+    }
+    let pa = mass_model(a).unwrap().properties();
+    let pb = mass_model(b).unwrap().properties();
+    assert_relative_eq!(pa.total, pb.total, max_relative = tol);
+    assert!((pa.cg_model - pb.cg_model).norm() <= tol * (1.0 + pa.cg_model.coords.norm()));
+    assert!((pa.inertia_cg_model - pb.inertia_cg_model).norm() <= tol * pa.inertia_cg_model.norm());
+}
+
+#[test]
+fn write_then_read_gives_the_same_model() {
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/demo.bdf");
+    let m = read_bdf(&fixture, &ReadOptions::default()).unwrap();
+    for width in [FieldWidth::Small, FieldWidth::Large] {
+        let back = round_trip(&m, width);
+        assert_same(&m, &back, 1e-12);
+        // and a second round trip changes nothing
+        assert_same(&back, &round_trip(&back, width), 1e-12);
+    }
+    // mm-t-s units survive too
+    let text = plate(1000.0, 7.85e-9, "CONM2,9,5,,1.5-3,0.,0.,250.\n");
+    let opts = ReadOptions {
+        units: UnitSystem::MM_T_S,
+        ..Default::default()
+    };
+    let m = read_bdf_bytes("mm.bdf", text.as_bytes(), &opts).unwrap();
+    assert_same(&m, &round_trip(&m, FieldWidth::Large), 1e-12);
+}

@@ -1,0 +1,404 @@
+//! Every deck in ../shared/real-decks (decks written by others: pyNastran's example
+//! models, MYSTRAN's validation decks) is read, and compared with the committed oracle
+//! `tests/oracle/real_decks.json`, made by `tests/oracle/make_real_decks_oracle.py` from
+//! pyNastran 1.4.1 (`read_bdf` + `mass_properties`) and MYSTRAN 18's grid-point weight
+//! generator, plus an independent line scanner for card counts.
+//!
+//! ../shared sits beside the checkout in CI and on the developers' machines, not in a
+//! user's clone. In CI (`CI` set) a missing folder fails the test; elsewhere the test
+//! prints that it was NOT RUN and returns.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+use seaload::bdf::{ReadOptions, read_bdf};
+use seaload::model::mass::mass_model;
+use serde_json::Value;
+
+fn shared() -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/real-decks");
+    if p.is_dir() {
+        return Some(p);
+    }
+    if std::env::var_os("CI").is_some() {
+        panic!("../shared/real-decks is missing: the real-deck tests must run in CI");
+    }
+    eprintln!(
+        "NOT RUN: ../shared/real-decks is not beside this checkout; the real-deck comparisons were not run"
+    );
+    None
+}
+
+fn oracle() -> Value {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/oracle/real_decks.json"),
+    )
+    .unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// Decks seaload must refuse, with the reason (a substring of the message).
+const EXPECTED_ERRORS: &[(&str, &str, &str)] = &[
+    (
+        "pynastran/shock/shock_analysis.bdf",
+        "cannot find \"geom.inc\"",
+        "its INCLUDE files are not in the folder (pyNastran fails too)",
+    ),
+    (
+        "pynastran/other/cqra00366.bdf",
+        "PSHEAR field 1 (PID): expected an integer, found \"401     1       1.0     0.5\"",
+        "a free-field line whose second field holds fixed-format text (pyNastran fails on this deck too)",
+    ),
+    (
+        "pynastran/sol200/d200obus.bdf",
+        "PSHEAR field 1 (PID): expected an integer",
+        "the same PSHEAR line as cqra00366 (pyNastran reads the deck only with PSHEAR switched off)",
+    ),
+    (
+        "pynastran/other/sdr11se_s2dclg.bdf",
+        "GRID field 1 (ID): expected a positive id, found 80000000001",
+        "superelement-qualified grid ids above 2^31−1, beyond seaload's 32-bit ids",
+    ),
+    (
+        "pynastran/Satellite_V02/INCLUDE/Satellite_V02_Panneau_Etoile.dat",
+        "cannot find",
+        "an include fragment whose ../../ paths only work from its parent job deck",
+    ),
+    (
+        "pynastran/Satellite_V02/INCLUDE/Satellite_V02_Panneau_Externe.dat",
+        "cannot find",
+        "as above",
+    ),
+    (
+        "pynastran/Satellite_V02/INCLUDE/Satellite_V02_Tube_Cone.dat",
+        "cannot find",
+        "as above",
+    ),
+];
+
+/// Per-type masses where seaload and pyNastran differ by design: (deck, card, relative
+/// tolerance or `None` when not comparable, why). Each reason was checked on the deck.
+const MASS_DIFFERENCES: &[(&str, &str, Option<f64>, &str)] = &[
+    (
+        "pynastran/other/randvar2.bdf",
+        "CMASS2",
+        None,
+        "pyNastran counts scalar masses between two points or on scalar points; they add no rigid-body mass",
+    ),
+    (
+        "pynastran/other/randvar2.bdf",
+        "CONM2",
+        None,
+        "pyNastran drops CONM2 inertia and misplaces offsets for CID > 0",
+    ),
+    (
+        "pynastran/other/randvar2.bdf",
+        "CBAR",
+        None,
+        "bar 3403 has end offsets that make it 3 m long between its offset ends; pyNastran uses the 1 m between its grids",
+    ),
+    (
+        "pynastran/other/randvar2.bdf",
+        "CQUAD8",
+        Some(0.06),
+        "corner thicknesses T1–T4 (one blank) are interpolated over the curved element; pyNastran takes the mean thickness times the corner-quad area",
+    ),
+    (
+        "pynastran/other/randvar2.bdf",
+        "CQUAD4",
+        Some(1e-4),
+        "warped quads: pyNastran's area is half the cross product of the diagonals, seaload integrates the bilinear surface",
+    ),
+    (
+        "pynastran/other/randvar2.bdf",
+        "CQUADR",
+        Some(1e-3),
+        "as CQUAD4, with corner thicknesses",
+    ),
+    (
+        "pynastran/support_structure/W1000BOstat.dat",
+        "CQUAD4",
+        Some(1e-5),
+        "warped quads (out-of-plane offset up to 0.16 of the diagonal): pyNastran's area is the projected one",
+    ),
+    (
+        "pynastran/aero/freedlm/freedlm.bdf",
+        "CQUAD4",
+        Some(1e-4),
+        "warped quads (up to 0.058 of the diagonal), as above",
+    ),
+    (
+        "pynastran/msc/64_bit/d173.bdf",
+        "CQUAD4",
+        Some(1e-4),
+        "warped quads (up to 0.011 of the diagonal), as above",
+    ),
+];
+
+/// pyNastran (and MYSTRAN's weight generator, which agrees with it) put each
+/// quadrilateral's mass at the average of its corners; seaload's lumping keeps the exact
+/// first moment, i.e. the area centroid. For trapezoids and other non-parallelograms the
+/// two differ, so centres of gravity of decks with quadrilaterals are compared to this
+/// fraction of the model size. (seaload's exact CG is checked against analytic values in
+/// tests/bdf_reader.rs.)
+const CG_TOLERANCE_WITH_QUADS: f64 = 1e-4;
+
+fn extent(model: &seaload::model::Model) -> f64 {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for n in &model.nodes {
+        for k in 0..3 {
+            lo[k] = lo[k].min(n.position_model[k]);
+            hi[k] = hi[k].max(n.position_model[k]);
+        }
+    }
+    (0..3)
+        .map(|k| (hi[k] - lo[k]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        .max(1e-300)
+}
+
+#[test]
+fn real_decks_read_and_match_the_oracle() {
+    let Some(root) = shared() else { return };
+    let oracle = oracle();
+    let files = oracle["files"].as_object().unwrap();
+    let sat = root.join("pynastran/Satellite_V02");
+    let mut symbols = HashMap::new();
+    symbols.insert(
+        "Satellite_V02_bddm".to_string(),
+        sat.join("BULK/MATERIAUX").display().to_string(),
+    );
+    symbols.insert(
+        "Satellite_V02_BULK".to_string(),
+        sat.join("BULK").display().to_string(),
+    );
+    symbols.insert(
+        "Satellite_V02_INCLUDE".to_string(),
+        sat.join("INCLUDE").display().to_string(),
+    );
+    let mut failures = Vec::new();
+    let mut report = Vec::new();
+    let mut compared_mass = 0;
+    let mut compared_mystran = 0;
+    for (rel, o) in files {
+        let path = root.join(rel);
+        // a fragment on its own: references outside it are warnings
+        let partial = o
+            .get("mass_error")
+            .is_some_and(|e| e.as_str().unwrap_or("").contains("cross reference"))
+            && !rel.contains("dbxdra2")
+            && !rel.contains("see103q4")
+            && !rel.contains("d200obus");
+        let opts = ReadOptions {
+            symbols: symbols.clone(),
+            partial,
+            ..Default::default()
+        };
+        let expected_error = EXPECTED_ERRORS.iter().find(|e| e.0 == rel);
+        let model = match (read_bdf(&path, &opts), expected_error) {
+            (Ok(m), None) => m,
+            (Ok(_), Some(e)) => {
+                failures.push(format!("{rel}: read, but an error was expected ({})", e.2));
+                continue;
+            }
+            (Err(err), Some(e)) => {
+                let text = err.to_string();
+                if !text.contains(e.1) {
+                    failures.push(format!(
+                        "{rel}: expected an error containing {:?}, got:\n{text}",
+                        e.1
+                    ));
+                }
+                report.push(format!("{rel}: refused as expected ({})", e.2));
+                continue;
+            }
+            (Err(err), None) => {
+                failures.push(format!("{rel}: {err}"));
+                continue;
+            }
+        };
+        // counts: grids, and elements per supported type, against pyNastran
+        if o.get("pynastran_error").is_some() {
+            // pyNastran could not read it: the independent scanner's counts instead
+            let scan = &o["scan_counts"]["counts"];
+            let grids = scan["GRID"].as_u64().unwrap_or(0) as usize;
+            if model.nodes.len() != grids {
+                failures.push(format!(
+                    "{rel}: {} grids, the scanner counts {grids}",
+                    model.nodes.len()
+                ));
+            }
+            for (k, v) in model.element_counts() {
+                if scan[k.as_str()].as_u64() != Some(v as u64) {
+                    failures.push(format!(
+                        "{rel}: {v} {k}, the scanner counts {}",
+                        scan[k.as_str()]
+                    ));
+                }
+            }
+        } else if !rel.contains("see103q4") {
+            let nodes = o["nodes"].as_u64().unwrap_or(0) as usize;
+            if model.nodes.len() != nodes {
+                failures.push(format!(
+                    "{rel}: {} grids, pyNastran {nodes}",
+                    model.nodes.len()
+                ));
+            }
+            let ours = model.element_counts();
+            let mut theirs: BTreeMap<String, usize> = BTreeMap::new();
+            for key in ["elements", "masses"] {
+                if let Some(map) = o[key].as_object() {
+                    for (k, v) in map {
+                        theirs.insert(k.clone(), v.as_u64().unwrap() as usize);
+                    }
+                }
+            }
+            for (k, v) in &ours {
+                if theirs.get(k) != Some(v) {
+                    failures.push(format!("{rel}: {v} {k}, pyNastran {:?}", theirs.get(k)));
+                }
+            }
+            for (k, v) in &theirs {
+                if seaload::bdf::cards::is_supported(k) && !ours.contains_key(k) {
+                    failures.push(format!("{rel}: pyNastran has {v} {k}, seaload none"));
+                }
+            }
+        }
+        // unsupported cards: counted and named, as the independent scanner counts them
+        let scan = &o["scan_counts"]["counts"];
+        for (name, n) in &model.unsupported {
+            if name.contains("(in BEGIN SUPER)") {
+                continue;
+            }
+            let s = scan[name.as_str()].as_u64().unwrap_or(0) as usize;
+            if s != *n {
+                failures.push(format!(
+                    "{rel}: {n} unsupported {name}, the scanner counts {s}"
+                ));
+            }
+        }
+        if partial {
+            report.push(format!(
+                "{rel}: fragment, read with --partial; counts compared"
+            ));
+            continue;
+        }
+        let Ok(masses) = mass_model(&model) else {
+            failures.push(format!("{rel}: mass failed"));
+            continue;
+        };
+        let Some(by_type) = o["mass_by_type"].as_object() else {
+            report.push(format!("{rel}: no pyNastran mass to compare"));
+            continue;
+        };
+        // per card type, where both count it
+        let wtmass = o["wtmass"].as_f64().unwrap_or(1.0);
+        let mut all_supported = true;
+        let mut tol = 1e-6f64;
+        for (card, v) in by_type {
+            let theirs = v.as_f64().unwrap() * wtmass;
+            let ours = masses.breakdown.get(card.as_str()).copied().unwrap_or(0.0);
+            let known = MASS_DIFFERENCES.iter().find(|d| d.0 == rel && d.1 == card);
+            let card_tol = match known {
+                Some((_, _, Some(t), _)) => *t,
+                Some((_, _, None, _)) => {
+                    all_supported &= theirs == 0.0;
+                    continue;
+                }
+                None if !seaload::bdf::cards::is_supported(card) => {
+                    all_supported &= theirs == 0.0;
+                    continue;
+                }
+                None => 1e-6,
+            };
+            let rel_err = (ours - theirs).abs() / theirs.abs().max(1e-300);
+            if theirs != 0.0 && rel_err > card_tol {
+                failures.push(format!("{rel}: {card} mass {ours:.9e}, pyNastran {theirs:.9e} (rel. {rel_err:.1e} > {card_tol:.0e})"));
+            }
+            tol = tol.max(card_tol);
+        }
+        let props = masses.properties();
+        let total = o["mass"].as_f64().unwrap_or(0.0);
+        if all_supported && total > 0.0 {
+            compared_mass += 1;
+            let rel_err = (props.total - total).abs() / total;
+            if rel_err > tol {
+                failures.push(format!(
+                    "{rel}: total mass {:.9e}, pyNastran {total:.9e}",
+                    props.total
+                ));
+            }
+            let cg: Vec<f64> = o["cg"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect();
+            let d = ((props.cg_model.x - cg[0]).powi(2)
+                + (props.cg_model.y - cg[1]).powi(2)
+                + (props.cg_model.z - cg[2]).powi(2))
+            .sqrt();
+            let scale = extent(&model);
+            report.push(format!(
+                "{rel}: mass {:.6e} (rel. diff {rel_err:.1e}), CG offset {:.1e} of the model size",
+                props.total,
+                d / scale
+            ));
+            let has_quads = model.elements.iter().any(|e| {
+                matches!(
+                    e.kind,
+                    seaload::model::ElementKind::Quad4
+                        | seaload::model::ElementKind::Quad8
+                        | seaload::model::ElementKind::Shear
+                )
+            });
+            let cg_tol = if has_quads {
+                CG_TOLERANCE_WITH_QUADS.max(tol)
+            } else {
+                tol
+            };
+            if d > cg_tol * scale {
+                failures.push(format!(
+                    "{rel}: CG {:?}, pyNastran {cg:?} ({:.1e} of the model size)",
+                    props.cg_model,
+                    d / scale
+                ));
+            }
+        } else {
+            report.push(format!(
+                "{rel}: per-type masses compared; the total includes cards seaload does not read"
+            ));
+        }
+        // MYSTRAN's weight generator (mass without WTMASS), except PCOMP decks
+        if let Some(my) = o
+            .get("mystran")
+            .and_then(|m| m.get("mass"))
+            .and_then(Value::as_f64)
+        {
+            let pcomp = model.properties.iter().any(|p| p.card.starts_with("PCOMP"));
+            if my > 0.0 && all_supported && !pcomp {
+                compared_mystran += 1;
+                let ours = props.total / wtmass;
+                if (ours - my).abs() > tol.max(1e-6) * my {
+                    failures.push(format!("{rel}: mass {ours:.7e}, MYSTRAN {my:.7e}"));
+                }
+            }
+        }
+    }
+    eprintln!("{}", report.join("\n"));
+    eprintln!(
+        "total mass and CG compared with pyNastran on {compared_mass} decks, mass with MYSTRAN on {compared_mystran}"
+    );
+    assert!(
+        failures.is_empty(),
+        "{} problems:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    assert!(
+        compared_mass >= 10,
+        "too few decks compared: {compared_mass}"
+    );
+}
