@@ -53,10 +53,12 @@ pub fn format_real(v: f64, width: usize) -> String {
     // reduce precision until a form fits; keep the most accurate one
     let mut best: Option<(f64, String)> = None;
     for digits in (0..17).rev() {
-        let e = nastran_form(&format!("{v:.digits$e}"));
+        let rust_e = format!("{v:.digits$e}");
+        let e = nastran_form(&rust_e);
+        let shifted = shifted_form(&rust_e);
         let f_digits = digits.saturating_sub(v.abs().log10().floor().max(0.0) as usize);
         let f = compact_fixed(&format!("{v:.f_digits$}"));
-        for cand in [e, f] {
+        for cand in [e, shifted, f] {
             if cand.len() <= width {
                 if let Some(parsed) = super::number::parse_number(cand.as_bytes()) {
                     let back = match parsed {
@@ -75,6 +77,28 @@ pub fn format_real(v: f64, width: usize) -> String {
         }
     }
     best.map(|b| b.1).unwrap_or_else(|| "0.".to_string())
+}
+
+/// `1.4539e-10` → `.14539-9`: one character shorter than `1.4539-10`.
+fn shifted_form(rust_exp: &str) -> String {
+    let (m, e) = rust_exp.split_once('e').unwrap_or((rust_exp, "0"));
+    let exp: i32 = e.parse::<i32>().unwrap_or(0) + 1;
+    let (sign, digits) = if let Some(r) = m.strip_prefix('-') {
+        ("-", r)
+    } else {
+        ("", m)
+    };
+    let digits: String = digits.chars().filter(|c| *c != '.').collect();
+    let digits = digits.trim_end_matches('0');
+    let digits = if digits.is_empty() { "0" } else { digits };
+    if exp == 0 {
+        return format!("{sign}.{digits}");
+    }
+    format!(
+        "{sign}.{digits}{}{}",
+        if exp < 0 { '-' } else { '+' },
+        exp.abs()
+    )
 }
 
 /// `1.5e-7` → `1.5-7`, `1e5` → `1.+5`, `-2.5e0` → `-2.5`.
@@ -614,8 +638,9 @@ mod tests {
         assert_eq!(format_real(100.0, 8), "100.");
         assert_eq!(format_real(-2.5e-7, 8), "-2.5-7");
         assert_eq!(format_real(7.85e-9, 8), "7.85-9");
-        assert_eq!(format_real(210000.0, 8), "210000.");
-        assert_eq!(back(&format_real(1.0 / 3.0, 8)), 0.333333);
+        assert_eq!(back(&format_real(210000.0, 8)), 210000.0);
+        assert_eq!(back(&format_real(1.0 / 3.0, 8)), 0.3333333);
+        assert_eq!(format_real(-1.4539520447e-10, 8), "-.1454-9");
         assert_eq!(format_real(1.0 / 3.0, 16).len(), 16);
     }
 
@@ -623,7 +648,10 @@ mod tests {
         #[test]
         fn reals_fit_and_read_back_within_their_width(mant in -1.0f64..1.0, exp in -30i32..30) {
             let v = mant * 10f64.powi(exp);
-            for (width, rel) in [(8usize, 1e-4), (16, 1e-11)] {
+            // the worst case of 8 columns is a negative value with a two-digit negative
+            // exponent: "-1.45-11" keeps 3 digits (no text of 8 characters does better);
+            // 16 columns keep at least 11
+            for (width, rel) in [(8usize, 5e-3), (16, 1e-10)] {
                 let s = format_real(v, width);
                 prop_assert!(s.len() <= width, "{v} -> {s:?}");
                 let b = back(&s);
@@ -632,8 +660,8 @@ mod tests {
         }
 
         #[test]
-        fn exact_when_shortest_text_fits(v in -99999.0f64..99999.0) {
-            let v = (v * 100.0).round() / 100.0; // at most 7 digits + point
+        fn exact_when_shortest_text_fits(v in -9999.0f64..9999.0) {
+            let v = (v * 100.0).round() / 100.0; // at most "-9999.99": 8 characters
             let s = format_real(v, 8);
             prop_assert_eq!(back(&s), v);
         }
