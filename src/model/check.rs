@@ -133,7 +133,10 @@ impl Model {
                 c.span,
                 format!("coordinate system {} cannot be resolved: its definition refers back to itself through other systems or grids", c.id),
             )
-            .with_card("CORD");
+            .with_card(match c.def {
+                CoordDef::Points { .. } => format!("CORD2{}", c.kind.letter()),
+                CoordDef::Grids { .. } => format!("CORD1{}", c.kind.letter()),
+            });
             for &other in pending_coords.iter().filter(|&&o| o != ci).take(5) {
                 d.notes.push((
                     self.coords[other].span,
