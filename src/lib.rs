@@ -42,6 +42,8 @@
 //! - **Inertia tensors** have a positive diagonal and products with the minus sign
 //!   (`I_xy = −Σ m x y`).
 #![deny(missing_docs)]
+// numerical kernels index several arrays with one counter: clearer than zipped iterators
+#![allow(clippy::needless_range_loop)]
 
 pub mod bdf;
 pub mod model;

@@ -14,8 +14,16 @@ fn root() -> PathBuf {
 
 #[test]
 fn info_json_on_the_demo_deck() {
-    let out = seaload().current_dir(root()).args(["info", "--json", "fixtures/demo.bdf"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = seaload()
+        .current_dir(root())
+        .args(["info", "--json", "fixtures/demo.bdf"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["format"], "bdf");
     assert_eq!(v["units"], "m-kg-s");
@@ -25,7 +33,12 @@ fn info_json_on_the_demo_deck() {
     // the deck's header works the figures out: 3140 + 1570 + 500 kg, CG (5.095969, 2, 0.095969)
     let total = v["mass"]["total"].as_f64().unwrap();
     assert!((total - 5210.0).abs() < 1e-9, "{total}");
-    let cg: Vec<f64> = v["mass"]["cg"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let cg: Vec<f64> = v["mass"]["cg"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
     assert!((cg[0] - (4710.0 * 5.0 + 500.0 * 6.0) / 5210.0).abs() < 1e-12);
     assert!((cg[2] - 500.0 / 5210.0).abs() < 1e-12);
     assert!(v["mass"]["inertia_cg"][2][2].as_f64().unwrap() > 0.0);
@@ -39,22 +52,40 @@ fn units_flag_scales_to_si() {
     let deck = dir.join("mm.bdf");
     // 1000 mm bar, 100 mm² steel (7.85e-9 t/mm³): 0.785 kg at x = 0.5 m
     std::fs::write(&deck, "GRID,1,,0.,0.,0.\nGRID,2,,1000.,0.,0.\nCROD,1,1,1,2\nPROD,1,1,100.\nMAT1,1,2.1+5,,.3,7.85-9\n").unwrap();
-    let out = seaload().args(["info", "--json", "--units", "mm-t-s"]).arg(&deck).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = seaload()
+        .args(["info", "--json", "--units", "mm-t-s"])
+        .arg(&deck)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!((v["mass"]["total"].as_f64().unwrap() - 0.785).abs() < 1e-12);
     assert!((v["mass"]["cg"][0].as_f64().unwrap() - 0.5).abs() < 1e-12);
-    let out = seaload().args(["info", "--units", "furlongs"]).arg(&deck).output().unwrap();
+    let out = seaload()
+        .args(["info", "--units", "furlongs"])
+        .arg(&deck)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown unit system"));
 }
 
 #[test]
 fn bad_usage_and_missing_files_exit_2() {
-    let out = seaload().args(["info", "no/such/deck.bdf"]).output().unwrap();
+    let out = seaload()
+        .args(["info", "no/such/deck.bdf"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("no/such/deck.bdf") && err.contains("No such file"), "{err}");
+    assert!(
+        err.contains("no/such/deck.bdf") && err.contains("No such file"),
+        "{err}"
+    );
     let out = seaload().args(["info"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let out = seaload().arg("--help").output().unwrap();
@@ -71,11 +102,23 @@ fn malformed_decks_give_their_messages() {
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap();
-        let expect = text.lines().next().and_then(|l| l.strip_prefix("$ expect: ")).unwrap_or_else(|| panic!("{path:?} has no $ expect line"));
-        let out = seaload().current_dir(&dir).args(["info"]).arg(path.file_name().unwrap()).output().unwrap();
+        let expect = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("$ expect: "))
+            .unwrap_or_else(|| panic!("{path:?} has no $ expect line"));
+        let out = seaload()
+            .current_dir(&dir)
+            .args(["info"])
+            .arg(path.file_name().unwrap())
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{path:?}: {err}");
-        assert!(err.contains(&format!("error: {expect}")), "{path:?}: expected {expect:?}, got:\n{err}");
+        assert!(
+            err.contains(&format!("error: {expect}")),
+            "{path:?}: expected {expect:?}, got:\n{err}"
+        );
         assert!(!err.contains("panicked"), "{err}");
         n += 1;
     }

@@ -426,8 +426,7 @@ impl<'a> Lexer<'a> {
     /// Appends the continuation lines that follow to `card`.
     fn read_continuations(&mut self, card: &mut RawCard) {
         {
-            loop {
-                let Some(next) = self.peek_line() else { break };
+            while let Some(next) = self.peek_line() {
                 let nc = self.content(next);
                 if self.is_blank(nc) {
                     // a comment-only line between continuations is skipped; a truly empty

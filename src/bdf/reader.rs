@@ -144,12 +144,14 @@ impl Reader<'_> {
                 };
                 let upper = String::from_utf8_lossy(content).trim().to_ascii_uppercase();
                 if upper.starts_with("INCLUDE") {
-                    let rest = upper["INCLUDE".len()..].trim().to_string();
-                    let original = String::from_utf8_lossy(content).trim()["INCLUDE".len()..]
+                    let text = String::from_utf8_lossy(content);
+                    let original = text
+                        .trim()
+                        .get("INCLUDE".len()..)
+                        .unwrap_or("")
                         .trim()
                         .trim_matches(['\'', '"'])
                         .to_string();
-                    let _ = rest;
                     let span = Span::new(id, line.start, line.end);
                     self.include(&original, &dir, span);
                     continue;
@@ -160,14 +162,15 @@ impl Reader<'_> {
                     && (upper.contains("BULK") || upper.contains("SUPER"))
                 {
                     self.section = Section::Bulk;
-                } else if self.section == Section::Case && self.model.nsm_set.is_none() {
-                    if let Some(v) = upper.strip_prefix("NSM") {
-                        let v = v.trim_start();
-                        if let Some(v) = v.strip_prefix('=') {
-                            if let Ok(n) = v.trim().parse::<u32>() {
-                                self.model.nsm_set = Some(n);
-                            }
-                        }
+                } else if self.section == Section::Case
+                    && self.model.nsm_set.is_none()
+                    && let Some(v) = upper.strip_prefix("NSM")
+                {
+                    let v = v.trim_start();
+                    if let Some(v) = v.strip_prefix('=')
+                        && let Ok(n) = v.trim().parse::<u32>()
+                    {
+                        self.model.nsm_set = Some(n);
                     }
                 }
                 continue;
@@ -188,10 +191,10 @@ impl Reader<'_> {
                         Ok(true) => {}
                         Ok(false) => {
                             let name = card.name();
-                            if name.starts_with('P') || name.starts_with("MAT") {
-                                if let Ok(pid) = card.id(1, "ID") {
-                                    self.model.foreign.insert(pid, name.to_string());
-                                }
+                            if (name.starts_with('P') || name.starts_with("MAT"))
+                                && let Ok(pid) = card.id(1, "ID")
+                            {
+                                self.model.foreign.insert(pid, name.to_string());
                             }
                             *self.model.unsupported.entry(name.to_string()).or_insert(0) += 1
                         }
@@ -240,10 +243,9 @@ impl Reader<'_> {
                     // Nastran's rule: relative to the directory the job runs in (the main deck's)
                     if let Ok(alt) =
                         resolve_include(written, &self.main_dir.clone(), &self.opts.symbols)
+                        && alt.exists()
                     {
-                        if alt.exists() {
-                            return self.read_file(&alt, Some(span));
-                        }
+                        return self.read_file(&alt, Some(span));
                     }
                     let msg = format!(
                         "cannot find {:?}: neither {} (next to the including file) nor {} (next to the main deck) exists",

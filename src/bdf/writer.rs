@@ -59,16 +59,16 @@ pub fn format_real(v: f64, width: usize) -> String {
         let f_digits = digits.saturating_sub(v.abs().log10().floor().max(0.0) as usize);
         let f = compact_fixed(&format!("{v:.f_digits$}"));
         for cand in [e, shifted, f] {
-            if cand.len() <= width {
-                if let Some(parsed) = super::number::parse_number(cand.as_bytes()) {
-                    let back = match parsed {
-                        super::number::Number::Real(x) => x,
-                        super::number::Number::Int(i) => i as f64,
-                    };
-                    let err = (back - v).abs();
-                    if back != 0.0 && best.as_ref().is_none_or(|b| err < b.0) {
-                        best = Some((err, cand));
-                    }
+            if cand.len() <= width
+                && let Some(parsed) = super::number::parse_number(cand.as_bytes())
+            {
+                let back = match parsed {
+                    super::number::Number::Real(x) => x,
+                    super::number::Number::Int(i) => i as f64,
+                };
+                let err = (back - v).abs();
+                if back != 0.0 && best.as_ref().is_none_or(|b| err < b.0) {
+                    best = Some((err, cand));
                 }
             }
         }
@@ -184,7 +184,7 @@ impl CardOut {
     }
     /// Pads to the next logical line (field 9, 17, ...).
     fn next_line(&mut self) -> &mut Self {
-        while self.fields.len() % 8 != 0 {
+        while !self.fields.len().is_multiple_of(8) {
             self.fields.push(String::new());
         }
         self
@@ -333,7 +333,7 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
                 let corners = e.kind.corners();
                 let theta = |c: &mut CardOut| {
                     match s.theta_mcid {
-                        ThetaOrMcid::Theta(t) if t == 0.0 => c.blank(),
+                        ThetaOrMcid::Theta(0.0) => c.blank(),
                         ThetaOrMcid::Theta(t) => c.real(t, cw),
                         ThetaOrMcid::Mcid(m) => c.int(m as i64),
                     };

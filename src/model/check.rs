@@ -222,12 +222,20 @@ impl Model {
                     );
                 }
             }
-            if let super::ElementData::Line(d) = &e.data {
-                if let super::Orientation::Grid(g) = d.orientation {
-                    if self.node(g).is_none() {
-                        problems.push(Diagnostic::at(e.span, format!("element {} names orientation grid {g} (G0), which does not exist", e.id)).with_card(name));
-                    }
-                }
+            if let super::ElementData::Line(d) = &e.data
+                && let super::Orientation::Grid(g) = d.orientation
+                && self.node(g).is_none()
+            {
+                problems.push(
+                    Diagnostic::at(
+                        e.span,
+                        format!(
+                            "element {} names orientation grid {g} (G0), which does not exist",
+                            e.id
+                        ),
+                    )
+                    .with_card(name),
+                );
             }
             if let super::ElementData::Conrod(c) = &e.data {
                 if self.material(c.mid).is_none() {

@@ -742,10 +742,10 @@ impl Model {
                     if let Some(z) = &mut s.zoffs {
                         *z *= l;
                     }
-                    if s.tflag == 0 {
-                        if let Some(t) = &mut s.thickness {
-                            t.iter_mut().flatten().for_each(|v| *v *= l);
-                        }
+                    if s.tflag == 0
+                        && let Some(t) = &mut s.thickness
+                    {
+                        t.iter_mut().flatten().for_each(|v| *v *= l);
                     }
                 }
                 ElementData::Line(d) => {

@@ -28,10 +28,10 @@ pub fn read_card(c: &Card, span: Span, m: &mut Model) -> FieldResult<bool> {
         | "LOAD" => Some("SID"),
         _ => None,
     };
-    if let Some(name) = first {
-        if is_supported(c.name()) {
-            c.id(1, name)?;
-        }
+    if let Some(name) = first
+        && is_supported(c.name())
+    {
+        c.id(1, name)?;
     }
     match c.name() {
         "GRID" => grid::grid(c, span, m)?,

@@ -69,14 +69,14 @@ pub fn pshell(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
 
 fn lam(c: &Card) -> FieldResult<Option<String>> {
     let lam = c.string_opt(8, "LAM")?;
-    if let Some(l) = &lam {
-        if !matches!(l.as_str(), "SYM" | "MEM" | "BEND" | "SMEAR" | "SMCORE") {
-            return Err(c.error(
-                8,
-                "LAM",
-                format!("expected SYM, MEM, BEND, SMEAR or SMCORE, found {l:?}"),
-            ));
-        }
+    if let Some(l) = &lam
+        && !matches!(l.as_str(), "SYM" | "MEM" | "BEND" | "SMEAR" | "SMCORE")
+    {
+        return Err(c.error(
+            8,
+            "LAM",
+            format!("expected SYM, MEM, BEND, SMEAR or SMCORE, found {l:?}"),
+        ));
     }
     Ok(lam)
 }
@@ -310,7 +310,7 @@ fn dims(c: &Card, first: usize, n: usize) -> FieldResult<Vec<f64>> {
 
 fn area_checked(c: &Card, field: usize, ty: &str, d: &[f64]) -> FieldResult<f64> {
     let a = section_area(ty, d).unwrap_or(0.0);
-    if !(a > 0.0) {
+    if a.is_nan() || a <= 0.0 {
         return Err(c.error(
             field,
             "DIM1",
