@@ -415,6 +415,69 @@ fn assert_same(a: &Model, b: &Model, tol: f64) {
     assert!((pa.inertia_cg_model - pb.inertia_cg_model).norm() <= tol * pa.inertia_cg_model.norm());
 }
 
+/// Every typed part of two models, spans left out.
+fn assert_identical(a: &Model, b: &Model) {
+    fn strip<T: Clone>(v: &[T], f: impl Fn(&mut T)) -> Vec<T> {
+        v.iter()
+            .cloned()
+            .map(|mut x| {
+                f(&mut x);
+                x
+            })
+            .collect()
+    }
+    let span = seaload::source::Span::default();
+    assert_eq!(
+        strip(&a.nodes, |n| n.span = span),
+        strip(&b.nodes, |n| n.span = span)
+    );
+    assert_eq!(
+        strip(&a.elements, |e| e.span = span),
+        strip(&b.elements, |e| e.span = span)
+    );
+    assert_eq!(
+        strip(&a.coords, |c| c.span = span),
+        strip(&b.coords, |c| c.span = span)
+    );
+    assert_eq!(
+        strip(&a.point_masses, |c| c.span = span),
+        strip(&b.point_masses, |c| c.span = span)
+    );
+    assert_eq!(
+        strip(&a.nsm, |c| c.span = span),
+        strip(&b.nsm, |c| c.span = span)
+    );
+    assert_eq!(
+        strip(&a.properties, |c| c.span = span),
+        strip(&b.properties, |c| c.span = span)
+    );
+    assert_eq!(
+        strip(&a.materials, |c| c.span = span),
+        strip(&b.materials, |c| c.span = span)
+    );
+    assert_eq!(
+        strip(&a.rigid, |c| c.span = span),
+        strip(&b.rigid, |c| c.span = span)
+    );
+    assert_eq!(a.loads, b.loads);
+    assert_eq!(a.params, b.params);
+    assert_eq!(a.nsm_set, b.nsm_set);
+    assert_eq!(a.scalar_points, b.scalar_points);
+}
+
+#[test]
+fn every_card_survives_a_round_trip() {
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/all_cards.bdf");
+    let m = read_bdf(&fixture, &ReadOptions::default()).unwrap();
+    assert!(m.unsupported.is_empty(), "{:?}", m.unsupported);
+    assert_eq!(m.element_counts().len(), 18);
+    for width in [FieldWidth::Small, FieldWidth::Large] {
+        let back = round_trip(&m, width);
+        assert_identical(&m, &back);
+        assert_same(&m, &back, 1e-12);
+    }
+}
+
 #[test]
 fn write_then_read_gives_the_same_model() {
     let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/demo.bdf");

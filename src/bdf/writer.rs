@@ -1,4 +1,6 @@
 //! Writing a model as Nastran bulk data, in small (8-column) or large (16-column) field.
+//! When case control selected a non-structural-mass set, the output starts with
+//! `CEND`, `NSM = n`, `BEGIN BULK` so that the selection survives.
 //!
 //! Values are written in the model's deck unit system (the inverse of the reader's
 //! scaling). Each real is written in the most precise form that fits its field: the
@@ -281,6 +283,10 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
         env!("CARGO_PKG_VERSION"),
         u
     )?;
+    if let Some(sid) = model.nsm_set {
+        // the one piece of case control the model keeps: which NSM set is active
+        writeln!(out, "CEND\nNSM = {sid}\nBEGIN BULK")?;
+    }
     for (name, values) in &model.params.raw {
         let mut c = CardOut::new();
         c.text(name);
@@ -322,6 +328,13 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
         }
         c.int_or_blank(n.cd as i64, 0);
         emit(out, "GRID", &c.fields, w)?;
+    }
+    if !model.scalar_points.is_empty() {
+        let mut c = CardOut::new();
+        for id in &model.scalar_points {
+            c.int(*id as i64);
+        }
+        emit(out, "SPOINT", &c.fields, w)?;
     }
     for e in &model.elements {
         let mut c = CardOut::new();
@@ -379,10 +392,8 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
                         theta(&mut c);
                         c.real_opt(s.zoffs.map(|z| z / l), cw);
                         if s.thickness.is_some() || s.tflag != 0 {
+                            // line 2: blank, TFLAG, T1 … (fields 9, 10, 11 …) for both
                             c.next_line().blank();
-                            if corners == 3 {
-                                c.blank();
-                            }
                             c.int_or_blank(s.tflag as i64, 0);
                             thick(&mut c, corners);
                         }
@@ -545,12 +556,6 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
             }
         }
         emit(out, n.card, &c.fields, w)?;
-    }
-    if let Some(sid) = model.nsm_set {
-        writeln!(
-            out,
-            "$ the NSM set {sid} was selected by case control (NSM = {sid})"
-        )?;
     }
     for ld in &model.loads {
         let mut c = CardOut::new();

@@ -152,7 +152,7 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit, CliError> {
         .iter()
         .map(|(k, v)| format!("{k} {v:.6e}"))
         .collect();
-    writeln!(out, "  by origin         {}", parts.join(", "))?;
+    writeln!(out, "  by card           {}", parts.join(", "))?;
     for w in &info.warnings {
         writeln!(out, "warning: {w}")?;
     }
