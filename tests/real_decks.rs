@@ -143,6 +143,36 @@ const MASS_DIFFERENCES: &[(&str, &str, Option<f64>, &str)] = &[
 /// tests/bdf_reader.rs.)
 const CG_TOLERANCE_WITH_QUADS: f64 = 1e-4;
 
+/// True when some quadrilateral is not a parallelogram (or is quadratic): there the
+/// corner-average placement of pyNastran and MYSTRAN differs from the area centroid.
+fn irregular_quads(model: &seaload::model::Model) -> bool {
+    use seaload::model::ElementKind::*;
+    let size = extent(model);
+    model.elements.iter().any(|e| match e.kind {
+        Quad8 => true,
+        Quad4 | Shear => {
+            let p: Vec<_> = e.nodes.iter().filter_map(|&n| model.position(n)).collect();
+            p.len() == 4
+                && (p[0].coords + p[2].coords - p[1].coords - p[3].coords).norm() > 1e-9 * size
+        }
+        _ => false,
+    })
+}
+
+/// Frobenius norm of a 3×3 matrix given as JSON rows, and of its difference from `m / scale`.
+fn inertia_diff(m: &nalgebra::Matrix3<f64>, j: &Value, scale: f64) -> (f64, f64) {
+    let mut norm = 0.0;
+    let mut diff = 0.0;
+    for r in 0..3 {
+        for c in 0..3 {
+            let v = j[r][c].as_f64().unwrap();
+            norm += v * v;
+            diff += (m[(r, c)] / scale - v).powi(2);
+        }
+    }
+    (norm.sqrt(), diff.sqrt())
+}
+
 fn extent(model: &seaload::model::Model) -> f64 {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
@@ -182,6 +212,7 @@ fn real_decks_read_and_match_the_oracle() {
     let mut report = Vec::new();
     let mut compared_mass = 0;
     let mut compared_mystran = 0;
+    let mut compared_inertia = 0;
     for (rel, o) in files {
         let path = root.join(rel);
         // a fragment on its own: references outside it are warnings
@@ -346,15 +377,7 @@ fn real_decks_read_and_match_the_oracle() {
                 props.total,
                 d / scale
             ));
-            let has_quads = model.elements.iter().any(|e| {
-                matches!(
-                    e.kind,
-                    seaload::model::ElementKind::Quad4
-                        | seaload::model::ElementKind::Quad8
-                        | seaload::model::ElementKind::Shear
-                )
-            });
-            let cg_tol = if has_quads {
+            let cg_tol = if irregular_quads(&model) {
                 CG_TOLERANCE_WITH_QUADS.max(tol)
             } else {
                 tol
@@ -367,29 +390,71 @@ fn real_decks_read_and_match_the_oracle() {
                 ));
             }
         } else {
-            report.push(format!(
-                "{rel}: per-type masses compared; the total includes cards seaload does not read"
-            ));
+            report.push(if total > 0.0 {
+                format!("{rel}: per-type masses compared; the total includes cards seaload does not read")
+            } else {
+                format!("{rel}: no mass in the deck")
+            });
         }
-        // MYSTRAN's weight generator (mass without WTMASS), except PCOMP decks
-        if let Some(my) = o
-            .get("mystran")
-            .and_then(|m| m.get("mass"))
-            .and_then(Value::as_f64)
-        {
+        // MYSTRAN's weight generator (mass without WTMASS, 7 printed digits), except for
+        // decks with PCOMP, whose mass MYSTRAN 18 does not form as Σ ρ t (see the oracle's
+        // notes). MYSTRAN also lumps mass at the grids, so its inertia is comparable with
+        // seaload's nodal-mass model where the lumpings coincide: triangles,
+        // parallelogram quadrilaterals, bars and linear solids.
+        if let Some(my) = o.get("mystran").filter(|m| m.get("mass").is_some()) {
+            let my_mass = my["mass"].as_f64().unwrap();
             let pcomp = model.properties.iter().any(|p| p.card.starts_with("PCOMP"));
-            if my > 0.0 && all_supported && !pcomp {
+            if my_mass > 0.0 && all_supported && !pcomp {
                 compared_mystran += 1;
                 let ours = props.total / wtmass;
-                if (ours - my).abs() > tol.max(1e-6) * my {
-                    failures.push(format!("{rel}: mass {ours:.7e}, MYSTRAN {my:.7e}"));
+                if (ours - my_mass).abs() > tol.max(2e-6) * my_mass {
+                    failures.push(format!("{rel}: mass {ours:.7e}, MYSTRAN {my_mass:.7e}"));
+                }
+                let irregular = irregular_quads(&model);
+                let scale = extent(&model);
+                let cg = &my["cg"];
+                let d = (0..3)
+                    .map(|k| (props.cg_model[k] - cg[k].as_f64().unwrap()).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                let cg_tol = if irregular {
+                    CG_TOLERANCE_WITH_QUADS
+                } else {
+                    2e-6
+                };
+                if d > cg_tol * scale {
+                    failures.push(format!(
+                        "{rel}: CG {:?}, MYSTRAN {cg} ({:.1e} of the model size)",
+                        props.cg_model,
+                        d / scale
+                    ));
+                }
+                // CONM2 products of inertia: MYSTRAN adds +I21 where MSC's definition (and
+                // seaload) has −I21; such decks are left out of the inertia comparison
+                let conm2_products = model.point_masses.iter().any(|p| {
+                    matches!(p.kind, seaload::model::PointMassKind::Conm2 { inertia, .. } if inertia[1] != 0.0 || inertia[3] != 0.0 || inertia[4] != 0.0)
+                });
+                let (norm, diff) = inertia_diff(&props.inertia_cg_model, &my["inertia_cg"], wtmass);
+                let i_tol = if irregular { 1e-3 } else { 2e-6 };
+                if !conm2_products && norm > 0.0 {
+                    compared_inertia += 1;
+                    report.push(format!(
+                        "{rel}: inertia about the CG vs MYSTRAN: rel. diff {:.1e}",
+                        diff / norm
+                    ));
+                    if diff > i_tol * norm {
+                        failures.push(format!(
+                            "{rel}: inertia differs from MYSTRAN's by {:.1e} (relative)",
+                            diff / norm
+                        ));
+                    }
                 }
             }
         }
     }
     eprintln!("{}", report.join("\n"));
     eprintln!(
-        "total mass and CG compared with pyNastran on {compared_mass} decks, mass with MYSTRAN on {compared_mystran}"
+        "total mass and CG compared with pyNastran on {compared_mass} decks, mass and CG with MYSTRAN on {compared_mystran}, inertia with MYSTRAN on {compared_inertia}"
     );
     assert!(
         failures.is_empty(),
@@ -400,5 +465,9 @@ fn real_decks_read_and_match_the_oracle() {
     assert!(
         compared_mass >= 10,
         "too few decks compared: {compared_mass}"
+    );
+    assert!(
+        compared_mystran >= 8 && compared_inertia >= 8,
+        "too few MYSTRAN comparisons"
     );
 }
