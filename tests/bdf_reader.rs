@@ -497,3 +497,111 @@ fn write_then_read_gives_the_same_model() {
     let m = read_bdf_bytes("mm.bdf", text.as_bytes(), &opts).unwrap();
     assert_same(&m, &round_trip(&m, FieldWidth::Large), 1e-12);
 }
+
+#[test]
+fn non_structural_mass_sets() {
+    // two 1 × 1 m plates (PSHELL 1 and 2) with no structural mass (ρ = 0)
+    let base = "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,1.,1.,0.\nGRID,4,,0.,1.,0.\nGRID,5,,2.,0.,0.\nGRID,6,,2.,1.,0.\n\
+                CQUAD4,1,1,1,2,3,4\nCQUAD4,2,2,2,5,6,3\nPSHELL,1,1,.01\nPSHELL,2,1,.01\nMAT1,1,2.1+11,,.3,0.\n";
+    let total = |cards: &str, case: &str| {
+        let text = format!("SOL 101\nCEND\n{case}BEGIN BULK\n{base}{cards}");
+        let m = read(&text);
+        let mm = mass_model(&m).unwrap();
+        (mm.properties(), mm.warnings)
+    };
+    // NSM by property: 3 kg/m² on plate 1 only, at its centre
+    let (p, _) = total("NSM,5,PSHELL,1,3.\n", "NSM = 5\n");
+    assert_relative_eq!(p.total, 3.0, max_relative = 1e-14);
+    assert_relative_eq!(p.cg_model.x, 0.5, max_relative = 1e-14);
+    // NSM1 on ALL shells of a property type
+    let (p, _) = total("NSM1,5,PSHELL,2.,ALL\n", "NSM = 5\n");
+    assert_relative_eq!(p.total, 4.0, max_relative = 1e-14);
+    // NSML1: 10 kg spread over elements 1 and 2 in proportion to their areas
+    let (p, _) = total("NSML1,5,ELEMENT,10.,1,THRU,2\n", "NSM = 5\n");
+    assert_relative_eq!(p.total, 10.0, max_relative = 1e-14);
+    assert_relative_eq!(p.cg_model.x, 1.0, max_relative = 1e-14);
+    // a set that case control does not select is ignored, and said so
+    let (p, w) = total("NSM,5,PSHELL,1,3.\n", "");
+    assert_eq!(p.total, 0.0);
+    assert!(w.iter().any(|w| w.contains("not selected by case control")), "{w:?}");
+}
+
+#[test]
+fn tapered_beam_mass_and_centre() {
+    // PBEAM with A = 0.02 at end A and 0.01 at end B over 3 m, ρ = 1000:
+    // mass = ρ L (Aa + Ab)/2 = 45 kg; x_cg = L (Aa + 2 Ab) / (3 (Aa + Ab)) = 4/3 m
+    let m = read(
+        "GRID,1,,0.,0.,0.\nGRID,2,,3.,0.,0.\nCBEAM,1,1,1,2,0.,0.,1.\n\
+         PBEAM,1,1,.02,1.-5,1.-5,,2.-5\n,NO,1.,.01\nMAT1,1,2.1+11,,.3,1000.\n",
+    );
+    let p = mass_model(&m).unwrap().properties();
+    assert_relative_eq!(p.total, 45.0, max_relative = 1e-12);
+    assert_relative_eq!(p.cg_model.x, 4.0 / 3.0, max_relative = 1e-12);
+}
+
+#[test]
+fn quadratic_shell_lumping_stays_positive_and_exact() {
+    // a unit-square CQUAD8, 10 mm steel: 78.5 kg at the centre; the row sum would give
+    // negative corners (−1/12 of the mass each)
+    let m = read(
+        "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,1.,1.,0.\nGRID,4,,0.,1.,0.\n\
+         GRID,5,,.5,0.,0.\nGRID,6,,1.,.5,0.\nGRID,7,,.5,1.,0.\nGRID,8,,0.,.5,0.\n\
+         CQUAD8,1,1,1,2,3,4,5,6\n,7,8\nPSHELL,1,1,.01\nMAT1,1,2.1+11,,.3,7850.\n",
+    );
+    let mm = mass_model(&m).unwrap();
+    assert!(mm.nodal.iter().all(|n| n.mass >= 0.0), "{:?}", mm.nodal);
+    let p = mm.properties();
+    assert_relative_eq!(p.total, 78.5, max_relative = 1e-12);
+    assert_relative_eq!(p.cg_model.x, 0.5, max_relative = 1e-12);
+    assert_relative_eq!(p.cg_model.y, 0.5, max_relative = 1e-12);
+}
+
+#[test]
+fn coordinate_system_chains_and_spherical_grids() {
+    // CORD2C 1 about basic z; CORD2R 2 given in system 1: origin at r = 2, θ = 90° (basic
+    // (0, 2, 0)), z along basic z, its xz point at r = 3, θ = 90° (basic (0, 3, 0)), so its
+    // x axis is basic y and its grid at x = 1 is basic (0, 3, 0).
+    // CORD2S 3 at the basic origin: R = 2, θ = 90°, φ = 90° is basic (0, 2, 0).
+    let m = read(
+        "CORD2C,1,,0.,0.,0.,0.,0.,1.,1.,0.,0.\nCORD2R,2,1,2.,90.,0.,2.,90.,1.,3.,90.,0.\n\
+         CORD2S,3,,0.,0.,0.,0.,0.,1.,1.,0.,0.\n\
+         GRID,1,2,1.,0.,0.\nGRID,2,3,2.,90.,90.\nGRID,3,1,1.,180.,5.\n",
+    );
+    let p = m.node(1).unwrap().position_model;
+    assert_relative_eq!(p.x, 0.0, epsilon = 1e-12);
+    assert_relative_eq!(p.y, 3.0, epsilon = 1e-12);
+    let q = m.node(2).unwrap().position_model;
+    assert_relative_eq!(q.y, 2.0, epsilon = 1e-12);
+    assert_relative_eq!(q.x, 0.0, epsilon = 1e-12);
+    assert_relative_eq!(q.z, 0.0, epsilon = 1e-12);
+    let r = m.node(3).unwrap().position_model;
+    assert_relative_eq!(r.x, -1.0, epsilon = 1e-12);
+    assert_relative_eq!(r.z, 5.0, epsilon = 1e-12);
+    // a CORD1R through grids in another system
+    let m = read("GRID,1,,1.,1.,1.\nGRID,2,,1.,1.,2.\nGRID,3,,2.,1.,1.\nCORD1R,7,1,2,3\nGRID,4,7,1.,0.,0.\n");
+    let p = m.node(4).unwrap().position_model;
+    assert_relative_eq!(p.x, 2.0, epsilon = 1e-12);
+    assert_relative_eq!(p.y, 1.0, epsilon = 1e-12);
+}
+
+#[test]
+fn wtmass_scales_concentrated_mass_and_inertia_too() {
+    let m = read("PARAM,WTMASS,.5\nGRID,1,,0.,0.,0.\nCONM2,1,1,,10.,,,,,4.,,4.,,,4.\n");
+    let p = mass_model(&m).unwrap().properties();
+    assert_relative_eq!(p.total, 5.0);
+    assert_relative_eq!(p.inertia_cg_model[(0, 0)], 2.0);
+}
+
+#[test]
+fn conm1_point_mass_with_offset() {
+    // a 2 kg point mass 0.5 m above its grid, written as a CONM1 about the grid:
+    // M11 = M22 = M33 = 2, coupling M42 = −m z = −1 (roll from sway) and M51 = m z = 1,
+    // M44 = M55 = m z² = 0.5
+    let m = read("GRID,1,,0.,0.,0.\nCONM1,1,1,,2.,,2.,,,\n,2.,,-1.,,.5,1.,,\n,,.5\n");
+    let mm = mass_model(&m).unwrap();
+    assert!(mm.warnings.is_empty(), "{:?}", mm.warnings);
+    let p = mm.properties();
+    assert_relative_eq!(p.total, 2.0);
+    assert_relative_eq!(p.cg_model.z, 0.5, epsilon = 1e-12);
+    assert!(p.inertia_cg_model.norm() < 1e-12);
+}
