@@ -8,6 +8,7 @@
 //! cargo bench --bench read_bdf -- --once PATH       # read PATH once (for /usr/bin/time -v)
 //! cargo bench --bench read_bdf -- --grid 159        # a smaller plate (159 x 159 grids, ~50k cards)
 //! cargo bench --bench read_bdf -- --runs 5          # best of 5 timed runs (default 3, after one warm-up)
+//! cargo bench --bench read_bdf -- --sizes          # print size_of Node / Element and stop
 //! cargo bench --bench read_bdf -- --dir DIR         # where the decks go (default target/bench-decks)
 //! ```
 //!
@@ -266,6 +267,16 @@ fn main() {
             "--once" => once = Some(PathBuf::from(args.next().expect("--once PATH"))),
             "--gen-only" => gen_only = true,
             "--json" => json = true,
+            "--sizes" => {
+                // in-memory sizes, for the memory budget
+                use std::mem::size_of;
+                println!(
+                    "size_of Node {} Element {}",
+                    size_of::<seaload::model::Node>(),
+                    size_of::<seaload::model::Element>()
+                );
+                return;
+            }
             "--runs" => runs = args.next().and_then(|v| v.parse().ok()).expect("--runs N"),
             "--grid" => {
                 n = args

@@ -67,6 +67,7 @@ impl<'a> Card<'a> {
     }
 
     /// Trimmed text of field `i` (empty if blank or absent).
+    #[inline]
     pub fn text(&self, i: usize) -> &[u8] {
         match self.field(i) {
             Some(f) => self.lexer.text(self.raw, f),
@@ -174,21 +175,38 @@ impl<'a> Card<'a> {
     }
 
     /// A required positive id.
+    #[inline]
     pub fn id(&self, i: usize, name: &'static str) -> FieldResult<Id> {
-        self.id_checked(i, name, false)
+        match super::number::small_unsigned(self.text(i)) {
+            Some(v) if v > 0 => Ok(v),
+            _ => self.id_checked(i, name, false),
+        }
     }
 
     /// A non-negative id, `default` when blank (0 meaning "none" or "basic").
+    #[inline]
     pub fn id_or(&self, i: usize, name: &'static str, default: Id) -> FieldResult<Id> {
-        if self.is_blank(i) {
-            Ok(default)
-        } else {
-            self.id_checked(i, name, true)
+        let t = self.text(i);
+        if t.is_empty() {
+            return Ok(default);
+        }
+        match super::number::small_unsigned(t) {
+            Some(v) => Ok(v),
+            None => self.id_checked(i, name, true),
         }
     }
 
     /// A required real. An integer is an error, as in Nastran.
+    #[inline]
     pub fn real(&self, i: usize, name: &'static str) -> FieldResult<f64> {
+        if let Some(Number::Real(v)) = super::number::parse_number(self.text(i)) {
+            return Ok(v);
+        }
+        self.real_slow(i, name)
+    }
+
+    #[cold]
+    fn real_slow(&self, i: usize, name: &'static str) -> FieldResult<f64> {
         match self.number(i, name) {
             Ok(Some(Number::Real(v))) => Ok(v),
             Ok(Some(Number::Int(_))) => Err(self.error(
@@ -205,6 +223,7 @@ impl<'a> Card<'a> {
     }
 
     /// A real with a default for a blank field.
+    #[inline]
     pub fn real_or(&self, i: usize, name: &'static str, default: f64) -> FieldResult<f64> {
         if self.is_blank(i) {
             Ok(default)

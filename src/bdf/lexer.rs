@@ -86,6 +86,8 @@ pub struct Lexer<'a> {
     last_repl: Vec<ReplField>,
     /// Cards produced by an `=n` repeat, handed out one per call.
     pending: std::collections::VecDeque<RawCard>,
+    /// A line looked at but not consumed, with the offset after it.
+    peeked: Option<(Line, usize)>,
 }
 
 #[derive(Debug, Clone)]
@@ -103,6 +105,8 @@ pub struct Line {
     pub start: usize,
     /// End of the content (before `\r\n`).
     pub end: usize,
+    /// End of the text before a `$` comment (`end` when there is none).
+    pub code_end: usize,
 }
 
 fn trim(bytes: &[u8], mut s: usize, mut e: usize) -> (usize, usize) {
@@ -128,6 +132,7 @@ impl<'a> Lexer<'a> {
             pos: 0,
             last_repl: Vec::new(),
             pending: Default::default(),
+            peeked: None,
         }
     }
 
@@ -143,44 +148,40 @@ impl<'a> Lexer<'a> {
 
     /// The next physical line, comments included.
     pub fn next_line(&mut self) -> Option<Line> {
-        if self.pos >= self.bytes.len() {
+        if let Some((line, next)) = self.peeked.take() {
+            self.pos = next;
+            return Some(line);
+        }
+        let (line, next) = self.scan_line(self.pos)?;
+        self.pos = next;
+        Some(line)
+    }
+
+    /// The line starting at `start` and the offset of the next one.
+    fn scan_line(&self, start: usize) -> Option<(Line, usize)> {
+        if start >= self.bytes.len() {
             return None;
         }
-        let start = self.pos;
-        let rest = &self.bytes[start..];
-        let (end, next) = match rest.iter().position(|&b| b == b'\n') {
+        let (end, next) = match memchr::memchr(b'\n', &self.bytes[start..]) {
             Some(i) => (start + i, start + i + 1),
             None => (self.bytes.len(), self.bytes.len()),
         };
-        self.pos = next;
-        let end = if end > start && self.bytes[end - 1] == b'\r' {
-            end - 1
-        } else {
-            end
-        };
-        Some(Line { start, end })
+        let end = if end > start && self.bytes[end - 1] == b'\r' { end - 1 } else { end };
+        let code_end = memchr::memchr(b'$', &self.bytes[start..end]).map_or(end, |i| start + i);
+        Some((Line { start, end, code_end }, next))
     }
 
-    fn peek_line(&self) -> Option<Line> {
-        let mut copy = Lexer {
-            bytes: self.bytes,
-            pos: self.pos,
-            last_repl: Vec::new(),
-            pending: Default::default(),
-        };
-        copy.next_line()
+    /// The next line without consuming it.
+    fn peek_line(&mut self) -> Option<Line> {
+        if self.peeked.is_none() {
+            self.peeked = self.scan_line(self.pos);
+        }
+        self.peeked.map(|p| p.0)
     }
 
     /// The content of a line before any `$` comment.
     fn content(&self, line: Line) -> Line {
-        let b = &self.bytes[line.start..line.end];
-        match b.iter().position(|&c| c == b'$') {
-            Some(i) => Line {
-                start: line.start,
-                end: line.start + i,
-            },
-            None => line,
-        }
+        Line { end: line.code_end, ..line }
     }
 
     fn is_blank(&self, l: Line) -> bool {
@@ -215,52 +216,63 @@ impl<'a> Lexer<'a> {
 
     /// Splits one content line into its marker/name field and data fields, appended to
     /// `out` (padded to whole logical lines). Returns the first field's range.
-    fn split_line(&self, l: Line, out: &mut Vec<Field>, first_line: bool) -> (usize, usize) {
+    fn split_line(&self, l: Line, out: &mut Vec<Field>) -> (usize, usize) {
         let b = self.bytes;
         let text = &b[l.start..l.end];
-        if text.contains(&b',') {
-            // free field
-            let mut fields: Vec<(usize, usize)> = Vec::with_capacity(10);
-            let mut s = l.start;
-            for (i, &c) in text.iter().enumerate() {
-                if c == b',' {
-                    fields.push(trim(b, s, l.start + i));
-                    s = l.start + i + 1;
+        let field = |(s, e): (usize, usize)| Field { start: s as u32, end: e as u32, owned: false };
+        // one scan finds what decides the format: a comma (free field) or a tab
+        let (comma, tab) = match memchr::memchr2(b',', b'\t', text) {
+            None => (false, false),
+            Some(i) if text[i] == b',' => (true, false),
+            Some(i) => (memchr::memchr(b',', &text[i..]).is_some(), true),
+        };
+        if comma {
+            // free field: the head, then data fields straight into `out`
+            let before = out.len();
+            let mut head = None;
+            let mut seg_start = l.start;
+            for i in l.start..=l.end {
+                if i == l.end || b[i] == b',' {
+                    let r = trim(b, seg_start, i);
+                    if head.is_none() {
+                        head = Some(r);
+                    } else {
+                        out.push(field(r));
+                    }
+                    seg_start = i + 1;
                 }
             }
-            fields.push(trim(b, s, l.end));
-            let head = fields[0];
-            let large = b[head.0..head.1].contains(&b'*');
+            let head = head.unwrap_or((l.start, l.start));
+            let large = memchr::memchr(b'*', &b[head.0..head.1]).is_some();
             let per_line = if large { 4 } else { 8 };
-            let mut data = &fields[1..];
-            // a 10-field line (9 for large) ends with a continuation marker
-            if fields.len() == per_line + 2 {
-                data = &fields[1..=per_line];
+            // a line of exactly 10 fields (6 for large) ends with a continuation marker
+            if out.len() - before == per_line + 1 {
+                out.pop();
             }
-            let before = out.len();
-            for &(s, e) in data {
-                out.push(Field {
-                    start: s as u32,
-                    end: e as u32,
-                    owned: false,
-                });
-            }
-            pad(out, before, per_line, first_line);
+            pad(out, before, per_line);
             return head;
         }
-        // fixed field: assign bytes to columns
-        let head_text = &text[..text.len().min(8)];
-        let large = head_text.contains(&b'*');
+        let large = memchr::memchr(b'*', &text[..text.len().min(8)]).is_some();
         let (width, count) = if large { (16usize, 4usize) } else { (8, 8) };
+        let before = out.len();
+        if !tab {
+            // no tabs: columns are bytes
+            let end = text.len().min(72);
+            for k in 0..count {
+                let s = (8 + k * width).min(end);
+                let e = (8 + (k + 1) * width).min(end);
+                let (s, e) = trim(b, l.start + s, l.start + e);
+                out.push(if s == e { Field::default() } else { field((s, e)) });
+            }
+            pad(out, before, count);
+            return trim(b, l.start, l.start + text.len().min(8));
+        }
+        // tabs: assign bytes to columns
         let mut ranges = [(usize::MAX, 0usize); 9];
         let mut col = 0usize;
         for (i, &c) in text.iter().enumerate() {
             let this = col;
-            col = if c == b'\t' {
-                (col / 8 + 1) * 8
-            } else {
-                col + 1
-            };
+            col = if c == b'\t' { (col / 8 + 1) * 8 } else { col + 1 };
             if this >= 72 {
                 break;
             }
@@ -274,21 +286,11 @@ impl<'a> Lexer<'a> {
             }
             r.1 = l.start + i + 1;
         }
-        let before = out.len();
         for r in ranges.iter().skip(1).take(count) {
-            let (s, e) = if r.0 == usize::MAX { (0, 0) } else { *r };
-            out.push(Field {
-                start: s as u32,
-                end: e as u32,
-                owned: false,
-            });
+            out.push(if r.0 == usize::MAX { Field::default() } else { field(*r) });
         }
-        pad(out, before, count, first_line);
-        if ranges[0].0 == usize::MAX {
-            (l.start, l.start)
-        } else {
-            ranges[0]
-        }
+        pad(out, before, count);
+        if ranges[0].0 == usize::MAX { (l.start, l.start) } else { ranges[0] }
     }
 
     /// Reads the next bulk-data item. Blank and comment lines are skipped. `None` at the
@@ -312,18 +314,19 @@ impl<'a> Lexer<'a> {
                 .position(|&b| b != b' ' && b != b'\t')
                 .unwrap_or(0);
             let t = &text[lead..];
-            if starts_with_ci(t, b"INCLUDE")
+            let keyword = matches!(t[0].to_ascii_uppercase(), b'I' | b'E' | b'B');
+            if keyword && starts_with_ci(t, b"INCLUDE")
                 && t.get(7)
                     .is_none_or(|&b| b == b' ' || b == b'\t' || b == b'\'' || b == b'"')
             {
                 return self.include(line, c.start + lead + 7).map(Some);
             }
-            if starts_with_ci(t, b"ENDDATA") {
+            if keyword && starts_with_ci(t, b"ENDDATA") {
                 return Ok(Some(Item::EndData {
                     start: (c.start + lead) as u32,
                 }));
             }
-            if starts_with_ci(t, b"BEGIN") && t.get(5).is_some_and(|&b| b == b' ' || b == b'\t') {
+            if keyword && starts_with_ci(t, b"BEGIN") && t.get(5).is_some_and(|&b| b == b' ' || b == b'\t') {
                 let up = t.to_ascii_uppercase();
                 let has = |w: &[u8]| up.windows(w.len()).any(|x| x == w);
                 let part = has(b"SUPER")
@@ -350,7 +353,7 @@ impl<'a> Lexer<'a> {
             card.owned.clear();
             card.start = line.start as u32;
             card.fields.push(Field::default());
-            let (hs, he) = self.split_line(c, &mut card.fields, true);
+            let (hs, he) = self.split_line(c, &mut card.fields);
             // the name without the large-field star
             let mut name_end = he;
             while name_end > hs && self.bytes[name_end - 1] == b'*' {
@@ -441,7 +444,7 @@ impl<'a> Lexer<'a> {
                     break;
                 }
                 self.next_line();
-                self.split_line(nc, &mut card.fields, false);
+                self.split_line(nc, &mut card.fields);
                 card.end = next.end as u32;
             }
         }
@@ -552,7 +555,7 @@ impl<'a> Lexer<'a> {
         }
         let ops: Vec<ReplField> = {
             let mut fields = Vec::new();
-            self.split_line(c, &mut fields, true);
+            self.split_line(c, &mut fields);
             let mut ops = vec![ReplField::Same];
             let mut rest_same = false;
             for f in fields {
@@ -669,7 +672,7 @@ fn format_real(v: f64) -> Vec<u8> {
 
 /// Pads the fields appended since `before` to a whole number of logical lines (8 data
 /// fields; two large-field lines make one).
-fn pad(out: &mut Vec<Field>, before: usize, per_line: usize, _first: bool) {
+fn pad(out: &mut Vec<Field>, before: usize, per_line: usize) {
     let added = out.len() - before;
     let want = if added <= per_line {
         per_line

@@ -46,7 +46,159 @@ fn exponent(i: &[u8]) -> IResult<&[u8], (Option<char>, &[u8])> {
 }
 
 /// Parses a trimmed, non-empty field as a Nastran number. `None` if it is not one.
+#[inline]
 pub fn parse_number(text: &[u8]) -> Option<Number> {
+    match fast_number(text) {
+        Fast::Done(n) => Some(n),
+        Fast::NotANumber => None,
+        Fast::Slow => parse_number_exact(text),
+    }
+}
+
+enum Fast {
+    Done(Number),
+    NotANumber,
+    Slow,
+}
+
+/// A plain unsigned integer of at most 9 digits (the common id field), or `None`.
+#[inline]
+pub fn small_unsigned(t: &[u8]) -> Option<u32> {
+    if t.is_empty() || t.len() > 9 {
+        return None;
+    }
+    let mut v: u32 = 0;
+    for &c in t {
+        let d = c.wrapping_sub(b'0');
+        if d > 9 {
+            return None;
+        }
+        v = v * 10 + d as u32;
+    }
+    Some(v)
+}
+
+/// Powers of ten that are exact doubles.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20,
+    1e21, 1e22,
+];
+
+/// The common case in one pass: at most 15 significant digits and a decimal exponent
+/// of at most 22 in magnitude, where `digits × 10^e` (or `/ 10^−e`) is one correctly
+/// rounded operation on exact operands (Clinger's fast path). Anything else goes to
+/// [`parse_number_exact`].
+#[inline]
+fn fast_number(t: &[u8]) -> Fast {
+    let mut i = 0;
+    let neg = match t.first() {
+        Some(b'-') => {
+            i = 1;
+            true
+        }
+        Some(b'+') => {
+            i = 1;
+            false
+        }
+        Some(_) => false,
+        None => return Fast::NotANumber,
+    };
+    let mut mant: u64 = 0;
+    let mut ndigits = 0u32;
+    let mut frac_digits = 0i32;
+    let mut any_digit = false;
+    let mut point = false;
+    while i < t.len() {
+        let c = t[i];
+        if c.is_ascii_digit() {
+            any_digit = true;
+            if mant == 0 && c == b'0' {
+                if point {
+                    frac_digits += 1;
+                }
+            } else {
+                if ndigits >= 15 {
+                    return Fast::Slow;
+                }
+                mant = mant * 10 + (c - b'0') as u64;
+                ndigits += 1;
+                if point {
+                    frac_digits += 1;
+                }
+            }
+        } else if c == b'.' && !point {
+            point = true;
+        } else {
+            break;
+        }
+        i += 1;
+    }
+    if !any_digit {
+        return Fast::NotANumber;
+    }
+    let mut exp: i32 = 0;
+    let has_exp = i < t.len();
+    if has_exp {
+        let c = t[i];
+        let mut j = i;
+        if matches!(c, b'E' | b'e' | b'D' | b'd') {
+            j += 1;
+        } else if c != b'+' && c != b'-' {
+            return Fast::NotANumber;
+        }
+        let eneg = match t.get(j) {
+            Some(b'-') => {
+                j += 1;
+                true
+            }
+            Some(b'+') => {
+                j += 1;
+                false
+            }
+            _ => false,
+        };
+        if j >= t.len() {
+            return Fast::NotANumber;
+        }
+        let mut e: i32 = 0;
+        while j < t.len() {
+            let c = t[j];
+            if !c.is_ascii_digit() {
+                return Fast::NotANumber;
+            }
+            if e > 10_000 {
+                return Fast::Slow;
+            }
+            e = e * 10 + (c - b'0') as i32;
+            j += 1;
+        }
+        exp = if eneg { -e } else { e };
+    }
+    if !point && !has_exp {
+        // an integer
+        return if ndigits <= 15 {
+            let v = mant as i64;
+            Fast::Done(Number::Int(if neg { -v } else { v }))
+        } else {
+            Fast::Slow
+        };
+    }
+    let e10 = exp - frac_digits;
+    let m = mant as f64;
+    let v = if mant == 0 {
+        0.0
+    } else if (0..=22).contains(&e10) {
+        m * POW10[e10 as usize]
+    } else if (-22..0).contains(&e10) {
+        m / POW10[(-e10) as usize]
+    } else {
+        return Fast::Slow;
+    };
+    Fast::Done(Number::Real(if neg { -v } else { v }))
+}
+
+/// The grammar in nom, and the correctly rounded standard parser for the value.
+fn parse_number_exact(text: &[u8]) -> Option<Number> {
     let (_, (m, e)) = all_consuming((mantissa, opt(exponent))).parse(text).ok()?;
     let has_point = m.contains(&b'.');
     if !has_point && e.is_none() {
@@ -101,6 +253,20 @@ mod tests {
         assert_eq!(real("1.5-3"), 1.5e-3);
         assert_eq!(real("1E5"), 1e5);
         assert_eq!(real("-.5+2"), -50.0);
+    }
+
+    proptest::proptest! {
+        /// The fast path agrees with the nom grammar and the standard parser, on numbers
+        /// and on near-numbers.
+        #[test]
+        fn fast_path_agrees_with_the_exact_parser(s in "[-+]?[0-9]{0,17}(\\.[0-9]{0,17})?([EeDd]?[-+]?[0-9]{0,4})?") {
+            let fast = match fast_number(s.as_bytes()) {
+                Fast::Done(n) => Some(n),
+                Fast::NotANumber => None,
+                Fast::Slow => parse_number_exact(s.as_bytes()),
+            };
+            proptest::prop_assert_eq!(fast, parse_number_exact(s.as_bytes()), "{:?}", s);
+        }
     }
 
     #[test]

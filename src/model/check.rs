@@ -16,18 +16,10 @@ impl Model {
     pub fn resolve_geometry(&mut self) -> Vec<Diagnostic> {
         let mut problems = Vec::new();
         let mut done_coord: HashMap<Id, usize> = HashMap::new();
-        let coord_at: HashMap<Id, usize> = self
-            .coords
-            .iter()
-            .enumerate()
-            .map(|(i, c)| (c.id, i))
-            .collect();
-        let node_at: HashMap<Id, usize> = self
-            .nodes
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (n.id, i))
-            .collect();
+        if self.node_slot(self.nodes.first().map_or(0, |n| n.id)).is_none() && !self.nodes.is_empty() {
+            // indices not built yet (duplicates are check_references' business)
+            self.build_indices();
+        }
         let mut node_done = vec![false; self.nodes.len()];
         // nodes in basic first
         for (i, n) in self.nodes.iter_mut().enumerate() {
@@ -51,7 +43,7 @@ impl Model {
                         } else if let Some(&ri) = done_coord.get(rid) {
                             let r = &self.coords[ri];
                             Some([*a, *b, *cc].map(|p| r.point_to_model(p)))
-                        } else if !coord_at.contains_key(rid) {
+                        } else if self.coord_slot(*rid).is_none() {
                             problems.push(
                                 Diagnostic::at(c.span, format!("coordinate system {} refers to system {rid} (RID), which does not exist", c.id))
                                     .with_card(format!("CORD2{}", c.kind.letter())),
@@ -66,8 +58,8 @@ impl Model {
                         let mut ready = true;
                         let mut missing = None;
                         for (k, gid) in g.iter().enumerate() {
-                            match node_at.get(gid) {
-                                Some(&ni) if node_done[ni] => {
+                            match self.node_slot(*gid) {
+                                Some(ni) if node_done[ni] => {
                                     pts[k] = self.nodes[ni].position_model
                                 }
                                 Some(_) => ready = false,
@@ -111,7 +103,7 @@ impl Model {
                     self.nodes[ni].position_model = p;
                     node_done[ni] = true;
                     progress = true;
-                } else if !coord_at.contains_key(&cp) {
+                } else if self.coord_slot(cp).is_none() {
                     let n = &self.nodes[ni];
                     problems.push(
                         Diagnostic::at(n.span, format!("grid {} is given in coordinate system {cp} (CP), which does not exist", n.id))

@@ -259,6 +259,65 @@ pub enum ElementData {
     Conrod(Box<ConrodData>),
 }
 
+/// The node ids of an element: inline up to ten (every element but the quadratic
+/// pentahedra, pyramids and hexahedra), so that reading a million elements does not
+/// allocate a million times. Dereferences to `&[Id]`.
+#[derive(Clone)]
+pub enum NodeIds {
+    /// Up to ten ids.
+    Inline {
+        /// How many of `ids` are used.
+        len: u8,
+        /// The ids.
+        ids: [Id; 10],
+    },
+    /// More than ten.
+    Heap(Box<[Id]>),
+}
+
+impl NodeIds {
+    /// Copies `ids`.
+    pub fn from_slice(ids: &[Id]) -> NodeIds {
+        if ids.len() <= 10 {
+            let mut a = [0; 10];
+            a[..ids.len()].copy_from_slice(ids);
+            NodeIds::Inline { len: ids.len() as u8, ids: a }
+        } else {
+            NodeIds::Heap(ids.into())
+        }
+    }
+}
+
+impl std::ops::Deref for NodeIds {
+    type Target = [Id];
+    fn deref(&self) -> &[Id] {
+        match self {
+            NodeIds::Inline { len, ids } => &ids[..*len as usize],
+            NodeIds::Heap(b) => b,
+        }
+    }
+}
+
+impl<'a> IntoIterator for &'a NodeIds {
+    type Item = &'a Id;
+    type IntoIter = std::slice::Iter<'a, Id>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
+}
+
+impl PartialEq for NodeIds {
+    fn eq(&self, other: &Self) -> bool {
+        **self == **other
+    }
+}
+
+impl std::fmt::Debug for NodeIds {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.iter()).finish()
+    }
+}
+
 /// One element.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Element {
@@ -271,7 +330,7 @@ pub struct Element {
     /// Property id (0 for CONROD).
     pub pid: Id,
     /// Node ids in card order; 0 marks an omitted mid-side node.
-    pub nodes: Vec<Id>,
+    pub nodes: NodeIds,
     /// Family-specific data.
     pub data: ElementData,
     /// Where the card is.
@@ -532,6 +591,62 @@ impl Default for Params {
     }
 }
 
+/// Id → position in a vector: a direct table when the ids are dense enough (the usual
+/// case: at most four slots per item), a hash map otherwise.
+#[derive(Debug, Clone)]
+enum IdIndex {
+    Dense(Vec<u32>),
+    Sparse(HashMap<Id, u32>),
+}
+
+impl Default for IdIndex {
+    fn default() -> Self {
+        IdIndex::Dense(Vec::new())
+    }
+}
+
+impl IdIndex {
+    const NONE: u32 = u32::MAX;
+
+    /// Indexes `ids` (positions in their vector); repeated ids go to `dups` as
+    /// (kind, id, every position), the first position being the one indexed.
+    fn build(ids: &[Id], kind: &'static str, dups: &mut Vec<(&'static str, Id, Vec<usize>)>) -> IdIndex {
+        let mut extra: BTreeMap<Id, Vec<usize>> = BTreeMap::new();
+        let max = ids.iter().copied().max().unwrap_or(0) as usize;
+        let index = if max <= 4 * ids.len() + 1024 {
+            let mut table = vec![Self::NONE; max + 1];
+            for (i, &id) in ids.iter().enumerate() {
+                let slot = &mut table[id as usize];
+                if *slot == Self::NONE {
+                    *slot = i as u32;
+                } else {
+                    extra.entry(id).or_insert_with(|| vec![*slot as usize]).push(i);
+                }
+            }
+            IdIndex::Dense(table)
+        } else {
+            let mut map: HashMap<Id, u32> = HashMap::with_capacity(ids.len());
+            for (i, &id) in ids.iter().enumerate() {
+                if let Some(&first) = map.get(&id) {
+                    extra.entry(id).or_insert_with(|| vec![first as usize]).push(i);
+                } else {
+                    map.insert(id, i as u32);
+                }
+            }
+            IdIndex::Sparse(map)
+        };
+        dups.extend(extra.into_iter().map(|(k, v)| (kind, k, v)));
+        index
+    }
+
+    fn get(&self, id: Id) -> Option<usize> {
+        match self {
+            IdIndex::Dense(t) => t.get(id as usize).copied().filter(|&i| i != Self::NONE).map(|i| i as usize),
+            IdIndex::Sparse(m) => m.get(&id).map(|&i| i as usize),
+        }
+    }
+}
+
 /// A format-neutral structural model.
 #[derive(Debug, Clone)]
 pub struct Model {
@@ -572,11 +687,11 @@ pub struct Model {
     pub foreign: BTreeMap<Id, String>,
     /// Scalar points (SPOINT): scalar masses on them add no rigid-body mass.
     pub scalar_points: std::collections::BTreeSet<Id>,
-    node_index: HashMap<Id, u32>,
-    element_index: HashMap<Id, u32>,
-    property_index: HashMap<Id, u32>,
-    material_index: HashMap<Id, u32>,
-    coord_index: HashMap<Id, u32>,
+    node_index: IdIndex,
+    element_index: IdIndex,
+    property_index: IdIndex,
+    material_index: IdIndex,
+    coord_index: IdIndex,
 }
 
 impl Model {
@@ -601,78 +716,64 @@ impl Model {
             warnings: Vec::new(),
             foreign: BTreeMap::new(),
             scalar_points: Default::default(),
-            node_index: HashMap::new(),
-            element_index: HashMap::new(),
-            property_index: HashMap::new(),
-            material_index: HashMap::new(),
-            coord_index: HashMap::new(),
+            node_index: IdIndex::default(),
+            element_index: IdIndex::default(),
+            property_index: IdIndex::default(),
+            material_index: IdIndex::default(),
+            coord_index: IdIndex::default(),
         }
     }
 
     /// Rebuilds the id → index maps. Returns the ids that occur more than once per
     /// kind, as (kind, id, indices).
     pub fn build_indices(&mut self) -> Vec<(&'static str, Id, Vec<usize>)> {
-        fn index<T>(
-            items: &[T],
-            id: impl Fn(&T) -> Id,
-            kind: &'static str,
-            dups: &mut Vec<(&'static str, Id, Vec<usize>)>,
-        ) -> HashMap<Id, u32> {
-            let mut map: HashMap<Id, u32> = HashMap::with_capacity(items.len());
-            let mut extra: BTreeMap<Id, Vec<usize>> = BTreeMap::new();
-            for (i, it) in items.iter().enumerate() {
-                let k = id(it);
-                if let Some(&first) = map.get(&k) {
-                    extra
-                        .entry(k)
-                        .or_insert_with(|| vec![first as usize])
-                        .push(i);
-                } else {
-                    map.insert(k, i as u32);
-                }
-            }
-            dups.extend(extra.into_iter().map(|(k, v)| (kind, k, v)));
-            map
-        }
         let mut dups = Vec::new();
-        self.node_index = index(&self.nodes, |n| n.id, "GRID", &mut dups);
-        // Elements and concentrated masses share one id space in Nastran.
-        self.element_index = index(&self.elements, |e| e.id, "element", &mut dups);
-        self.property_index = index(&self.properties, |p| p.id, "property", &mut dups);
-        self.material_index = index(&self.materials, |m| m.id, "material", &mut dups);
-        self.coord_index = index(&self.coords, |c| c.id, "coordinate system", &mut dups);
+        let ids: Vec<Id> = self.nodes.iter().map(|n| n.id).collect();
+        self.node_index = IdIndex::build(&ids, "GRID", &mut dups);
+        let ids: Vec<Id> = self.elements.iter().map(|e| e.id).collect();
+        self.element_index = IdIndex::build(&ids, "element", &mut dups);
+        let ids: Vec<Id> = self.properties.iter().map(|p| p.id).collect();
+        self.property_index = IdIndex::build(&ids, "property", &mut dups);
+        let ids: Vec<Id> = self.materials.iter().map(|m| m.id).collect();
+        self.material_index = IdIndex::build(&ids, "material", &mut dups);
+        let ids: Vec<Id> = self.coords.iter().map(|c| c.id).collect();
+        self.coord_index = IdIndex::build(&ids, "coordinate system", &mut dups);
         dups
+    }
+
+    /// Position of node `id` in [`Model::nodes`].
+    pub fn node_slot(&self, id: Id) -> Option<usize> {
+        self.node_index.get(id)
+    }
+
+    /// Position of coordinate system `id` in [`Model::coords`].
+    pub fn coord_slot(&self, id: Id) -> Option<usize> {
+        self.coord_index.get(id)
     }
 
     /// The node with id `id`.
     pub fn node(&self, id: Id) -> Option<&Node> {
-        self.node_index.get(&id).map(|&i| &self.nodes[i as usize])
+        self.node_index.get(id).map(|i| &self.nodes[i])
     }
 
     /// The element with id `id`.
     pub fn element(&self, id: Id) -> Option<&Element> {
-        self.element_index
-            .get(&id)
-            .map(|&i| &self.elements[i as usize])
+        self.element_index.get(id).map(|i| &self.elements[i])
     }
 
     /// The property with id `id`.
     pub fn property(&self, id: Id) -> Option<&Property> {
-        self.property_index
-            .get(&id)
-            .map(|&i| &self.properties[i as usize])
+        self.property_index.get(id).map(|i| &self.properties[i])
     }
 
     /// The material with id `id`.
     pub fn material(&self, id: Id) -> Option<&Material> {
-        self.material_index
-            .get(&id)
-            .map(|&i| &self.materials[i as usize])
+        self.material_index.get(id).map(|i| &self.materials[i])
     }
 
     /// The coordinate system with id `id` (`None` for 0, the basic system).
     pub fn coord(&self, id: Id) -> Option<&CoordSystem> {
-        self.coord_index.get(&id).map(|&i| &self.coords[i as usize])
+        self.coord_index.get(id).map(|i| &self.coords[i])
     }
 
     /// Number of elements per type name (card names, e.g. `CQUAD4`), concentrated

@@ -3,7 +3,7 @@
 use crate::bdf::card::{Card, FieldResult};
 use crate::bdf::number::Number;
 use crate::model::{
-    ConrodData, Element, ElementCard, ElementData, ElementKind, Id, LineData, Model, Orientation,
+    ConrodData, Element, ElementCard, ElementData, ElementKind, Id, LineData, Model, NodeIds, Orientation,
     ShellData, ThetaOrMcid,
 };
 use crate::source::Span;
@@ -33,17 +33,13 @@ const G_NAMES: [&str; 20] = [
     "G16", "G17", "G18", "G19", "G20",
 ];
 
-/// Grids from `first`, `count` of them; the first `required` must be given.
-fn grids(c: &Card, first: usize, count: usize, required: usize) -> FieldResult<Vec<Id>> {
-    (0..count)
-        .map(|k| {
-            if k < required {
-                c.id(first + k, G_NAMES[k])
-            } else {
-                c.id_or(first + k, G_NAMES[k], 0)
-            }
-        })
-        .collect()
+/// Grids from `first`, `count` of them (at most 20); the first `required` must be given.
+fn grids(c: &Card, first: usize, count: usize, required: usize) -> FieldResult<NodeIds> {
+    let mut ids = [0; 20];
+    for k in 0..count {
+        ids[k] = if k < required { c.id(first + k, G_NAMES[k])? } else { c.id_or(first + k, G_NAMES[k], 0)? };
+    }
+    Ok(NodeIds::from_slice(&ids[..count]))
 }
 
 fn theta_mcid(c: &Card, i: usize) -> FieldResult<ThetaOrMcid> {
@@ -86,7 +82,7 @@ fn push(
     c: &Card,
     kind: ElementKind,
     pid: Id,
-    nodes: Vec<Id>,
+    nodes: NodeIds,
     data: ElementData,
     span: Span,
 ) -> FieldResult<()> {
@@ -283,7 +279,7 @@ pub fn cbar(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
         c,
         kind,
         pid,
-        vec![ga, gb],
+        NodeIds::from_slice(&[ga, gb]),
         ElementData::Line(Box::new(data)),
         span,
     )
@@ -293,13 +289,13 @@ pub fn cbar(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
 pub fn crod(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     let eid = c.id(1, "EID")?;
     let pid = c.id_or(2, "PID", eid)?;
-    let nodes = vec![c.id(3, "G1")?, c.id(4, "G2")?];
+    let nodes = NodeIds::from_slice(&[c.id(3, "G1")?, c.id(4, "G2")?]);
     push(m, c, ElementKind::Rod, pid, nodes, ElementData::None, span)
 }
 
 /// `CONROD EID G1 G2 MID A J C NSM` (fields 1–8).
 pub fn conrod(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
-    let nodes = vec![c.id(2, "G1")?, c.id(3, "G2")?];
+    let nodes = NodeIds::from_slice(&[c.id(2, "G1")?, c.id(3, "G2")?]);
     let data = ConrodData {
         mid: c.id(4, "MID")?,
         area: c.real_or(5, "A", 0.0)?,
@@ -335,7 +331,7 @@ pub fn solid(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     let (kind, nodes) = if quadratic {
         (quad, nodes)
     } else {
-        (lin, nodes[..corners].to_vec())
+        (lin, NodeIds::from_slice(&nodes[..corners]))
     };
     let _ = eid;
     push(m, c, kind, pid, nodes, ElementData::None, span)
