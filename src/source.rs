@@ -4,6 +4,7 @@
 //! when a message is shown, from the file's line index.
 
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 /// Index of a file in a [`SourceMap`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
@@ -31,53 +32,58 @@ impl Span {
     }
 }
 
-/// One source file: its path as given (or resolved from an INCLUDE) and its bytes.
-#[derive(Debug, Clone)]
+/// One source file: its path as given (or resolved from an INCLUDE) and, when a message
+/// needs them, its bytes and line index.
+///
+/// A reader streams large files and does not keep their text: it is read again from
+/// disk the first time a message asks for a line and column (decks read from memory
+/// keep theirs).
+#[derive(Debug, Default)]
 pub struct SourceFile {
     /// Path as shown in messages.
     pub path: PathBuf,
-    /// The file's bytes (decks are ASCII, but comments may hold anything).
-    pub bytes: Vec<u8>,
-    line_starts: Vec<u32>,
+    text: OnceLock<Vec<u8>>,
+    line_starts: OnceLock<Vec<u32>>,
+}
+
+impl Clone for SourceFile {
+    fn clone(&self) -> Self {
+        let f = SourceFile { path: self.path.clone(), ..Default::default() };
+        if let Some(t) = self.text.get() {
+            let _ = f.text.set(t.clone());
+        }
+        f
+    }
 }
 
 impl SourceFile {
-    /// Wraps bytes read from `path`.
+    /// A file whose bytes are at hand.
     pub fn new(path: PathBuf, bytes: Vec<u8>) -> SourceFile {
-        SourceFile {
-            path,
-            bytes,
-            line_starts: Vec::new(),
-        }
+        let f = SourceFile { path, ..Default::default() };
+        let _ = f.text.set(bytes);
+        f
     }
 
-    fn ensure_index(&mut self) {
-        if self.line_starts.is_empty() {
-            self.line_starts.push(0);
-            for (i, &b) in self.bytes.iter().enumerate() {
-                if b == b'\n' {
-                    self.line_starts.push(i as u32 + 1);
-                }
-            }
-        }
+    /// A file that stays on disk until a message needs its text.
+    pub fn on_disk(path: PathBuf) -> SourceFile {
+        SourceFile { path, ..Default::default() }
+    }
+
+    /// The file's bytes (read from disk on first use; empty if it cannot be read).
+    pub fn bytes(&self) -> &[u8] {
+        self.text.get_or_init(|| std::fs::read(&self.path).unwrap_or_default())
+    }
+
+    fn starts(&self) -> &[u32] {
+        self.line_starts.get_or_init(|| {
+            let b = self.bytes();
+            std::iter::once(0).chain(memchr::memchr_iter(b'\n', b).map(|i| i as u32 + 1)).collect()
+        })
     }
 
     /// 1-based line and column of byte `offset` (the column counts bytes).
     pub fn line_col(&self, offset: u32) -> (usize, usize) {
-        let starts = if self.line_starts.is_empty() {
-            // Index not built: scan (used only for messages).
-            let mut line = 1;
-            let mut start = 0usize;
-            for (i, &b) in self.bytes.iter().enumerate().take(offset as usize) {
-                if b == b'\n' {
-                    line += 1;
-                    start = i + 1;
-                }
-            }
-            return (line, offset as usize - start + 1);
-        } else {
-            &self.line_starts
-        };
+        let starts = self.starts();
         let line = match starts.binary_search(&offset) {
             Ok(i) => i,
             Err(i) => i - 1,
@@ -87,16 +93,11 @@ impl SourceFile {
 
     /// The text of the line holding byte `offset`, without its line end.
     pub fn line_text(&self, offset: u32) -> String {
-        let o = (offset as usize).min(self.bytes.len());
-        let start = self.bytes[..o]
-            .iter()
-            .rposition(|&b| b == b'\n')
-            .map_or(0, |p| p + 1);
-        let end = self.bytes[o..]
-            .iter()
-            .position(|&b| b == b'\n')
-            .map_or(self.bytes.len(), |p| o + p);
-        let mut s = String::from_utf8_lossy(&self.bytes[start..end]).into_owned();
+        let bytes = self.bytes();
+        let o = (offset as usize).min(bytes.len());
+        let start = bytes[..o].iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+        let end = bytes[o..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |p| o + p);
+        let mut s = String::from_utf8_lossy(&bytes[start..end]).into_owned();
         if s.ends_with('\r') {
             s.pop();
         }
@@ -149,13 +150,6 @@ impl SourceMap {
         &self.files
     }
 
-    /// Builds the line index of every file (call before resolving many spans).
-    pub fn index_lines(&mut self) {
-        for f in &mut self.files {
-            f.ensure_index();
-        }
-    }
-
     /// The path of file `id`.
     pub fn path(&self, id: FileId) -> &Path {
         &self.files[id.0 as usize].path
@@ -184,7 +178,6 @@ mod tests {
         let span = |s| Span::new(id, s, s + 1);
         assert_eq!(map.location(span(0)).to_string(), "a.bdf:1:1");
         assert_eq!(map.location(span(4)).to_string(), "a.bdf:2:2");
-        map.index_lines();
         assert_eq!(map.location(span(4)).to_string(), "a.bdf:2:2");
         assert_eq!(map.location(span(8)).to_string(), "a.bdf:4:1");
         assert_eq!(map.file(id).line_text(5), "cde");
@@ -292,12 +285,3 @@ impl std::fmt::Display for ReadError {
 
 impl std::error::Error for ReadError {}
 
-impl SourceMap {
-    /// Replaces the bytes of file `id` (readers add a file before reading it and hand
-    /// its bytes over when done).
-    pub fn set_bytes(&mut self, id: FileId, bytes: Vec<u8>) {
-        let f = &mut self.files[id.0 as usize];
-        f.bytes = bytes;
-        f.line_starts.clear();
-    }
-}

@@ -605,3 +605,26 @@ fn conm1_point_mass_with_offset() {
     assert_relative_eq!(p.cg_model.z, 0.5, epsilon = 1e-12);
     assert!(p.inertia_cg_model.norm() < 1e-12);
 }
+
+#[test]
+fn streaming_in_small_chunks_gives_the_same_model() {
+    // chunks of a few bytes force a cut before nearly every card, replication and
+    // continuation lines included, and errors keep their file positions
+    for name in ["fixtures/all_cards.bdf", "fixtures/demo.bdf"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+        let whole = read_bdf(&path, &ReadOptions::default()).unwrap();
+        for chunk in [1, 7, 64, 300] {
+            let opts = ReadOptions { chunk_bytes: chunk, ..Default::default() };
+            let streamed = read_bdf(&path, &opts).unwrap();
+            assert_identical(&whole, &streamed);
+        }
+    }
+    let dir = tempdir("chunks");
+    let deck = dir.join("bad.bdf");
+    std::fs::write(&deck, "GRID,1,,0.,0.,0.\nGRID,2,,0.,0.,0.\n$ comment\nGRID    3               10      0.      0.\n").unwrap();
+    for chunk in [1, 5, 40] {
+        let opts = ReadOptions { chunk_bytes: chunk, ..Default::default() };
+        let e = read_bdf(&deck, &opts).unwrap_err().to_string();
+        assert!(e.contains("bad.bdf:4:25: GRID field 3 (X1)"), "{chunk}: {e}");
+    }
+}

@@ -78,7 +78,15 @@ pub struct LexError {
     pub message: String,
 }
 
-/// Line-by-line reader over one file's bytes.
+/// What a lexer carries from one chunk of a file to the next (replication).
+#[derive(Debug, Default)]
+pub struct LexState {
+    last_repl: Vec<ReplField>,
+    pending: std::collections::VecDeque<RawCard>,
+}
+
+/// Line-by-line reader over one file's bytes (or a chunk of them that ends at the start
+/// of a card).
 pub struct Lexer<'a> {
     bytes: &'a [u8],
     pos: usize,
@@ -134,6 +142,33 @@ impl<'a> Lexer<'a> {
             pending: Default::default(),
             peeked: None,
         }
+    }
+
+    /// A lexer over `bytes` that goes on from an earlier chunk's state.
+    pub fn with_state(bytes: &'a [u8], state: LexState) -> Lexer<'a> {
+        Lexer { bytes, pos: 0, last_repl: state.last_repl, pending: state.pending, peeked: None }
+    }
+
+    /// The state to hand to the lexer of the next chunk.
+    pub fn into_state(self) -> LexState {
+        LexState { last_repl: self.last_repl, pending: self.pending }
+    }
+
+    /// Makes `card` independent of this lexer's bytes (its fields get text of their own),
+    /// so that the next chunk can replicate it.
+    pub fn detach(&self, card: &mut RawCard) {
+        if card.fields.iter().all(|f| f.owned || f.start == f.end) {
+            return;
+        }
+        let mut owned = std::mem::take(&mut card.owned);
+        for f in card.fields.iter_mut() {
+            if !f.owned {
+                let s = owned.len() as u32;
+                owned.extend_from_slice(&self.bytes[f.start as usize..f.end as usize]);
+                *f = Field { start: s, end: owned.len() as u32, owned: true };
+            }
+        }
+        card.owned = owned;
     }
 
     /// The file's bytes.

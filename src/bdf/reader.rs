@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::card::Card;
 use super::cards::read_card;
-use super::lexer::{Item, Lexer, RawCard};
+use super::lexer::{Item, LexState, Lexer, RawCard};
 use crate::model::{DeckFormat, Model};
 use crate::source::{Diagnostic, FileId, ReadError, SourceFile, Span};
 use crate::units::UnitSystem;
@@ -26,6 +26,9 @@ pub struct ReadOptions {
     /// properties, materials or systems that are not in it are warnings, not errors, and
     /// node positions that cannot be resolved stay at the origin.
     pub partial: bool,
+    /// Bytes read at a time: files are streamed in chunks that end where a card starts,
+    /// so a deck is never held in memory whole (default 4 MiB).
+    pub chunk_bytes: usize,
 }
 
 impl Default for ReadOptions {
@@ -36,6 +39,7 @@ impl Default for ReadOptions {
             max_include_depth: 32,
             max_errors: 100,
             partial: false,
+            chunk_bytes: 4 << 20,
         }
     }
 }
@@ -74,8 +78,8 @@ impl Reader<'_> {
 
     /// Reads one file; `include` is the span of the INCLUDE statement that named it.
     fn read_file(&mut self, path: &Path, include: Option<Span>) {
-        let bytes = match std::fs::read(path) {
-            Ok(b) => b,
+        let file = match std::fs::File::open(path) {
+            Ok(f) => f,
             Err(e) => {
                 let msg = format!("cannot read {}: {e}", path.display());
                 match include {
@@ -87,53 +91,94 @@ impl Reader<'_> {
         };
         let canonical = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
         if self.stack.contains(&canonical) {
-            let chain: Vec<String> = self
-                .stack
-                .iter()
-                .chain(std::iter::once(&canonical))
-                .map(|p| p.display().to_string())
-                .collect();
+            let chain: Vec<String> =
+                self.stack.iter().chain(std::iter::once(&canonical)).map(|p| p.display().to_string()).collect();
             if let Some(sp) = include {
-                self.error(
-                    Diagnostic::at(sp, format!("INCLUDE cycle: {}", chain.join(" -> ")))
-                        .with_card("INCLUDE"),
-                );
+                self.error(Diagnostic::at(sp, format!("INCLUDE cycle: {}", chain.join(" -> "))).with_card("INCLUDE"));
             }
             return;
         }
         if self.stack.len() > self.opts.max_include_depth {
             if let Some(sp) = include {
                 self.error(
-                    Diagnostic::at(
-                        sp,
-                        format!(
-                            "INCLUDE nesting deeper than {} files",
-                            self.opts.max_include_depth
-                        ),
-                    )
-                    .with_card("INCLUDE"),
+                    Diagnostic::at(sp, format!("INCLUDE nesting deeper than {} files", self.opts.max_include_depth))
+                        .with_card("INCLUDE"),
                 );
             }
             return;
         }
         self.stack.push(canonical);
-        let id = self
-            .model
-            .sources
-            .add(SourceFile::new(path.to_path_buf(), Vec::new()));
-        if include.is_none() && !has_bulk_marker(&bytes) {
+        let id = self.model.sources.add(SourceFile::on_disk(path.to_path_buf()));
+        if include.is_none() && !starts_with_executive_control(path) {
             // a bare bulk-data file (an include fragment or a punch file)
             self.section = Section::Bulk;
         }
-        self.read_bytes(&bytes, id, path);
-        self.model.sources.set_bytes(id, bytes);
+        if let Err(e) = self.read_stream(file, id, path) {
+            let msg = format!("cannot read {}: {e}", path.display());
+            self.error(Diagnostic::file(path, msg));
+        }
         self.stack.pop();
     }
 
-    fn read_bytes(&mut self, bytes: &[u8], id: FileId, path: &Path) {
-        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let mut lexer = Lexer::new(bytes);
+    /// Reads a file in chunks that end where a card starts, so that a large deck is
+    /// never held in memory whole.
+    fn read_stream(&mut self, mut file: std::fs::File, id: FileId, path: &Path) -> std::io::Result<()> {
+        use std::io::Read;
+        let chunk = self.opts.chunk_bytes.max(1);
+        let mut buf: Vec<u8> = Vec::new();
+        let mut base = 0usize;
+        let mut eof = false;
+        let mut state = LexState::default();
         let mut raw = RawCard::default();
+        while !self.ended {
+            // fill up to a chunk (more if no card starts in it)
+            let mut want = chunk;
+            let cut = loop {
+                if !eof && buf.len() < want {
+                    let ask = (want - buf.len()) as u64;
+                    let n = (&mut file).take(ask).read_to_end(&mut buf)?;
+                    eof = (n as u64) < ask;
+                }
+                if eof {
+                    break buf.len();
+                }
+                match last_card_start(&buf) {
+                    Some(c) => break c,
+                    None => want = buf.len() * 2 + chunk,
+                }
+            };
+            if cut == 0 {
+                break;
+            }
+            if base + cut > u32::MAX as usize {
+                let msg = format!("{} is larger than 4 GiB, beyond what seaload reads", path.display());
+                self.error(Diagnostic::file(path, msg));
+                return Ok(());
+            }
+            state = self.read_chunk(&buf[..cut], base, id, path, state, &mut raw);
+            buf.drain(..cut);
+            base += cut;
+            if eof && buf.is_empty() {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// Reads one chunk of a file (`base`: its offset in the file), carrying the lexer's
+    /// state and the last card over from the chunk before.
+    fn read_chunk(
+        &mut self,
+        bytes: &[u8],
+        base: usize,
+        id: FileId,
+        path: &Path,
+        state: LexState,
+        raw: &mut RawCard,
+    ) -> LexState {
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let mut lexer = Lexer::with_state(bytes, state);
+        let at = |a: usize, b: usize| Span::new(id, base + a, base + b);
         while !self.ended {
             if self.section != Section::Bulk {
                 let Some(line) = lexer.next_line() else { break };
@@ -152,8 +197,7 @@ impl Reader<'_> {
                         .trim()
                         .trim_matches(['\'', '"'])
                         .to_string();
-                    let span = Span::new(id, line.start, line.end);
-                    self.include(&original, &dir, span);
+                    self.include(&original, &dir, at(line.start, line.end));
                     continue;
                 }
                 if self.section == Section::Executive && upper.starts_with("CEND") {
@@ -175,7 +219,7 @@ impl Reader<'_> {
                 }
                 continue;
             }
-            match lexer.next_item(&mut raw) {
+            match lexer.next_item(raw) {
                 Ok(None) => break,
                 Ok(Some(Item::Card)) if self.in_part => {
                     *self
@@ -185,8 +229,8 @@ impl Reader<'_> {
                         .or_insert(0) += 1;
                 }
                 Ok(Some(Item::Card)) => {
-                    let card = Card::new(&raw, &lexer);
-                    let span = Span::new(id, raw.start as usize, raw.end as usize);
+                    let card = Card::new(raw, &lexer);
+                    let span = at(raw.start as usize, raw.end as usize);
                     match read_card(&card, span, &mut self.model) {
                         Ok(true) => {}
                         Ok(false) => {
@@ -199,41 +243,33 @@ impl Reader<'_> {
                             *self.model.unsupported.entry(name.to_string()).or_insert(0) += 1
                         }
                         Err(fe) => {
-                            let at = if fe.in_file { fe.offset } else { raw.start };
-                            let mut d = Diagnostic::at(
-                                Span::new(id, at as usize, at as usize + 1),
-                                fe.message,
-                            )
-                            .with_card(card.name());
+                            let off = if fe.in_file { fe.offset } else { raw.start };
+                            let span_at = |o: usize| Span::new(id, base + o, base + o + 1);
+                            let at = off;
+                            let mut d = Diagnostic::at(span_at(at as usize), fe.message).with_card(card.name());
                             d.field = Some((fe.index, fe.name.to_string()));
                             self.error(d);
                         }
                     }
                 }
                 Ok(Some(Item::Include { path, start, end })) => {
-                    self.include(&path, &dir, Span::new(id, start as usize, end as usize));
+                    self.include(&path, &dir, at(start as usize, end as usize));
                 }
                 Ok(Some(Item::EndData { .. })) => self.ended = true,
                 Ok(Some(Item::Begin { part, start })) => {
                     if part && !self.in_part {
-                        let line = bytes[..start as usize]
-                            .iter()
-                            .filter(|&&b| b == b'\n')
-                            .count()
-                            + 1;
+                        let loc = self.model.sources.location(at(start as usize, start as usize + 1));
                         self.model.warnings.push(format!(
-                            "{}:{line}: the cards after this BEGIN line belong to a part superelement or auxiliary model; they are counted, not read",
-                            path.display()
+                            "{loc}: the cards after this BEGIN line belong to a part superelement or auxiliary model; they are counted, not read"
                         ));
                     }
                     self.in_part = part;
                 }
-                Err(e) => self.error(Diagnostic::at(
-                    Span::new(id, e.offset as usize, e.offset as usize + 1),
-                    e.message,
-                )),
+                Err(e) => self.error(Diagnostic::at(at(e.offset as usize, e.offset as usize + 1), e.message)),
             }
         }
+        lexer.detach(raw);
+        lexer.into_state()
     }
 
     fn include(&mut self, written: &str, dir: &Path, span: Span) {
@@ -262,19 +298,69 @@ impl Reader<'_> {
     }
 }
 
-/// True if the file has a `BEGIN BULK` (or `BEGIN SUPER`) line, so it starts with
-/// executive control.
+/// The offset of the last line of `buf` that surely starts a card (a letter in column 1,
+/// after a line without a quote, which might open an INCLUDE path running on), or `None`.
+fn last_card_start(buf: &[u8]) -> Option<usize> {
+    let mut end = buf.len();
+    while let Some(nl) = memchr::memrchr(b'\n', &buf[..end]) {
+        let next = nl + 1;
+        if next < buf.len() && buf[next].is_ascii_alphabetic() {
+            let line_start = memchr::memrchr(b'\n', &buf[..nl]).map_or(0, |p| p + 1);
+            let line = &buf[line_start..nl];
+            if memchr::memchr2(b'\'', b'"', line).is_none() && next > 0 {
+                return Some(next);
+            }
+        }
+        end = nl;
+    }
+    None
+}
+
+/// What one line says about where a file starts: `Some(true)` executive control
+/// (`CEND`, `BEGIN BULK`, `BEGIN SUPER`), `Some(false)` bulk data (a card seaload reads,
+/// other than PARAM, and no `=` as case control would have), `None` undecided.
+fn section_hint(line: &[u8]) -> Option<bool> {
+    let code = match memchr::memchr(b'$', line) {
+        Some(i) => &line[..i],
+        None => line,
+    };
+    let t: Vec<u8> = code.iter().skip_while(|b| **b == b' ' || **b == b'\t').take(16).map(|b| b.to_ascii_uppercase()).collect();
+    if t.starts_with(b"CEND") {
+        return Some(true);
+    }
+    if t.starts_with(b"BEGIN") && (t.windows(4).any(|w| w == b"BULK") || t.windows(5).any(|w| w == b"SUPER")) {
+        return Some(true);
+    }
+    let name_len = t.iter().position(|b| !b.is_ascii_alphanumeric()).unwrap_or(t.len());
+    let name = std::str::from_utf8(&t[..name_len]).unwrap_or("");
+    if name != "PARAM" && super::cards::is_supported(name) && memchr::memchr(b'=', code).is_none() {
+        return Some(false);
+    }
+    None
+}
+
+/// True if `bytes` begins with executive control (see [`section_hint`]).
 fn has_bulk_marker(bytes: &[u8]) -> bool {
-    bytes.split(|&b| b == b'\n').any(|l| {
-        let t: Vec<u8> = l
-            .iter()
-            .skip_while(|b| **b == b' ' || **b == b'\t')
-            .take(12)
-            .map(|b| b.to_ascii_uppercase())
-            .collect();
-        t.starts_with(b"BEGIN")
-            && (t.windows(4).any(|w| w == b"BULK") || t.windows(5).any(|w| w == b"SUPER"))
-    })
+    bytes.split(|&b| b == b'\n').find_map(section_hint).unwrap_or(false)
+}
+
+/// The same for a file on disk, read line by line only until the first hint.
+fn starts_with_executive_control(path: &Path) -> bool {
+    use std::io::BufRead;
+    let Ok(f) = std::fs::File::open(path) else { return false };
+    let mut r = std::io::BufReader::new(f);
+    let mut line = Vec::new();
+    loop {
+        line.clear();
+        match r.read_until(b'\n', &mut line) {
+            Ok(0) | Err(_) => return false,
+            Ok(_) => {
+                if let Some(h) = section_hint(&line) {
+                    return h;
+                }
+            }
+        }
+    }
 }
 
 /// Turns an INCLUDE path into a file path: logical symbols (`SYMBOL:rest`) and
@@ -378,7 +464,6 @@ fn finish(mut r: Reader) -> Result<Model, ReadError> {
         }
     }
     if !r.errors.is_empty() {
-        r.model.sources.index_lines();
         return Err(ReadError {
             sources: r.model.sources,
             diagnostics: r.errors,
@@ -405,11 +490,8 @@ pub fn read_bdf_bytes(name: &str, bytes: &[u8], opts: &ReadOptions) -> Result<Mo
     if !has_bulk_marker(bytes) {
         r.section = Section::Bulk;
     }
-    let id = r
-        .model
-        .sources
-        .add(SourceFile::new(PathBuf::from(name), Vec::new()));
-    r.read_bytes(bytes, id, Path::new(name));
-    r.model.sources.set_bytes(id, bytes.to_vec());
+    let id = r.model.sources.add(SourceFile::new(PathBuf::from(name), bytes.to_vec()));
+    let mut raw = RawCard::default();
+    r.read_chunk(bytes, 0, id, Path::new(name), LexState::default(), &mut raw);
     finish(r)
 }
