@@ -47,6 +47,8 @@ impl Format {
 }
 
 /// Grid spacing and plate placement: coordinates with realistic digits.
+// an arbitrary spacing with eight digits (that it is close to √½ does not matter)
+#[allow(clippy::approx_constant)]
 const DX: f64 = 0.707_106_78;
 const X0: f64 = 0.123_456_7;
 const Y0: f64 = 0.567_891_2;

@@ -48,7 +48,10 @@ pub struct SourceFile {
 
 impl Clone for SourceFile {
     fn clone(&self) -> Self {
-        let f = SourceFile { path: self.path.clone(), ..Default::default() };
+        let f = SourceFile {
+            path: self.path.clone(),
+            ..Default::default()
+        };
         if let Some(t) = self.text.get() {
             let _ = f.text.set(t.clone());
         }
@@ -59,25 +62,34 @@ impl Clone for SourceFile {
 impl SourceFile {
     /// A file whose bytes are at hand.
     pub fn new(path: PathBuf, bytes: Vec<u8>) -> SourceFile {
-        let f = SourceFile { path, ..Default::default() };
+        let f = SourceFile {
+            path,
+            ..Default::default()
+        };
         let _ = f.text.set(bytes);
         f
     }
 
     /// A file that stays on disk until a message needs its text.
     pub fn on_disk(path: PathBuf) -> SourceFile {
-        SourceFile { path, ..Default::default() }
+        SourceFile {
+            path,
+            ..Default::default()
+        }
     }
 
     /// The file's bytes (read from disk on first use; empty if it cannot be read).
     pub fn bytes(&self) -> &[u8] {
-        self.text.get_or_init(|| std::fs::read(&self.path).unwrap_or_default())
+        self.text
+            .get_or_init(|| std::fs::read(&self.path).unwrap_or_default())
     }
 
     fn starts(&self) -> &[u32] {
         self.line_starts.get_or_init(|| {
             let b = self.bytes();
-            std::iter::once(0).chain(memchr::memchr_iter(b'\n', b).map(|i| i as u32 + 1)).collect()
+            std::iter::once(0)
+                .chain(memchr::memchr_iter(b'\n', b).map(|i| i as u32 + 1))
+                .collect()
         })
     }
 
@@ -95,8 +107,14 @@ impl SourceFile {
     pub fn line_text(&self, offset: u32) -> String {
         let bytes = self.bytes();
         let o = (offset as usize).min(bytes.len());
-        let start = bytes[..o].iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
-        let end = bytes[o..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |p| o + p);
+        let start = bytes[..o]
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |p| p + 1);
+        let end = bytes[o..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(bytes.len(), |p| o + p);
         let mut s = String::from_utf8_lossy(&bytes[start..end]).into_owned();
         if s.ends_with('\r') {
             s.pop();
@@ -284,4 +302,3 @@ impl std::fmt::Display for ReadError {
 }
 
 impl std::error::Error for ReadError {}
-

@@ -523,7 +523,10 @@ fn non_structural_mass_sets() {
     // a set that case control does not select is ignored, and said so
     let (p, w) = total("NSM,5,PSHELL,1,3.\n", "");
     assert_eq!(p.total, 0.0);
-    assert!(w.iter().any(|w| w.contains("not selected by case control")), "{w:?}");
+    assert!(
+        w.iter().any(|w| w.contains("not selected by case control")),
+        "{w:?}"
+    );
 }
 
 #[test]
@@ -578,7 +581,9 @@ fn coordinate_system_chains_and_spherical_grids() {
     assert_relative_eq!(r.x, -1.0, epsilon = 1e-12);
     assert_relative_eq!(r.z, 5.0, epsilon = 1e-12);
     // a CORD1R through grids in another system
-    let m = read("GRID,1,,1.,1.,1.\nGRID,2,,1.,1.,2.\nGRID,3,,2.,1.,1.\nCORD1R,7,1,2,3\nGRID,4,7,1.,0.,0.\n");
+    let m = read(
+        "GRID,1,,1.,1.,1.\nGRID,2,,1.,1.,2.\nGRID,3,,2.,1.,1.\nCORD1R,7,1,2,3\nGRID,4,7,1.,0.,0.\n",
+    );
     let p = m.node(4).unwrap().position_model;
     assert_relative_eq!(p.x, 2.0, epsilon = 1e-12);
     assert_relative_eq!(p.y, 1.0, epsilon = 1e-12);
@@ -614,7 +619,10 @@ fn streaming_in_small_chunks_gives_the_same_model() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
         let whole = read_bdf(&path, &ReadOptions::default()).unwrap();
         for chunk in [1, 7, 64, 300] {
-            let opts = ReadOptions { chunk_bytes: chunk, ..Default::default() };
+            let opts = ReadOptions {
+                chunk_bytes: chunk,
+                ..Default::default()
+            };
             let streamed = read_bdf(&path, &opts).unwrap();
             assert_identical(&whole, &streamed);
         }
@@ -623,8 +631,14 @@ fn streaming_in_small_chunks_gives_the_same_model() {
     let deck = dir.join("bad.bdf");
     std::fs::write(&deck, "GRID,1,,0.,0.,0.\nGRID,2,,0.,0.,0.\n$ comment\nGRID    3               10      0.      0.\n").unwrap();
     for chunk in [1, 5, 40] {
-        let opts = ReadOptions { chunk_bytes: chunk, ..Default::default() };
+        let opts = ReadOptions {
+            chunk_bytes: chunk,
+            ..Default::default()
+        };
         let e = read_bdf(&deck, &opts).unwrap_err().to_string();
-        assert!(e.contains("bad.bdf:4:25: GRID field 3 (X1)"), "{chunk}: {e}");
+        assert!(
+            e.contains("bad.bdf:4:25: GRID field 3 (X1)"),
+            "{chunk}: {e}"
+        );
     }
 }

@@ -146,12 +146,21 @@ impl<'a> Lexer<'a> {
 
     /// A lexer over `bytes` that goes on from an earlier chunk's state.
     pub fn with_state(bytes: &'a [u8], state: LexState) -> Lexer<'a> {
-        Lexer { bytes, pos: 0, last_repl: state.last_repl, pending: state.pending, peeked: None }
+        Lexer {
+            bytes,
+            pos: 0,
+            last_repl: state.last_repl,
+            pending: state.pending,
+            peeked: None,
+        }
     }
 
     /// The state to hand to the lexer of the next chunk.
     pub fn into_state(self) -> LexState {
-        LexState { last_repl: self.last_repl, pending: self.pending }
+        LexState {
+            last_repl: self.last_repl,
+            pending: self.pending,
+        }
     }
 
     /// Makes `card` independent of this lexer's bytes (its fields get text of their own),
@@ -165,7 +174,11 @@ impl<'a> Lexer<'a> {
             if !f.owned {
                 let s = owned.len() as u32;
                 owned.extend_from_slice(&self.bytes[f.start as usize..f.end as usize]);
-                *f = Field { start: s, end: owned.len() as u32, owned: true };
+                *f = Field {
+                    start: s,
+                    end: owned.len() as u32,
+                    owned: true,
+                };
             }
         }
         card.owned = owned;
@@ -201,9 +214,20 @@ impl<'a> Lexer<'a> {
             Some(i) => (start + i, start + i + 1),
             None => (self.bytes.len(), self.bytes.len()),
         };
-        let end = if end > start && self.bytes[end - 1] == b'\r' { end - 1 } else { end };
+        let end = if end > start && self.bytes[end - 1] == b'\r' {
+            end - 1
+        } else {
+            end
+        };
         let code_end = memchr::memchr(b'$', &self.bytes[start..end]).map_or(end, |i| start + i);
-        Some((Line { start, end, code_end }, next))
+        Some((
+            Line {
+                start,
+                end,
+                code_end,
+            },
+            next,
+        ))
     }
 
     /// The next line without consuming it.
@@ -216,7 +240,10 @@ impl<'a> Lexer<'a> {
 
     /// The content of a line before any `$` comment.
     fn content(&self, line: Line) -> Line {
-        Line { end: line.code_end, ..line }
+        Line {
+            end: line.code_end,
+            ..line
+        }
     }
 
     fn is_blank(&self, l: Line) -> bool {
@@ -254,7 +281,11 @@ impl<'a> Lexer<'a> {
     fn split_line(&self, l: Line, out: &mut Vec<Field>) -> (usize, usize) {
         let b = self.bytes;
         let text = &b[l.start..l.end];
-        let field = |(s, e): (usize, usize)| Field { start: s as u32, end: e as u32, owned: false };
+        let field = |(s, e): (usize, usize)| Field {
+            start: s as u32,
+            end: e as u32,
+            owned: false,
+        };
         // one scan finds what decides the format: a comma (free field) or a tab
         let (comma, tab) = match memchr::memchr2(b',', b'\t', text) {
             None => (false, false),
@@ -264,20 +295,17 @@ impl<'a> Lexer<'a> {
         if comma {
             // free field: the head, then data fields straight into `out`
             let before = out.len();
-            let mut head = None;
-            let mut seg_start = l.start;
-            for i in l.start..=l.end {
-                if i == l.end || b[i] == b',' {
-                    let r = trim(b, seg_start, i);
-                    if head.is_none() {
-                        head = Some(r);
-                    } else {
-                        out.push(field(r));
-                    }
-                    seg_start = i + 1;
+            let first = memchr::memchr(b',', text).unwrap_or(text.len());
+            let head = trim(b, l.start, l.start + first);
+            let mut seg_start = l.start + first + 1;
+            for (k, &ch) in text[first + 1..].iter().enumerate() {
+                if ch == b',' {
+                    let end = l.start + first + 1 + k;
+                    out.push(field(trim(b, seg_start, end)));
+                    seg_start = end + 1;
                 }
             }
-            let head = head.unwrap_or((l.start, l.start));
+            out.push(field(trim(b, seg_start, l.end)));
             let large = memchr::memchr(b'*', &b[head.0..head.1]).is_some();
             let per_line = if large { 4 } else { 8 };
             // a line of exactly 10 fields (6 for large) ends with a continuation marker
@@ -297,7 +325,11 @@ impl<'a> Lexer<'a> {
                 let s = (8 + k * width).min(end);
                 let e = (8 + (k + 1) * width).min(end);
                 let (s, e) = trim(b, l.start + s, l.start + e);
-                out.push(if s == e { Field::default() } else { field((s, e)) });
+                out.push(if s == e {
+                    Field::default()
+                } else {
+                    field((s, e))
+                });
             }
             pad(out, before, count);
             return trim(b, l.start, l.start + text.len().min(8));
@@ -307,7 +339,11 @@ impl<'a> Lexer<'a> {
         let mut col = 0usize;
         for (i, &c) in text.iter().enumerate() {
             let this = col;
-            col = if c == b'\t' { (col / 8 + 1) * 8 } else { col + 1 };
+            col = if c == b'\t' {
+                (col / 8 + 1) * 8
+            } else {
+                col + 1
+            };
             if this >= 72 {
                 break;
             }
@@ -322,10 +358,18 @@ impl<'a> Lexer<'a> {
             r.1 = l.start + i + 1;
         }
         for r in ranges.iter().skip(1).take(count) {
-            out.push(if r.0 == usize::MAX { Field::default() } else { field(*r) });
+            out.push(if r.0 == usize::MAX {
+                Field::default()
+            } else {
+                field(*r)
+            });
         }
         pad(out, before, count);
-        if ranges[0].0 == usize::MAX { (l.start, l.start) } else { ranges[0] }
+        if ranges[0].0 == usize::MAX {
+            (l.start, l.start)
+        } else {
+            ranges[0]
+        }
     }
 
     /// Reads the next bulk-data item. Blank and comment lines are skipped. `None` at the
@@ -350,7 +394,8 @@ impl<'a> Lexer<'a> {
                 .unwrap_or(0);
             let t = &text[lead..];
             let keyword = matches!(t[0].to_ascii_uppercase(), b'I' | b'E' | b'B');
-            if keyword && starts_with_ci(t, b"INCLUDE")
+            if keyword
+                && starts_with_ci(t, b"INCLUDE")
                 && t.get(7)
                     .is_none_or(|&b| b == b' ' || b == b'\t' || b == b'\'' || b == b'"')
             {
@@ -361,7 +406,10 @@ impl<'a> Lexer<'a> {
                     start: (c.start + lead) as u32,
                 }));
             }
-            if keyword && starts_with_ci(t, b"BEGIN") && t.get(5).is_some_and(|&b| b == b' ' || b == b'\t') {
+            if keyword
+                && starts_with_ci(t, b"BEGIN")
+                && t.get(5).is_some_and(|&b| b == b' ' || b == b'\t')
+            {
                 let up = t.to_ascii_uppercase();
                 let has = |w: &[u8]| up.windows(w.len()).any(|x| x == w);
                 let part = has(b"SUPER")
@@ -400,9 +448,9 @@ impl<'a> Lexer<'a> {
                 owned: false,
             };
             card.name.clear();
-            for &b in &self.bytes[hs..name_end] {
-                card.name.push(b.to_ascii_uppercase() as char);
-            }
+            card.name
+                .push_str(&String::from_utf8_lossy(&self.bytes[hs..name_end]));
+            card.name.make_ascii_uppercase();
             if !self.bytes[hs..name_end]
                 .first()
                 .is_some_and(|b| b.is_ascii_alphabetic())

@@ -91,24 +91,40 @@ impl Reader<'_> {
         };
         let canonical = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
         if self.stack.contains(&canonical) {
-            let chain: Vec<String> =
-                self.stack.iter().chain(std::iter::once(&canonical)).map(|p| p.display().to_string()).collect();
+            let chain: Vec<String> = self
+                .stack
+                .iter()
+                .chain(std::iter::once(&canonical))
+                .map(|p| p.display().to_string())
+                .collect();
             if let Some(sp) = include {
-                self.error(Diagnostic::at(sp, format!("INCLUDE cycle: {}", chain.join(" -> "))).with_card("INCLUDE"));
+                self.error(
+                    Diagnostic::at(sp, format!("INCLUDE cycle: {}", chain.join(" -> ")))
+                        .with_card("INCLUDE"),
+                );
             }
             return;
         }
         if self.stack.len() > self.opts.max_include_depth {
             if let Some(sp) = include {
                 self.error(
-                    Diagnostic::at(sp, format!("INCLUDE nesting deeper than {} files", self.opts.max_include_depth))
-                        .with_card("INCLUDE"),
+                    Diagnostic::at(
+                        sp,
+                        format!(
+                            "INCLUDE nesting deeper than {} files",
+                            self.opts.max_include_depth
+                        ),
+                    )
+                    .with_card("INCLUDE"),
                 );
             }
             return;
         }
         self.stack.push(canonical);
-        let id = self.model.sources.add(SourceFile::on_disk(path.to_path_buf()));
+        let id = self
+            .model
+            .sources
+            .add(SourceFile::on_disk(path.to_path_buf()));
         if include.is_none() && !starts_with_executive_control(path) {
             // a bare bulk-data file (an include fragment or a punch file)
             self.section = Section::Bulk;
@@ -122,7 +138,12 @@ impl Reader<'_> {
 
     /// Reads a file in chunks that end where a card starts, so that a large deck is
     /// never held in memory whole.
-    fn read_stream(&mut self, mut file: std::fs::File, id: FileId, path: &Path) -> std::io::Result<()> {
+    fn read_stream(
+        &mut self,
+        mut file: std::fs::File,
+        id: FileId,
+        path: &Path,
+    ) -> std::io::Result<()> {
         use std::io::Read;
         let chunk = self.opts.chunk_bytes.max(1);
         let mut buf: Vec<u8> = Vec::new();
@@ -151,7 +172,10 @@ impl Reader<'_> {
                 break;
             }
             if base + cut > u32::MAX as usize {
-                let msg = format!("{} is larger than 4 GiB, beyond what seaload reads", path.display());
+                let msg = format!(
+                    "{} is larger than 4 GiB, beyond what seaload reads",
+                    path.display()
+                );
                 self.error(Diagnostic::file(path, msg));
                 return Ok(());
             }
@@ -246,7 +270,8 @@ impl Reader<'_> {
                             let off = if fe.in_file { fe.offset } else { raw.start };
                             let span_at = |o: usize| Span::new(id, base + o, base + o + 1);
                             let at = off;
-                            let mut d = Diagnostic::at(span_at(at as usize), fe.message).with_card(card.name());
+                            let mut d = Diagnostic::at(span_at(at as usize), fe.message)
+                                .with_card(card.name());
                             d.field = Some((fe.index, fe.name.to_string()));
                             self.error(d);
                         }
@@ -258,14 +283,20 @@ impl Reader<'_> {
                 Ok(Some(Item::EndData { .. })) => self.ended = true,
                 Ok(Some(Item::Begin { part, start })) => {
                     if part && !self.in_part {
-                        let loc = self.model.sources.location(at(start as usize, start as usize + 1));
+                        let loc = self
+                            .model
+                            .sources
+                            .location(at(start as usize, start as usize + 1));
                         self.model.warnings.push(format!(
                             "{loc}: the cards after this BEGIN line belong to a part superelement or auxiliary model; they are counted, not read"
                         ));
                     }
                     self.in_part = part;
                 }
-                Err(e) => self.error(Diagnostic::at(at(e.offset as usize, e.offset as usize + 1), e.message)),
+                Err(e) => self.error(Diagnostic::at(
+                    at(e.offset as usize, e.offset as usize + 1),
+                    e.message,
+                )),
             }
         }
         lexer.detach(raw);
@@ -324,14 +355,24 @@ fn section_hint(line: &[u8]) -> Option<bool> {
         Some(i) => &line[..i],
         None => line,
     };
-    let t: Vec<u8> = code.iter().skip_while(|b| **b == b' ' || **b == b'\t').take(16).map(|b| b.to_ascii_uppercase()).collect();
+    let t: Vec<u8> = code
+        .iter()
+        .skip_while(|b| **b == b' ' || **b == b'\t')
+        .take(16)
+        .map(|b| b.to_ascii_uppercase())
+        .collect();
     if t.starts_with(b"CEND") {
         return Some(true);
     }
-    if t.starts_with(b"BEGIN") && (t.windows(4).any(|w| w == b"BULK") || t.windows(5).any(|w| w == b"SUPER")) {
+    if t.starts_with(b"BEGIN")
+        && (t.windows(4).any(|w| w == b"BULK") || t.windows(5).any(|w| w == b"SUPER"))
+    {
         return Some(true);
     }
-    let name_len = t.iter().position(|b| !b.is_ascii_alphanumeric()).unwrap_or(t.len());
+    let name_len = t
+        .iter()
+        .position(|b| !b.is_ascii_alphanumeric())
+        .unwrap_or(t.len());
     let name = std::str::from_utf8(&t[..name_len]).unwrap_or("");
     if name != "PARAM" && super::cards::is_supported(name) && memchr::memchr(b'=', code).is_none() {
         return Some(false);
@@ -341,13 +382,18 @@ fn section_hint(line: &[u8]) -> Option<bool> {
 
 /// True if `bytes` begins with executive control (see [`section_hint`]).
 fn has_bulk_marker(bytes: &[u8]) -> bool {
-    bytes.split(|&b| b == b'\n').find_map(section_hint).unwrap_or(false)
+    bytes
+        .split(|&b| b == b'\n')
+        .find_map(section_hint)
+        .unwrap_or(false)
 }
 
 /// The same for a file on disk, read line by line only until the first hint.
 fn starts_with_executive_control(path: &Path) -> bool {
     use std::io::BufRead;
-    let Ok(f) = std::fs::File::open(path) else { return false };
+    let Ok(f) = std::fs::File::open(path) else {
+        return false;
+    };
     let mut r = std::io::BufReader::new(f);
     let mut line = Vec::new();
     loop {
@@ -490,7 +536,10 @@ pub fn read_bdf_bytes(name: &str, bytes: &[u8], opts: &ReadOptions) -> Result<Mo
     if !has_bulk_marker(bytes) {
         r.section = Section::Bulk;
     }
-    let id = r.model.sources.add(SourceFile::new(PathBuf::from(name), bytes.to_vec()));
+    let id = r
+        .model
+        .sources
+        .add(SourceFile::new(PathBuf::from(name), bytes.to_vec()));
     let mut raw = RawCard::default();
     r.read_chunk(bytes, 0, id, Path::new(name), LexState::default(), &mut raw);
     finish(r)

@@ -16,7 +16,11 @@ impl Model {
     pub fn resolve_geometry(&mut self) -> Vec<Diagnostic> {
         let mut problems = Vec::new();
         let mut done_coord: HashMap<Id, usize> = HashMap::new();
-        if self.node_slot(self.nodes.first().map_or(0, |n| n.id)).is_none() && !self.nodes.is_empty() {
+        if self
+            .node_slot(self.nodes.first().map_or(0, |n| n.id))
+            .is_none()
+            && !self.nodes.is_empty()
+        {
             // indices not built yet (duplicates are check_references' business)
             self.build_indices();
         }
@@ -59,9 +63,7 @@ impl Model {
                         let mut missing = None;
                         for (k, gid) in g.iter().enumerate() {
                             match self.node_slot(*gid) {
-                                Some(ni) if node_done[ni] => {
-                                    pts[k] = self.nodes[ni].position_model
-                                }
+                                Some(ni) if node_done[ni] => pts[k] = self.nodes[ni].position_model,
                                 Some(_) => ready = false,
                                 None => missing = Some(*gid),
                             }

@@ -281,7 +281,10 @@ impl NodeIds {
         if ids.len() <= 10 {
             let mut a = [0; 10];
             a[..ids.len()].copy_from_slice(ids);
-            NodeIds::Inline { len: ids.len() as u8, ids: a }
+            NodeIds::Inline {
+                len: ids.len() as u8,
+                ids: a,
+            }
         } else {
             NodeIds::Heap(ids.into())
         }
@@ -610,7 +613,11 @@ impl IdIndex {
 
     /// Indexes `ids` (positions in their vector); repeated ids go to `dups` as
     /// (kind, id, every position), the first position being the one indexed.
-    fn build(ids: &[Id], kind: &'static str, dups: &mut Vec<(&'static str, Id, Vec<usize>)>) -> IdIndex {
+    fn build(
+        ids: &[Id],
+        kind: &'static str,
+        dups: &mut Vec<(&'static str, Id, Vec<usize>)>,
+    ) -> IdIndex {
         let mut extra: BTreeMap<Id, Vec<usize>> = BTreeMap::new();
         let max = ids.iter().copied().max().unwrap_or(0) as usize;
         let index = if max <= 4 * ids.len() + 1024 {
@@ -620,7 +627,10 @@ impl IdIndex {
                 if *slot == Self::NONE {
                     *slot = i as u32;
                 } else {
-                    extra.entry(id).or_insert_with(|| vec![*slot as usize]).push(i);
+                    extra
+                        .entry(id)
+                        .or_insert_with(|| vec![*slot as usize])
+                        .push(i);
                 }
             }
             IdIndex::Dense(table)
@@ -628,7 +638,10 @@ impl IdIndex {
             let mut map: HashMap<Id, u32> = HashMap::with_capacity(ids.len());
             for (i, &id) in ids.iter().enumerate() {
                 if let Some(&first) = map.get(&id) {
-                    extra.entry(id).or_insert_with(|| vec![first as usize]).push(i);
+                    extra
+                        .entry(id)
+                        .or_insert_with(|| vec![first as usize])
+                        .push(i);
                 } else {
                     map.insert(id, i as u32);
                 }
@@ -641,7 +654,11 @@ impl IdIndex {
 
     fn get(&self, id: Id) -> Option<usize> {
         match self {
-            IdIndex::Dense(t) => t.get(id as usize).copied().filter(|&i| i != Self::NONE).map(|i| i as usize),
+            IdIndex::Dense(t) => t
+                .get(id as usize)
+                .copied()
+                .filter(|&i| i != Self::NONE)
+                .map(|i| i as usize),
             IdIndex::Sparse(m) => m.get(&id).map(|&i| i as usize),
         }
     }
@@ -812,6 +829,10 @@ impl Model {
         let inertia = u.inertia_kg_m2() * w;
         let force = u.force_n();
         let accel = u.acceleration_m_s2();
+        if l == 1.0 && m == 1.0 && force == 1.0 {
+            // SI deck without WTMASS: nothing to scale
+            return;
+        }
 
         let scale3 = |x: &mut [f64; 3]| x.iter_mut().for_each(|v| *v *= l);
         let scale_pos = |kind: CoordKind, x: &mut [f64; 3]| match kind {

@@ -3,8 +3,8 @@
 use crate::bdf::card::{Card, FieldResult};
 use crate::bdf::number::Number;
 use crate::model::{
-    ConrodData, Element, ElementCard, ElementData, ElementKind, Id, LineData, Model, NodeIds, Orientation,
-    ShellData, ThetaOrMcid,
+    ConrodData, Element, ElementCard, ElementData, ElementKind, Id, LineData, Model, NodeIds,
+    Orientation, ShellData, ThetaOrMcid,
 };
 use crate::source::Span;
 
@@ -37,7 +37,11 @@ const G_NAMES: [&str; 20] = [
 fn grids(c: &Card, first: usize, count: usize, required: usize) -> FieldResult<NodeIds> {
     let mut ids = [0; 20];
     for k in 0..count {
-        ids[k] = if k < required { c.id(first + k, G_NAMES[k])? } else { c.id_or(first + k, G_NAMES[k], 0)? };
+        ids[k] = if k < required {
+            c.id(first + k, G_NAMES[k])?
+        } else {
+            c.id_or(first + k, G_NAMES[k], 0)?
+        };
     }
     Ok(NodeIds::from_slice(&ids[..count]))
 }
