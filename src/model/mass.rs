@@ -661,13 +661,16 @@ fn line_mass(
     };
     // ∫ μ ds and ∫ s μ ds by the trapezoid of each linear piece (exact)
     let (mut m0, mut m1) = (0.0, 0.0);
-    let mut prev = (0.0, stations[0].1);
-    let mut pts = stations.clone();
-    if pts.last().map(|p| p.0) != Some(1.0) {
-        let last = pts.last().unwrap().1;
-        pts.push((1.0, last));
-    }
-    for &(s, mu) in &pts {
+    let (Some(&(_, first)), Some(&(x_last, last))) = (stations.first(), stations.last()) else {
+        return Ok(());
+    };
+    // constant beyond the first and last stations
+    let ends = [(0.0, first), (1.0, last)];
+    let pts = std::iter::once(ends[0])
+        .chain(stations.iter().copied())
+        .chain((x_last < 1.0).then_some(ends[1]));
+    let mut prev = ends[0];
+    for (s, mu) in pts {
         let (s0, mu0) = prev;
         let h = s - s0;
         if h > 0.0 {

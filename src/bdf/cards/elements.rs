@@ -322,7 +322,6 @@ pub fn conrod(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
 /// `CPYRAM EID PID G1 … G13` (grids from field 3). The linear or quadratic kind follows
 /// from the number of grids given.
 pub fn solid(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
-    let eid = c.id(1, "EID")?;
     let pid = c.id(2, "PID")?;
     let (corners, max, lin, quad) = match c.name() {
         "CHEXA" => (8, 20, ElementKind::Hexa8, ElementKind::Hexa20),
@@ -337,6 +336,5 @@ pub fn solid(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     } else {
         (lin, NodeIds::from_slice(&nodes[..corners]))
     };
-    let _ = eid;
     push(m, c, kind, pid, nodes, ElementData::None, span)
 }
