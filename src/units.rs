@@ -104,6 +104,87 @@ impl fmt::Display for UnitSystem {
     }
 }
 
+/// The SI value of one deck unit of each kind of quantity, with `PARAM,WTMASS` folded
+/// into the mass units: what a reader multiplies by and a writer divides by.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SiFactors {
+    /// Length (m).
+    pub length: f64,
+    /// Mass input (kg), WTMASS included.
+    pub mass: f64,
+    /// Mass moment of inertia input (kg·m²), WTMASS included.
+    pub inertia: f64,
+    /// Mass density input (kg/m³), WTMASS included.
+    pub density: f64,
+    /// Force (N).
+    pub force: f64,
+    /// Acceleration (m/s²).
+    pub acceleration: f64,
+}
+
+impl SiFactors {
+    /// The factors of `units` with mass inputs scaled by `wtmass`.
+    pub fn new(units: UnitSystem, wtmass: f64) -> SiFactors {
+        SiFactors {
+            length: units.length_m,
+            mass: units.mass_kg * wtmass,
+            inertia: units.inertia_kg_m2() * wtmass,
+            density: units.density_kg_m3() * wtmass,
+            force: units.force_n(),
+            acceleration: units.acceleration_m_s2(),
+        }
+    }
+
+    /// True when every factor is 1 (an SI deck without WTMASS).
+    pub fn is_identity(&self) -> bool {
+        [
+            self.length,
+            self.mass,
+            self.inertia,
+            self.density,
+            self.force,
+            self.acceleration,
+        ]
+        .iter()
+        .all(|&f| f == 1.0)
+    }
+
+    /// Area (m²).
+    pub fn area(&self) -> f64 {
+        self.length * self.length
+    }
+
+    /// Mass per area (kg/m²).
+    pub fn area_mass(&self) -> f64 {
+        self.mass / self.area()
+    }
+
+    /// Mass per length (kg/m).
+    pub fn line_mass(&self) -> f64 {
+        self.mass / self.length
+    }
+
+    /// Moment (N·m).
+    pub fn moment(&self) -> f64 {
+        self.force * self.length
+    }
+
+    /// Stress or modulus (Pa).
+    pub fn stress(&self) -> f64 {
+        self.force / self.area()
+    }
+
+    /// Entry (r, c) of a 6×6 mass matrix, translations 0–2 then rotations 3–5: kg, kg·m
+    /// or kg·m².
+    pub fn mass_matrix(&self, r: usize, c: usize) -> f64 {
+        match (r < 3, c < 3) {
+            (true, true) => self.mass,
+            (false, false) => self.inertia,
+            _ => self.mass * self.length,
+        }
+    }
+}
+
 /// A unit-system name that is not one of [`UnitSystem::ALL`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("unknown unit system {name:?}: expected one of m-kg-s, mm-t-s, mm-kg-s, m-t-s, in-lbf-s")]

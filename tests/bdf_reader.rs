@@ -476,6 +476,11 @@ fn every_card_survives_a_round_trip() {
         assert_identical(&m, &back);
         assert_same(&m, &back, 1e-12);
     }
+    // in other unit systems every value is scaled on reading and back on writing
+    for units in [UnitSystem::MM_T_S, UnitSystem::IN_LBF_S] {
+        let m = read_bdf(&fixture, &ReadOptions { units, ..Default::default() }).unwrap();
+        assert_same(&m, &round_trip(&m, FieldWidth::Large), 1e-12);
+    }
 }
 
 #[test]

@@ -11,7 +11,8 @@
 use std::io::{self, Write};
 
 use crate::model::{
-    CoordDef, ElementData, LoadCard, Model, Orientation, PointMassKind, ThetaOrMcid,
+    CoordDef, CoordKind, ElementData, LoadCard, Model, Orientation, PointMassKind, ThetaOrMcid,
+    lower_triangle_6,
 };
 
 /// Field width of the written deck.
@@ -258,23 +259,12 @@ fn emit(out: &mut impl Write, name: &str, fields: &[String], w: FieldWidth) -> i
 /// Writes the bulk data of `model` (ending in ENDDATA) in its own unit system.
 pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Result<()> {
     let u = model.units;
-    let l = u.length_m;
-    let wt = model.params.wtmass;
-    let mass = u.mass_kg * wt;
-    let inertia = u.inertia_kg_m2() * wt;
-    let line_mass = mass / l;
-    let area_mass = mass / (l * l);
-    let force = u.force_n();
-    let accel = u.acceleration_m_s2();
+    let f = model.si_factors();
+    let l = f.length;
     let cw = w.columns();
-    let angle_kind = |cp: u32| model.coord(cp).map(|c| c.kind);
-    let pos_out = |kind: Option<crate::model::CoordKind>, x: [f64; 3]| -> [f64; 3] {
-        use crate::model::CoordKind::*;
-        match kind.unwrap_or(Rectangular) {
-            Rectangular => [x[0] / l, x[1] / l, x[2] / l],
-            Cylindrical => [x[0] / l, x[1], x[2] / l],
-            Spherical => [x[0] / l, x[1], x[2]],
-        }
+    let pos_out = |cp: u32, x: [f64; 3]| -> [f64; 3] {
+        let kind = model.coord(cp).map_or(CoordKind::Rectangular, |c| c.kind);
+        [0, 1, 2].map(|i| x[i] / kind.coordinate_factor(i, l))
     };
 
     writeln!(
@@ -301,7 +291,7 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
         match &cs.def {
             CoordDef::Points { rid, a, b, c: cc } => {
                 c.int_or_blank(*rid as i64, 0);
-                let k = angle_kind(*rid);
+                let k = *rid;
                 for p in [a, b] {
                     for v in pos_out(k, *p) {
                         c.real(v, cw);
@@ -323,7 +313,7 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
     for n in &model.nodes {
         let mut c = CardOut::new();
         c.int(n.id as i64).int_or_blank(n.cp as i64, 0);
-        for v in pos_out(angle_kind(n.cp), n.x_input) {
+        for v in pos_out(n.cp, n.x_input) {
             c.real(v, cw);
         }
         c.int_or_blank(n.cd as i64, 0);
@@ -446,10 +436,10 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
                 c.int(e.nodes[0] as i64)
                     .int(e.nodes[1] as i64)
                     .int(d.mid as i64);
-                c.real(d.area / (l * l), cw)
-                    .real(d.j / l.powi(4), cw)
+                c.real(d.area / f.area(), cw)
+                    .real(d.j / (f.area() * f.area()), cw)
                     .real(d.c / l, cw)
-                    .real(d.nsm / line_mass, cw);
+                    .real(d.nsm / f.line_mass(), cw);
             }
             ElementData::None => {
                 c.int(e.pid as i64);
@@ -482,7 +472,7 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
             } => {
                 c.int(pm.node as i64)
                     .int_or_blank(*cid, 0)
-                    .real(mm / mass, cw);
+                    .real(mm / f.mass, cw);
                 for x in offset {
                     if *x == 0.0 {
                         c.blank()
@@ -493,24 +483,15 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
                 if i.iter().any(|v| *v != 0.0) {
                     c.next_line();
                     for v in i {
-                        c.real(v / inertia, cw);
+                        c.real(v / f.inertia, cw);
                     }
                 }
                 emit(out, "CONM2", &c.fields, w)?;
             }
             PointMassKind::Conm1 { cid, m } => {
                 c.int(pm.node as i64).int_or_blank(*cid as i64, 0);
-                let mut k = 0;
-                for r in 0..6 {
-                    for col in 0..=r {
-                        let f = match (r < 3, col < 3) {
-                            (true, true) => mass,
-                            (false, false) => inertia,
-                            _ => mass * l,
-                        };
-                        c.real(m[k] / f, cw);
-                        k += 1;
-                    }
+                for (k, (r, col)) in lower_triangle_6().enumerate() {
+                    c.real(m[k] / f.mass_matrix(r, col), cw);
                 }
                 emit(out, "CONM1", &c.fields, w)?;
             }
@@ -520,8 +501,8 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
                 g2,
                 c2,
             } => {
-                let f = if *c1 >= 4 { inertia } else { mass };
-                c.real(mm / f, cw)
+                let unit = if *c1 >= 4 { f.inertia } else { f.mass };
+                c.real(mm / unit, cw)
                     .int_or_blank(pm.node as i64, 0)
                     .int_or_blank(*c1 as i64, 0);
                 c.int_or_blank(*g2 as i64, 0).int_or_blank(*c2 as i64, 0);
@@ -530,16 +511,7 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
         }
     }
     for n in &model.nsm {
-        let per = if n.card.starts_with("NSML") {
-            mass
-        } else if matches!(
-            &*n.target,
-            "PBAR" | "PBARL" | "PBEAM" | "PBEAML" | "PROD" | "CONROD" | "CBAR" | "CBEAM" | "CROD"
-        ) {
-            line_mass
-        } else {
-            area_mass
-        };
+        let per = n.unit(&f);
         let mut c = CardOut::new();
         c.int(n.sid as i64).text(&n.target);
         if n.card == "NSM" || n.card == "NSML" {
@@ -583,13 +555,13 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
                 sid,
                 g,
                 cid,
-                f,
+                f: fv,
                 n,
             } => {
                 c.int(*sid as i64)
                     .int(*g as i64)
                     .int_or_blank(*cid as i64, 0);
-                c.real(f / if *moment { force * l } else { force }, cw);
+                c.real(fv / if *moment { f.moment() } else { f.force }, cw);
                 for x in n {
                     c.real(*x, cw);
                 }
@@ -598,7 +570,7 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
             LoadCard::Grav { sid, cid, a, n, mb } => {
                 c.int(*sid as i64)
                     .int_or_blank(*cid as i64, 0)
-                    .real(a / accel, cw);
+                    .real(a / f.acceleration, cw);
                 for x in n {
                     c.real(*x, cw);
                 }

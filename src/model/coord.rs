@@ -18,6 +18,17 @@ pub enum CoordKind {
 }
 
 impl CoordKind {
+    /// The factor of coordinate `i` of a point in a system of this kind when lengths
+    /// scale by `length`: lengths scale, angles (degrees) do not.
+    pub fn coordinate_factor(self, i: usize, length: f64) -> f64 {
+        let angle = match self {
+            CoordKind::Rectangular => false,
+            CoordKind::Cylindrical => i == 1,
+            CoordKind::Spherical => i > 0,
+        };
+        if angle { 1.0 } else { length }
+    }
+
     /// The letter of the Nastran card (`R`, `C`, `S`).
     pub fn letter(self) -> char {
         match self {

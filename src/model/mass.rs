@@ -309,6 +309,17 @@ fn nsm_per_element(
     extra
 }
 
+/// The corner pairs whose edges the mid-side nodes of a quadratic element sit on, in
+/// Nastran's order.
+fn midside_edges(kind: ElementKind) -> &'static [(usize, usize)] {
+    match kind {
+        ElementKind::Tria6 => &[(0, 1), (1, 2), (2, 0)],
+        ElementKind::Quad8 => &[(0, 1), (1, 2), (2, 3), (3, 0)],
+        ElementKind::Tetra10 => &[(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)],
+        _ => &[],
+    }
+}
+
 fn node_positions(model: &Model, e: &Element, count: usize) -> Result<ElementMass, MassError> {
     let mut corners = Vec::with_capacity(count);
     let mut ids = Vec::with_capacity(count);
@@ -330,12 +341,7 @@ fn node_positions(model: &Model, e: &Element, count: usize) -> Result<ElementMas
         ids.push(0);
     }
     // virtual mid-side nodes at edge midpoints
-    let edges: &[(usize, usize)] = match e.kind {
-        ElementKind::Tria6 => &[(0, 1), (1, 2), (2, 0)],
-        ElementKind::Quad8 => &[(0, 1), (1, 2), (2, 3), (3, 0)],
-        ElementKind::Tetra10 => &[(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)],
-        _ => &[],
-    };
+    let edges = midside_edges(e.kind);
     let first_mid = e.kind.corners();
     for (k, &(a, b)) in edges.iter().enumerate() {
         if ids[first_mid + k] == 0 {
@@ -473,12 +479,7 @@ pub fn mass_model(model: &Model) -> Result<MassModel, MassError> {
         let total: f64 = masses.iter().sum();
         *out.breakdown.entry(e.card.name()).or_insert(0.0) += total;
         // virtual nodes: split to the edge ends; collapsed apex: to the apex
-        let edges: &[(usize, usize)] = match e.kind {
-            ElementKind::Tria6 => &[(0, 1), (1, 2), (2, 0)],
-            ElementKind::Quad8 => &[(0, 1), (1, 2), (2, 3), (3, 0)],
-            ElementKind::Tetra10 => &[(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)],
-            _ => &[],
-        };
+        let edges = midside_edges(e.kind);
         let first_mid = e.kind.corners();
         for (i, m) in masses.iter().enumerate() {
             let id = ids[i];

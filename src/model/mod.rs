@@ -17,7 +17,7 @@ use nalgebra::Point3;
 pub use coord::{CoordDef, CoordKind, CoordSystem, Frame};
 
 use crate::source::{SourceMap, Span};
-use crate::units::UnitSystem;
+use crate::units::{SiFactors, UnitSystem};
 
 /// An entity id as in the deck (grid, element, property, material, coordinate system).
 pub type Id = u32;
@@ -819,43 +819,28 @@ impl Model {
     /// Multiplies every dimensional value by the SI value of its deck unit, and every mass
     /// input by `wtmass` too. Readers call this once, after reading all cards in deck units.
     pub fn scale_to_si(&mut self) {
-        let u = self.units;
-        let l = u.length_m;
-        let w = self.params.wtmass;
-        let m = u.mass_kg * w;
-        let rho = u.density_kg_m3() * w;
-        let area_mass = m / (l * l);
-        let line_mass = m / l;
-        let inertia = u.inertia_kg_m2() * w;
-        let force = u.force_n();
-        let accel = u.acceleration_m_s2();
-        if l == 1.0 && m == 1.0 && force == 1.0 {
-            // SI deck without WTMASS: nothing to scale
+        let f = self.si_factors();
+        if f.is_identity() {
             return;
         }
-
+        let l = f.length;
         let scale3 = |x: &mut [f64; 3]| x.iter_mut().for_each(|v| *v *= l);
-        let scale_pos = |kind: CoordKind, x: &mut [f64; 3]| match kind {
-            CoordKind::Rectangular => x.iter_mut().for_each(|v| *v *= l),
-            CoordKind::Cylindrical => {
-                x[0] *= l;
-                x[2] *= l;
-            }
-            CoordKind::Spherical => x[0] *= l,
-        };
         let kinds: HashMap<Id, CoordKind> = self.coords.iter().map(|c| (c.id, c.kind)).collect();
+        let kind = |id: &Id| kinds.get(id).copied().unwrap_or(CoordKind::Rectangular);
         for n in &mut self.nodes {
-            scale_pos(
-                kinds.get(&n.cp).copied().unwrap_or(CoordKind::Rectangular),
-                &mut n.x_input,
-            );
+            let k = kind(&n.cp);
+            for (i, v) in n.x_input.iter_mut().enumerate() {
+                *v *= k.coordinate_factor(i, l);
+            }
         }
         for c in &mut self.coords {
             if let CoordDef::Points { rid, a, b, c: cc } = &mut c.def {
-                let k = kinds.get(rid).copied().unwrap_or(CoordKind::Rectangular);
-                scale_pos(k, a);
-                scale_pos(k, b);
-                scale_pos(k, cc);
+                let k = kind(rid);
+                for p in [a, b, cc] {
+                    for (i, v) in p.iter_mut().enumerate() {
+                        *v *= k.coordinate_factor(i, l);
+                    }
+                }
             }
         }
         for e in &mut self.elements {
@@ -879,10 +864,10 @@ impl Model {
                     scale3(&mut d.offsets[1]);
                 }
                 ElementData::Conrod(c) => {
-                    c.area *= l * l;
-                    c.j *= l.powi(4);
+                    c.area *= f.area();
+                    c.j *= f.area() * f.area();
                     c.c *= l;
-                    c.nsm *= line_mass;
+                    c.nsm *= f.line_mass();
                 }
                 ElementData::None => {}
             }
@@ -891,25 +876,21 @@ impl Model {
             match &mut p.mass {
                 PropertyMass::Area { layers, nsm, .. } => {
                     layers.iter_mut().for_each(|(_, t)| *t *= l);
-                    *nsm *= area_mass;
+                    *nsm *= f.area_mass();
                 }
                 PropertyMass::Line { stations, .. } => {
                     for s in stations {
-                        s.area *= l * l;
-                        s.nsm *= line_mass;
+                        s.area *= f.area();
+                        s.nsm *= f.line_mass();
                     }
                 }
                 PropertyMass::Solid { .. } | PropertyMass::None => {}
             }
         }
         for mat in &mut self.materials {
-            mat.rho *= rho;
-            let stress = force / (l * l);
-            if let Some(e) = &mut mat.e {
-                *e *= stress;
-            }
-            if let Some(g) = &mut mat.g {
-                *g *= stress;
+            mat.rho *= f.density;
+            for v in [&mut mat.e, &mut mat.g].into_iter().flatten() {
+                *v *= f.stress();
             }
         }
         for pm in &mut self.point_masses {
@@ -917,60 +898,63 @@ impl Model {
                 PointMassKind::Conm2 {
                     mass,
                     offset,
-                    inertia: i,
+                    inertia,
                     ..
                 } => {
-                    *mass *= m;
+                    *mass *= f.mass;
                     scale3(offset);
-                    i.iter_mut().for_each(|v| *v *= inertia);
+                    inertia.iter_mut().for_each(|v| *v *= f.inertia);
                 }
-                PointMassKind::Conm1 { m: mm, .. } => {
-                    // rows/cols 1-3 translational (mass), 4-6 rotational (inertia)
-                    let mut k = 0;
-                    for r in 0..6 {
-                        for c in 0..=r {
-                            let f = match (r < 3, c < 3) {
-                                (true, true) => m,
-                                (false, false) => inertia,
-                                _ => m * l,
-                            };
-                            mm[k] *= f;
-                            k += 1;
-                        }
+                PointMassKind::Conm1 { m, .. } => {
+                    for (k, (r, c)) in lower_triangle_6().enumerate() {
+                        m[k] *= f.mass_matrix(r, c);
                     }
                 }
                 PointMassKind::Cmass2 { mass, c1, .. } => {
-                    *mass *= if *c1 >= 4 { inertia } else { m };
+                    *mass *= if *c1 >= 4 { f.inertia } else { f.mass }
                 }
             }
         }
         for n in &mut self.nsm {
-            let per = if n.card.starts_with("NSML") {
-                m
-            } else if matches!(
-                &*n.target,
-                "PBAR"
-                    | "PBARL"
-                    | "PBEAM"
-                    | "PBEAML"
-                    | "PROD"
-                    | "CONROD"
-                    | "CBAR"
-                    | "CBEAM"
-                    | "CROD"
-            ) {
-                line_mass
-            } else {
-                area_mass
-            };
+            let per = n.unit(&f);
             n.entries.iter_mut().for_each(|(_, v)| *v *= per);
         }
         for ld in &mut self.loads {
             match ld {
                 LoadCard::Spc { .. } | LoadCard::Spc1 { .. } | LoadCard::Load { .. } => {}
-                LoadCard::Force { moment, f, .. } => *f *= if *moment { force * l } else { force },
-                LoadCard::Grav { a, .. } => *a *= accel,
+                LoadCard::Force { moment, f: v, .. } => {
+                    *v *= if *moment { f.moment() } else { f.force }
+                }
+                LoadCard::Grav { a, .. } => *a *= f.acceleration,
             }
+        }
+    }
+
+    /// The SI factors of the deck's units with its WTMASS.
+    pub fn si_factors(&self) -> SiFactors {
+        SiFactors::new(self.units, self.params.wtmass)
+    }
+}
+
+/// (row, column) of the 21 entries of a symmetric 6×6 matrix's lower triangle, by rows
+/// (CONM1's order: M11, M21, M22, M31, ...).
+pub fn lower_triangle_6() -> impl Iterator<Item = (usize, usize)> {
+    (0..6).flat_map(|r| (0..=r).map(move |c| (r, c)))
+}
+
+impl NsmCard {
+    /// The SI value of one deck unit of this card's values: a mass (NSML, NSML1), a mass
+    /// per length (line properties and elements) or a mass per area.
+    pub fn unit(&self, f: &SiFactors) -> f64 {
+        if self.card.starts_with("NSML") {
+            f.mass
+        } else if matches!(
+            &*self.target,
+            "PBAR" | "PBARL" | "PBEAM" | "PBEAML" | "PROD" | "CONROD" | "CBAR" | "CBEAM" | "CROD"
+        ) {
+            f.line_mass()
+        } else {
+            f.area_mass()
         }
     }
 }

@@ -85,94 +85,63 @@ fn lam(c: &Card) -> FieldResult<Option<String>> {
 /// (fields 1–8, then 4 per ply). A blank MID or T repeats the ply before; `LAM = SYM`
 /// lists the plies once for both halves. Mass per area: Σ ρ(MIDi)·Ti + NSM.
 pub fn pcomp(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
-    c.real_opt(2, "Z0")?;
-    let nsm = c.real_or(3, "NSM", 0.0)?;
-    let lam = lam(c)?;
-    let mut layers: Vec<(Id, f64)> = Vec::new();
-    let mut i = 9;
-    while i < c.len() {
-        if (0..4).all(|k| c.is_blank(i + k)) {
-            i += 4;
-            continue;
-        }
-        let prev = layers.last().copied();
-        let mid = if c.is_blank(i) {
-            prev.map(|p| p.0)
-        } else {
-            Some(c.id(i, "MIDi")?)
-        };
-        let t = if c.is_blank(i + 1) {
-            prev.map(|p| p.1)
-        } else {
-            Some(c.real(i + 1, "Ti")?)
-        };
-        let (Some(mid), Some(t)) = (mid, t) else {
-            return Err(c.error(
-                i,
-                "MIDi",
-                "the first ply needs a material and a thickness".into(),
-            ));
-        };
-        c.real_opt(i + 2, "THETAi")?;
-        layers.push((mid, t));
-        i += 4;
-    }
-    if layers.is_empty() {
-        return Err(c.error(9, "MID1", "PCOMP has no plies".into()));
-    }
-    if lam.as_deref() == Some("SYM") {
-        let mirror: Vec<_> = layers.iter().rev().copied().collect();
-        layers.extend(mirror);
-    }
-    let mids = layers.iter().map(|l| l.0).collect();
-    push(
-        m,
-        c,
-        "PCOMP",
-        PropertyMass::Area {
-            layers,
-            nsm,
-            element_thickness: false,
-        },
-        mids,
-        span,
-    )
+    laminate(c, span, m, "PCOMP", 4, 0)
 }
 
 /// `PCOMPG PID Z0 NSM SB FT TREF GE LAM / GPLYID1 MID1 T1 THETA1 SOUT1 _ _ _ / …`
-/// (fields 1–8, then 8 per ply).
+/// (fields 1–8, then 8 per ply, the ply id first).
 pub fn pcompg(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
+    laminate(c, span, m, "PCOMPG", 8, 1)
+}
+
+/// PCOMP and PCOMPG: plies of `stride` fields from field 9, MID at `shift` into a ply
+/// (after PCOMPG's global ply id), then T and THETA.
+fn laminate(
+    c: &Card,
+    span: Span,
+    m: &mut Model,
+    card: &'static str,
+    stride: usize,
+    shift: usize,
+) -> FieldResult<()> {
     c.real_opt(2, "Z0")?;
     let nsm = c.real_or(3, "NSM", 0.0)?;
     let lam = lam(c)?;
     let mut layers: Vec<(Id, f64)> = Vec::new();
     let mut i = 9;
     while i < c.len() {
-        if (0..5).all(|k| c.is_blank(i + k)) {
-            i += 8;
+        if (0..4 + shift).all(|k| c.is_blank(i + k)) {
+            i += stride;
             continue;
         }
-        c.id(i, "GPLYIDi")?;
+        if shift == 1 {
+            c.id(i, "GPLYIDi")?;
+        }
+        let f = i + shift;
         let prev = layers.last().copied();
-        let mid = if c.is_blank(i + 1) {
+        let mid = if c.is_blank(f) {
             prev.map(|p| p.0)
         } else {
-            Some(c.id(i + 1, "MIDi")?)
+            Some(c.id(f, "MIDi")?)
         };
-        let t = if c.is_blank(i + 2) {
+        let t = if c.is_blank(f + 1) {
             prev.map(|p| p.1)
         } else {
-            Some(c.real(i + 2, "Ti")?)
+            Some(c.real(f + 1, "Ti")?)
         };
         let (Some(mid), Some(t)) = (mid, t) else {
             return Err(c.error(
-                i + 1,
+                f,
                 "MIDi",
                 "the first ply needs a material and a thickness".into(),
             ));
         };
+        c.real_opt(f + 2, "THETAi")?;
         layers.push((mid, t));
-        i += 8;
+        i += stride;
+    }
+    if layers.is_empty() {
+        return Err(c.error(9, "MID1", format!("{card} has no plies")));
     }
     if lam.as_deref() == Some("SYM") {
         let mirror: Vec<_> = layers.iter().rev().copied().collect();
@@ -182,7 +151,7 @@ pub fn pcompg(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     push(
         m,
         c,
-        "PCOMPG",
+        card,
         PropertyMass::Area {
             layers,
             nsm,
