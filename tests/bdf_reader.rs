@@ -478,7 +478,14 @@ fn every_card_survives_a_round_trip() {
     }
     // in other unit systems every value is scaled on reading and back on writing
     for units in [UnitSystem::MM_T_S, UnitSystem::IN_LBF_S] {
-        let m = read_bdf(&fixture, &ReadOptions { units, ..Default::default() }).unwrap();
+        let m = read_bdf(
+            &fixture,
+            &ReadOptions {
+                units,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         assert_same(&m, &round_trip(&m, FieldWidth::Large), 1e-12);
     }
 }

@@ -483,27 +483,24 @@ fn reader(opts: &ReadOptions, main_dir: PathBuf) -> Reader<'_> {
 fn finish(mut r: Reader) -> Result<Model, ReadError> {
     if r.errors.is_empty() {
         r.model.scale_to_si();
-        let problems = r.model.check_references();
-        let mut problems = if r.opts.partial {
-            for p in problems {
-                let text = p.render(&r.model.sources);
-                r.model.warnings.push(text);
-            }
-            Vec::new()
-        } else {
-            problems
-        };
-        if problems.is_empty() {
-            let geometry = r.model.resolve_geometry();
-            if r.opts.partial {
-                let texts: Vec<String> = geometry
+        let mut problems = r.model.check_references();
+        problems.extend(r.model.resolve_geometry());
+        if r.opts.partial {
+            // a fragment: what it refers to outside itself, summed up
+            if !problems.is_empty() {
+                let first: Vec<String> = problems
                     .iter()
+                    .take(3)
                     .map(|p| p.render(&r.model.sources))
                     .collect();
-                r.model.warnings.extend(texts);
-            } else {
-                problems.extend(geometry);
+                r.model.warnings.push(format!(
+                    "{} references to cards outside this fragment, the first: {}{}",
+                    problems.len(),
+                    first.join("; "),
+                    if problems.len() > 3 { "; ..." } else { "" }
+                ));
             }
+            problems.clear();
         }
         for p in problems {
             r.error(p);

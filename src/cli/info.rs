@@ -43,23 +43,26 @@ struct InfoJson {
     files: Vec<String>,
     counts: Counts,
     unsupported: BTreeMap<String, usize>,
-    mass: MassJson,
+    /// `null` for a fragment read with `--partial`.
+    mass: Option<MassJson>,
     warnings: Vec<String>,
 }
 
 /// Runs `info`.
 pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit, CliError> {
     let model = args.deck.read()?;
-    let masses = if args.deck.partial {
-        seaload::model::mass::MassModel::default()
-    } else {
-        mass_model(&model)
-            .map_err(|e| CliError::input(format!("error: {}: {e}", args.deck.model.display())))?
-    };
-    let props = masses.properties();
+    let masses =
+        if args.deck.partial {
+            None
+        } else {
+            Some(mass_model(&model).map_err(|e| {
+                CliError::input(format!("error: {}: {e}", args.deck.model.display()))
+            })?)
+        };
     let mut warnings = model.warnings.clone();
-    warnings.extend(masses.warnings.iter().cloned());
-    let inertia = props.inertia_cg_model;
+    if let Some(m) = &masses {
+        warnings.extend(m.warnings.iter().cloned());
+    }
     let info = InfoJson {
         format: model.format.name(),
         units: model.units.to_string(),
@@ -78,16 +81,16 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit, CliError> {
             coordinate_systems: model.coords.len(),
         },
         unsupported: model.unsupported.clone(),
-        mass: MassJson {
-            total: props.total,
-            cg: [props.cg_model.x, props.cg_model.y, props.cg_model.z],
-            inertia_cg: [
-                [inertia[(0, 0)], inertia[(0, 1)], inertia[(0, 2)]],
-                [inertia[(1, 0)], inertia[(1, 1)], inertia[(1, 2)]],
-                [inertia[(2, 0)], inertia[(2, 1)], inertia[(2, 2)]],
-            ],
-            breakdown: masses.breakdown.clone(),
-        },
+        mass: masses.as_ref().map(|mm| {
+            let props = mm.properties();
+            let i = props.inertia_cg_model;
+            MassJson {
+                total: props.total,
+                cg: [props.cg_model.x, props.cg_model.y, props.cg_model.z],
+                inertia_cg: [0, 1, 2].map(|r| [i[(r, 0)], i[(r, 1)], i[(r, 2)]]),
+                breakdown: mm.breakdown.clone(),
+            }
+        }),
         warnings,
     };
     let stdout = std::io::stdout();
@@ -129,7 +132,16 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit, CliError> {
             .collect();
         writeln!(out, "  not supported    {}", list.join(", "))?;
     }
-    let m = &info.mass;
+    let Some(m) = &info.mass else {
+        writeln!(
+            out,
+            "mass             not computed for a fragment (--partial)"
+        )?;
+        for w in &info.warnings {
+            writeln!(out, "warning: {w}")?;
+        }
+        return Ok(Exit::Ok);
+    };
     writeln!(out, "mass (SI, of the nodal-mass model)")?;
     writeln!(out, "  total            {:.6e} kg", m.total)?;
     writeln!(

@@ -507,7 +507,8 @@ pub enum LoadCard {
     Spc {
         /// Set id.
         sid: Id,
-        /// (grid, components as digits, value m or rad).
+        /// (grid, components as digits, enforced value in the deck's units: it is not
+        /// scaled, since one value may hold for translations and rotations at once).
         entries: Vec<(Id, Box<str>, f64)>,
     },
     /// SPC1: components on a list of grids.
