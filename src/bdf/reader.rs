@@ -89,6 +89,14 @@ impl Reader<'_> {
                 return;
             }
         };
+        if !file.metadata().is_ok_and(|m| m.is_file()) {
+            let msg = format!("{} is not a regular file", path.display());
+            match include {
+                Some(sp) => self.error(Diagnostic::at(sp, msg).with_card("INCLUDE")),
+                None => self.error(Diagnostic::file(path, msg)),
+            }
+            return;
+        }
         let canonical = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
         if self.stack.contains(&canonical) {
             let chain: Vec<String> = self
