@@ -112,6 +112,11 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit, CliError> {
         info.units,
         info.files.len()
     )?;
+    if cli.verbose > 0 {
+        for f in &info.files {
+            writeln!(out, "  file             {f}")?;
+        }
+    }
     writeln!(out, "  grids            {}", info.counts.nodes)?;
     let total: usize = info.counts.elements.values().sum();
     let list: Vec<String> = info
