@@ -185,9 +185,17 @@ fn include_relative_quoted_split_and_cycles() {
 
     // devices and directories are refused (an INCLUDE of /dev/zero would never end)
     std::fs::write(dir.join("dev.bdf"), "INCLUDE '/dev/zero'\nINCLUDE 'sub'\n").unwrap();
-    let e = read_bdf(&dir.join("dev.bdf"), &ReadOptions::default()).unwrap_err().to_string();
-    assert!(e.contains("dev.bdf:1:1: INCLUDE: /dev/zero is not a regular file"), "{e}");
-    assert!(e.contains("dev.bdf:2:1: INCLUDE:") && e.contains("sub is not a regular file"), "{e}");
+    let e = read_bdf(&dir.join("dev.bdf"), &ReadOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("dev.bdf:1:1: INCLUDE: /dev/zero is not a regular file"),
+        "{e}"
+    );
+    assert!(
+        e.contains("dev.bdf:2:1: INCLUDE:") && e.contains("sub is not a regular file"),
+        "{e}"
+    );
 
     // a logical symbol, resolved from the options (the CLI fills them from the environment)
     std::fs::write(dir.join("sym.bdf"), "INCLUDE 'PARTS:leaf.bdf'\n").unwrap();

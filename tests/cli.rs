@@ -149,13 +149,32 @@ fn partial_fragments_are_counted_without_mass() {
     std::fs::create_dir_all(&dir).unwrap();
     let frag = dir.join("frag.bdf");
     std::fs::write(&frag, "CQUAD4,1,7,1,2,3,4\nCTRIA3,2,7,1,2,3\n").unwrap();
-    let out = seaload().args(["info", "--json"]).arg(&frag).output().unwrap();
-    assert_eq!(out.status.code(), Some(2), "without --partial the dangling grids are errors");
-    let out = seaload().args(["info", "--json", "--partial"]).arg(&frag).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = seaload()
+        .args(["info", "--json"])
+        .arg(&frag)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "without --partial the dangling grids are errors"
+    );
+    let out = seaload()
+        .args(["info", "--json", "--partial"])
+        .arg(&frag)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["counts"]["elements"]["CQUAD4"], 1);
     assert!(v["mass"].is_null());
     let w = v["warnings"][0].as_str().unwrap();
-    assert!(w.starts_with("9 references to cards outside this fragment"), "{w}");
+    assert!(
+        w.starts_with("9 references to cards outside this fragment"),
+        "{w}"
+    );
 }
