@@ -5,8 +5,8 @@
 //! generator, plus an independent line scanner for card counts.
 //!
 //! ../shared sits beside the checkout in CI and on the developers' machines, not in a
-//! user's clone. In CI (`CI` set) a missing folder fails the test; elsewhere the test
-//! prints that it was NOT RUN and returns.
+//! user's clone. Where it is absent the test is reported as ignored, with that reason
+//! (see build.rs); in CI (`CI` set) it always runs, and a missing folder fails it.
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -15,18 +15,13 @@ use seaload::bdf::{ReadOptions, read_bdf};
 use seaload::model::mass::mass_model;
 use serde_json::Value;
 
-fn shared() -> Option<PathBuf> {
+fn shared() -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/real-decks");
-    if p.is_dir() {
-        return Some(p);
-    }
-    if std::env::var_os("CI").is_some() {
-        panic!("../shared/real-decks is missing: the real-deck tests must run in CI");
-    }
-    eprintln!(
-        "NOT RUN: ../shared/real-decks is not beside this checkout; the real-deck comparisons were not run"
+    assert!(
+        p.is_dir(),
+        "../shared/real-decks is missing beside the checkout: the real-deck tests must run in CI"
     );
-    None
+    p
 }
 
 fn oracle() -> Value {
@@ -190,8 +185,12 @@ fn extent(model: &seaload::model::Model) -> f64 {
 }
 
 #[test]
+#[cfg_attr(
+    not(shared_decks),
+    ignore = "../shared/real-decks is not beside this checkout"
+)]
 fn real_decks_read_and_match_the_oracle() {
-    let Some(root) = shared() else { return };
+    let root = shared();
     let oracle = oracle();
     let files = oracle["files"].as_object().unwrap();
     let sat = root.join("pynastran/Satellite_V02");
