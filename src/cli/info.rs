@@ -154,15 +154,25 @@ pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit, CliError> {
         "  centre of gravity ({:.6}, {:.6}, {:.6}) m",
         m.cg[0], m.cg[1], m.cg[2]
     )?;
+    // products below round-off of the largest entry are shown as 0
+    let big = m
+        .inertia_cg
+        .iter()
+        .flatten()
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    let shown = |v: f64| if v.abs() <= 1e-12 * big { 0.0 } else { v };
+    let i = &m.inertia_cg;
     writeln!(
         out,
         "  inertia about CG  Ixx {:.6e}  Iyy {:.6e}  Izz {:.6e} kg·m²",
-        m.inertia_cg[0][0], m.inertia_cg[1][1], m.inertia_cg[2][2]
+        i[0][0], i[1][1], i[2][2]
     )?;
     writeln!(
         out,
         "                    Ixy {:.6e}  Ixz {:.6e}  Iyz {:.6e}",
-        m.inertia_cg[0][1], m.inertia_cg[0][2], m.inertia_cg[1][2]
+        shown(i[0][1]),
+        shown(i[0][2]),
+        shown(i[1][2])
     )?;
     let parts: Vec<String> = m
         .breakdown
