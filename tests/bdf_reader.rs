@@ -668,3 +668,16 @@ fn streaming_in_small_chunks_gives_the_same_model() {
         );
     }
 }
+
+#[test]
+fn long_repeats_are_made_one_card_at_a_time() {
+    // 200,000 grids from three lines; an absurd count is refused
+    let m = read("GRID,1,,0.,0.,0.\n=,*1,,*1.,==\n=199998\n");
+    assert_eq!(m.nodes.len(), 200_000);
+    assert_eq!(m.node(200_000).unwrap().position_model.x, 199_999.0);
+    let e = error("GRID,1,,0.,0.,0.\n=,*1,,*1.,==\n=99999999999\n");
+    assert!(
+        e.contains("test.bdf:3:1: repeat line asks for 99999999999 cards"),
+        "{e}"
+    );
+}

@@ -82,7 +82,6 @@ pub struct LexError {
 #[derive(Debug, Default)]
 pub struct LexState {
     last_repl: Vec<ReplField>,
-    pending: std::collections::VecDeque<RawCard>,
 }
 
 /// Line-by-line reader over one file's bytes (or a chunk of them that ends at the start
@@ -92,8 +91,9 @@ pub struct Lexer<'a> {
     pos: usize,
     /// Increments of the last replication line, for `=n` repeats.
     last_repl: Vec<ReplField>,
-    /// Cards produced by an `=n` repeat, handed out one per call.
-    pending: std::collections::VecDeque<RawCard>,
+    /// An `=n` repeat under way: its line and how many cards it has still to make (one
+    /// per call, so that `=1000000` costs no memory).
+    repeat: Option<(Line, usize)>,
     /// A line looked at but not consumed, with the offset after it.
     peeked: Option<(Line, usize)>,
 }
@@ -139,7 +139,7 @@ impl<'a> Lexer<'a> {
             bytes,
             pos: 0,
             last_repl: Vec::new(),
-            pending: Default::default(),
+            repeat: None,
             peeked: None,
         }
     }
@@ -150,7 +150,7 @@ impl<'a> Lexer<'a> {
             bytes,
             pos: 0,
             last_repl: state.last_repl,
-            pending: state.pending,
+            repeat: None,
             peeked: None,
         }
     }
@@ -159,7 +159,6 @@ impl<'a> Lexer<'a> {
     pub fn into_state(self) -> LexState {
         LexState {
             last_repl: self.last_repl,
-            pending: self.pending,
         }
     }
 
@@ -375,8 +374,14 @@ impl<'a> Lexer<'a> {
     /// Reads the next bulk-data item. Blank and comment lines are skipped. `None` at the
     /// end of the file.
     pub fn next_item(&mut self, card: &mut RawCard) -> Result<Option<Item>, LexError> {
-        if let Some(next) = self.pending.pop_front() {
-            *card = next;
+        if let Some((line, left)) = self.repeat.take() {
+            let ops = std::mem::take(&mut self.last_repl);
+            let made = self.apply_replication(card, &ops, line);
+            self.last_repl = ops;
+            made?;
+            if left > 1 {
+                self.repeat = Some((line, left - 1));
+            }
             return Ok(Some(Item::Card));
         }
         loop {
@@ -620,20 +625,27 @@ impl<'a> Lexer<'a> {
                 None
             };
         if let Some(n) = repeat {
+            if n > 10_000_000 {
+                return Err(LexError {
+                    offset: c.start as u32,
+                    message: format!(
+                        "repeat line asks for {n} cards, more than the 10,000,000 seaload accepts"
+                    ),
+                });
+            }
             if self.last_repl.is_empty() {
                 return Err(LexError {
                     offset: c.start as u32,
                     message: "repeat line (=n) with no replication line before it".into(),
                 });
             }
-            let ops = self.last_repl.clone();
-            let mut made = std::collections::VecDeque::new();
-            for _ in 0..n.max(1) {
-                self.apply_replication(card, &ops, c)?;
-                made.push_back(card.clone());
+            let ops = std::mem::take(&mut self.last_repl);
+            let made = self.apply_replication(card, &ops, c);
+            self.last_repl = ops;
+            made?;
+            if n > 1 {
+                self.repeat = Some((c, n - 1));
             }
-            *card = made.pop_front().expect("at least one card");
-            self.pending = made;
             return Ok(());
         }
         let ops: Vec<ReplField> = {
