@@ -5,7 +5,7 @@
 
 use super::lexer::{Field, Lexer, RawCard};
 use super::number::{Number, parse_number};
-use crate::model::Id;
+use crate::model::{Id, IdRange};
 
 /// A field that does not hold what its card needs.
 #[derive(Debug, Clone, PartialEq)]
@@ -269,9 +269,10 @@ impl<'a> Card<'a> {
         Ok(Some(String::from_utf8_lossy(t).into_owned()))
     }
 
-    /// A list of ids from field `first` on, with `THRU` ranges (`1 THRU 10`).
-    pub fn id_list(&self, first: usize, name: &'static str) -> FieldResult<Vec<Id>> {
-        let mut out = Vec::new();
+    /// A list of ids from field `first` on, with `THRU` ranges (`1 THRU 10`), as
+    /// inclusive ranges (a single id is a range of one).
+    pub fn id_list(&self, first: usize, name: &'static str) -> FieldResult<Vec<IdRange>> {
+        let mut out: Vec<IdRange> = Vec::new();
         let mut i = first;
         while i < self.len() {
             if self.is_blank(i) {
@@ -279,29 +280,26 @@ impl<'a> Card<'a> {
                 continue;
             }
             if self.text(i).eq_ignore_ascii_case(b"THRU") {
-                let Some(&lo) = out.last() else {
-                    return Err(self.error(i, name, "THRU with no id before it".into()));
+                let Some(last) = out.last_mut().filter(|r| r.first == r.last) else {
+                    return Err(self.error(i, name, "THRU with no single id before it".into()));
                 };
                 let hi = self.id(i + 1, name)?;
-                if hi < lo {
+                if hi < last.first {
                     return Err(self.error(
                         i + 1,
                         name,
-                        format!("THRU range ends at {hi}, below its start {lo}"),
+                        format!("THRU range ends at {hi}, below its start {}", last.first),
                     ));
                 }
-                if hi - lo > 10_000_000 {
-                    return Err(self.error(
-                        i + 1,
-                        name,
-                        format!("THRU range {lo}..{hi} is implausibly long"),
-                    ));
-                }
-                out.extend(lo + 1..=hi);
+                last.last = hi;
                 i += 2;
                 continue;
             }
-            out.push(self.id(i, name)?);
+            let id = self.id(i, name)?;
+            out.push(IdRange {
+                first: id,
+                last: id,
+            });
             i += 1;
         }
         Ok(out)

@@ -11,8 +11,8 @@
 use std::io::{self, Write};
 
 use crate::model::{
-    CoordDef, CoordKind, ElementData, LoadCard, Model, Orientation, PointMassKind, ThetaOrMcid,
-    lower_triangle_6,
+    CoordDef, CoordKind, ElementData, IdRange, LoadCard, Model, Orientation, PointMassKind,
+    ThetaOrMcid, lower_triangle_6,
 };
 
 /// Field width of the written deck.
@@ -256,6 +256,30 @@ fn emit(out: &mut impl Write, name: &str, fields: &[String], w: FieldWidth) -> i
     writeln!(out, "{}", line.trim_end())
 }
 
+/// The fields of the cards that carry `ids` after the fields of `head`: the single ids
+/// on one card, then one card per `THRU` range (Nastran's alternate form allows one).
+fn id_list_cards(head: &CardOut, ids: &[IdRange]) -> Vec<Vec<String>> {
+    let mut cards = Vec::new();
+    let singles: Vec<&IdRange> = ids.iter().filter(|r| r.is_single()).collect();
+    if !singles.is_empty() {
+        let mut c = CardOut {
+            fields: head.fields.clone(),
+        };
+        for r in singles {
+            c.int(r.first as i64);
+        }
+        cards.push(c.fields);
+    }
+    for r in ids.iter().filter(|r| !r.is_single()) {
+        let mut c = CardOut {
+            fields: head.fields.clone(),
+        };
+        c.int(r.first as i64).text("THRU").int(r.last as i64);
+        cards.push(c.fields);
+    }
+    cards
+}
+
 /// Writes the bulk data of `model` (ending in ENDDATA) in its own unit system.
 pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Result<()> {
     let u = model.units;
@@ -319,12 +343,8 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
         c.int_or_blank(n.cd as i64, 0);
         emit(out, "GRID", &c.fields, w)?;
     }
-    if !model.scalar_points.is_empty() {
-        let mut c = CardOut::new();
-        for id in &model.scalar_points {
-            c.int(*id as i64);
-        }
-        emit(out, "SPOINT", &c.fields, w)?;
+    for fields in id_list_cards(&CardOut::new(), &model.scalar_points) {
+        emit(out, "SPOINT", &fields, w)?;
     }
     for e in &model.elements {
         let mut c = CardOut::new();
@@ -515,19 +535,22 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
         let mut c = CardOut::new();
         c.int(n.sid as i64).text(&n.target);
         if n.card == "NSM" || n.card == "NSML" {
-            for (id, v) in &n.entries {
-                c.int(id.unwrap_or(0) as i64).real(v / per, cw);
+            for (ids, v) in &n.entries {
+                c.int(ids.map_or(0, |r| r.first) as i64).real(v / per, cw);
             }
+            emit(out, n.card, &c.fields, w)?;
         } else {
             c.real(n.entries.first().map_or(0.0, |e| e.1) / per, cw);
-            for (id, _) in &n.entries {
-                match id {
-                    Some(i) => c.int(*i as i64),
-                    None => c.text("ALL"),
-                };
+            if n.entries.iter().any(|e| e.0.is_none()) {
+                c.text("ALL");
+                emit(out, n.card, &c.fields, w)?;
+            } else {
+                let ranges: Vec<IdRange> = n.entries.iter().filter_map(|e| e.0).collect();
+                for fields in id_list_cards(&c, &ranges) {
+                    emit(out, n.card, &fields, w)?;
+                }
             }
         }
-        emit(out, n.card, &c.fields, w)?;
     }
     for ld in &model.loads {
         let mut c = CardOut::new();
@@ -545,10 +568,10 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
                 grids,
             } => {
                 c.int(*sid as i64).text(components);
-                for g in grids {
-                    c.int(*g as i64);
+                for fields in id_list_cards(&c, grids) {
+                    emit(out, "SPC1", &fields, w)?;
                 }
-                "SPC1"
+                continue;
             }
             LoadCard::Force {
                 moment,

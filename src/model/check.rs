@@ -327,7 +327,10 @@ impl Model {
                 grids.push(g2);
             }
             for g in grids {
-                if g != 0 && self.node(g).is_none() && !self.scalar_points.contains(&g) {
+                if g != 0
+                    && self.node(g).is_none()
+                    && !self.scalar_points.iter().any(|r| r.contains(g))
+                {
                     problems.push(
                         Diagnostic::at(
                             pm.span,
@@ -353,7 +356,15 @@ impl Model {
         for ld in &self.loads {
             let (card, grids): (&str, Vec<Id>) = match ld {
                 LoadCard::Spc { entries, .. } => ("SPC", entries.iter().map(|e| e.0).collect()),
-                LoadCard::Spc1 { grids, .. } => ("SPC1", grids.clone()),
+                // a THRU range need not name existing grids (Nastran's rule)
+                LoadCard::Spc1 { grids, .. } => (
+                    "SPC1",
+                    grids
+                        .iter()
+                        .filter(|r| r.is_single())
+                        .map(|r| r.first)
+                        .collect(),
+                ),
                 LoadCard::Force { moment, g, .. } => {
                     (if *moment { "MOMENT" } else { "FORCE" }, vec![*g])
                 }

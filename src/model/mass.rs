@@ -28,7 +28,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Point3, Vector3};
 
 use super::shape::Geometry;
 use super::{
-    Element, ElementData, ElementKind, Id, Model, Orientation, PointMassKind, PropertyMass,
+    Element, ElementData, ElementKind, Id, IdRange, Model, Orientation, PointMassKind, PropertyMass,
 };
 
 /// A mass carried by a node.
@@ -259,18 +259,18 @@ fn nsm_per_element(
     for card in model.nsm.iter().filter(|n| n.sid == sid) {
         let target = &*card.target;
         // the elements one (id or ALL) names
-        let select = |id: Option<Id>| -> Vec<Id> {
+        let select = |ids: Option<IdRange>| -> Vec<Id> {
             model
                 .elements
                 .iter()
                 .filter(|e| {
                     let by_element = target == "ELEMENT" || target == e.card.name();
                     if by_element {
-                        id.is_none_or(|i| i == e.id)
+                        ids.is_none_or(|r| r.contains(e.id))
                     } else {
-                        model
-                            .property(e.pid)
-                            .is_some_and(|p| p.card == target && id.is_none_or(|i| i == p.id))
+                        model.property(e.pid).is_some_and(|p| {
+                            p.card == target && ids.is_none_or(|r| r.contains(p.id))
+                        })
                     }
                 })
                 .map(|e| e.id)

@@ -493,9 +493,9 @@ pub struct NsmCard {
     /// What the ids name: `PSHELL`, `PCOMP`, `PBAR`, `PBARL`, `PBEAM`, `PBEAML`, `PROD`,
     /// `PSHEAR`, `ELEMENT`, `CONROD`, or an element card name.
     pub target: Box<str>,
-    /// (id, value) pairs; `None` id means ALL. Value per area (kg/m²) or per length (kg/m)
+    /// (ids, value) pairs; `None` means ALL. Value per area (kg/m²) or per length (kg/m)
     /// for NSM/NSM1, total mass (kg) spread over the set for NSML/NSML1.
-    pub entries: Vec<(Option<Id>, f64)>,
+    pub entries: Vec<(Option<IdRange>, f64)>,
     /// Where the card is.
     pub span: Span,
 }
@@ -517,8 +517,8 @@ pub enum LoadCard {
         sid: Id,
         /// Components as digits.
         components: Box<str>,
-        /// Grids.
-        grids: Vec<Id>,
+        /// Grids, as inclusive ranges (`G1 THRU G2`: the grids in it need not exist).
+        grids: Vec<IdRange>,
     },
     /// FORCE (N) or MOMENT (N·m): `f * n` in CID at grid `g`.
     Force {
@@ -665,6 +665,27 @@ impl IdIndex {
     }
 }
 
+/// An inclusive range of ids (`first THRU last`; a single id when equal).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct IdRange {
+    /// First id.
+    pub first: Id,
+    /// Last id (≥ `first`).
+    pub last: Id,
+}
+
+impl IdRange {
+    /// True if `id` is in the range.
+    pub fn contains(&self, id: Id) -> bool {
+        self.first <= id && id <= self.last
+    }
+
+    /// True for a single id.
+    pub fn is_single(&self) -> bool {
+        self.first == self.last
+    }
+}
+
 /// A format-neutral structural model.
 #[derive(Debug, Clone)]
 pub struct Model {
@@ -703,8 +724,8 @@ pub struct Model {
     /// Ids of property and material cards that seaload does not read (id → card name):
     /// elements naming them are kept, with a warning, and carry no mass.
     pub foreign: BTreeMap<Id, String>,
-    /// Scalar points (SPOINT): scalar masses on them add no rigid-body mass.
-    pub scalar_points: std::collections::BTreeSet<Id>,
+    /// Scalar points (SPOINT), as ranges: scalar masses on them add no rigid-body mass.
+    pub scalar_points: Vec<IdRange>,
     node_index: IdIndex,
     element_index: IdIndex,
     property_index: IdIndex,

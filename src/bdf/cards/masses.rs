@@ -1,7 +1,7 @@
 //! Concentrated and non-structural mass: CONM2, CONM1, CMASS2, NSM, NSM1, NSML, NSML1.
 
 use crate::bdf::card::{Card, FieldResult};
-use crate::model::{Id, Model, NsmCard, PointMass, PointMassKind};
+use crate::model::{IdRange, Model, NsmCard, PointMass, PointMassKind};
 use crate::source::Span;
 
 /// `CONM2 EID G CID M X1 X2 X3 _ / I11 I21 I22 I31 I32 I33` (fields 1–7, 9–14).
@@ -119,12 +119,19 @@ pub fn nsm(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
         "NSML" => "NSML",
         _ => "NSML1",
     };
-    let mut entries: Vec<(Option<Id>, f64)> = Vec::new();
+    let mut entries: Vec<(Option<IdRange>, f64)> = Vec::new();
     if card == "NSM" || card == "NSML" {
         let mut i = 3;
         while i < c.len() {
             if !c.is_blank(i) {
-                entries.push((Some(c.id(i, "ID")?), c.real(i + 1, "VALUE")?));
+                let id = c.id(i, "ID")?;
+                entries.push((
+                    Some(IdRange {
+                        first: id,
+                        last: id,
+                    }),
+                    c.real(i + 1, "VALUE")?,
+                ));
             }
             i += 2;
         }
@@ -133,8 +140,8 @@ pub fn nsm(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
         if c.text(4).eq_ignore_ascii_case(b"ALL") {
             entries.push((None, value));
         } else {
-            for id in c.id_list(4, "ID")? {
-                entries.push((Some(id), value));
+            for ids in c.id_list(4, "ID")? {
+                entries.push((Some(ids), value));
             }
         }
     }
