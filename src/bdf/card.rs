@@ -99,6 +99,27 @@ impl<'a> Card<'a> {
             Some(f) if f.owned => (self.raw.start, false),
             _ => (self.raw.start, true),
         };
+        // a fixed-format value written wider than its columns runs into the next field:
+        // the two touch, with no blank between them
+        let touches = |a: Option<Field>, b: Option<Field>| match (a, b) {
+            (Some(a), Some(b)) => {
+                !a.owned && !b.owned && a.end > a.start && b.end > b.start && a.end == b.start
+            }
+            _ => false,
+        };
+        let message = if i > 1 && touches(self.field(i - 1), self.field(i)) {
+            format!(
+                "{message} (field {} runs into it: is a value wider than its columns?)",
+                i - 1
+            )
+        } else if touches(self.field(i), self.field(i + 1)) {
+            format!(
+                "{message} (it runs into field {}: is a value wider than its columns?)",
+                i + 1
+            )
+        } else {
+            message
+        };
         FieldError {
             index: i,
             name,
