@@ -103,94 +103,103 @@ fn push(
     Ok(())
 }
 
+/// Where a shell card keeps its data (field indices).
+struct ShellLayout {
+    kind: ElementKind,
+    /// Grids: how many, how many of them required.
+    grids: (usize, usize),
+    theta: usize,
+    zoffs: usize,
+    tflag: usize,
+    /// First corner thickness, and how many.
+    t: (usize, usize),
+}
+
+fn shell(c: &Card, span: Span, m: &mut Model, l: ShellLayout) -> FieldResult<()> {
+    let eid = c.id(1, "EID")?;
+    let pid = c.id_or(2, "PID", eid)?;
+    let nodes = grids(c, 3, l.grids.0, l.grids.1)?;
+    let data = ShellData {
+        theta_mcid: theta_mcid(c, l.theta)?,
+        zoffs: c.real_opt(l.zoffs, "ZOFFS")?,
+        tflag: tflag(c, l.tflag)?,
+        thickness: thicknesses(c, l.t.0, l.t.1)?,
+    };
+    push(m, c, l.kind, pid, nodes, ElementData::Shell(data), span)
+}
+
 /// `CQUAD4 EID PID G1 G2 G3 G4 THETA/MCID ZOFFS / _ TFLAG T1 T2 T3 T4` (fields 1–8, 10–14);
 /// also CQUADR. PID defaults to EID.
 pub fn cquad4(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
-    let eid = c.id(1, "EID")?;
-    let pid = c.id_or(2, "PID", eid)?;
-    let nodes = grids(c, 3, 4, 4)?;
-    let data = ShellData {
-        theta_mcid: theta_mcid(c, 7)?,
-        zoffs: c.real_opt(8, "ZOFFS")?,
-        tflag: tflag(c, 10)?,
-        thickness: thicknesses(c, 11, 4)?,
-    };
-    push(
-        m,
+    let kind = ElementKind::Quad4;
+    shell(
         c,
-        ElementKind::Quad4,
-        pid,
-        nodes,
-        ElementData::Shell(data),
         span,
+        m,
+        ShellLayout {
+            kind,
+            grids: (4, 4),
+            theta: 7,
+            zoffs: 8,
+            tflag: 10,
+            t: (11, 4),
+        },
     )
 }
 
-/// `CTRIA3 EID PID G1 G2 G3 THETA/MCID ZOFFS / _ _ TFLAG T1 T2 T3` (fields 1–7, 10–13);
+/// `CTRIA3 EID PID G1 G2 G3 THETA/MCID ZOFFS / _ TFLAG T1 T2 T3` (fields 1–7, 10–13);
 /// also CTRIAR.
 pub fn ctria3(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
-    let eid = c.id(1, "EID")?;
-    let pid = c.id_or(2, "PID", eid)?;
-    let nodes = grids(c, 3, 3, 3)?;
-    let data = ShellData {
-        theta_mcid: theta_mcid(c, 6)?,
-        zoffs: c.real_opt(7, "ZOFFS")?,
-        tflag: tflag(c, 10)?,
-        thickness: thicknesses(c, 11, 3)?,
-    };
-    push(
-        m,
+    let kind = ElementKind::Tria3;
+    shell(
         c,
-        ElementKind::Tria3,
-        pid,
-        nodes,
-        ElementData::Shell(data),
         span,
+        m,
+        ShellLayout {
+            kind,
+            grids: (3, 3),
+            theta: 6,
+            zoffs: 7,
+            tflag: 10,
+            t: (11, 3),
+        },
     )
 }
 
 /// `CQUAD8 EID PID G1 G2 G3 G4 G5 G6 / G7 G8 T1 T2 T3 T4 THETA/MCID ZOFFS / TFLAG`
 /// (fields 1–17). Mid-side grids G5–G8 may be blank.
 pub fn cquad8(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
-    let eid = c.id(1, "EID")?;
-    let pid = c.id_or(2, "PID", eid)?;
-    let nodes = grids(c, 3, 8, 4)?;
-    let data = ShellData {
-        theta_mcid: theta_mcid(c, 15)?,
-        zoffs: c.real_opt(16, "ZOFFS")?,
-        tflag: tflag(c, 17)?,
-        thickness: thicknesses(c, 11, 4)?,
-    };
-    push(
-        m,
+    let kind = ElementKind::Quad8;
+    shell(
         c,
-        ElementKind::Quad8,
-        pid,
-        nodes,
-        ElementData::Shell(data),
         span,
+        m,
+        ShellLayout {
+            kind,
+            grids: (8, 4),
+            theta: 15,
+            zoffs: 16,
+            tflag: 17,
+            t: (11, 4),
+        },
     )
 }
 
 /// `CTRIA6 EID PID G1 G2 G3 G4 G5 G6 / THETA/MCID ZOFFS T1 T2 T3 TFLAG` (fields 1–14).
 pub fn ctria6(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
-    let eid = c.id(1, "EID")?;
-    let pid = c.id_or(2, "PID", eid)?;
-    let nodes = grids(c, 3, 6, 3)?;
-    let data = ShellData {
-        theta_mcid: theta_mcid(c, 9)?,
-        zoffs: c.real_opt(10, "ZOFFS")?,
-        tflag: tflag(c, 14)?,
-        thickness: thicknesses(c, 11, 3)?,
-    };
-    push(
-        m,
+    let kind = ElementKind::Tria6;
+    shell(
         c,
-        ElementKind::Tria6,
-        pid,
-        nodes,
-        ElementData::Shell(data),
         span,
+        m,
+        ShellLayout {
+            kind,
+            grids: (6, 3),
+            theta: 9,
+            zoffs: 10,
+            tflag: 14,
+            t: (11, 3),
+        },
     )
 }
 
