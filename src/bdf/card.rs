@@ -52,16 +52,6 @@ impl<'a> Card<'a> {
         self.raw.fields.len() <= 1
     }
 
-    /// Byte offset of the card's first line.
-    pub fn start(&self) -> u32 {
-        self.raw.start
-    }
-
-    /// End of the card's last line.
-    pub fn end(&self) -> u32 {
-        self.raw.end
-    }
-
     fn field(&self, i: usize) -> Option<Field> {
         self.raw.fields.get(i).copied()
     }

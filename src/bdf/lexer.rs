@@ -188,11 +188,6 @@ impl<'a> Lexer<'a> {
         self.bytes
     }
 
-    /// Current byte offset.
-    pub fn offset(&self) -> usize {
-        self.pos
-    }
-
     /// The next physical line, comments included.
     pub fn next_line(&mut self) -> Option<Line> {
         if let Some((line, next)) = self.peeked.take() {
