@@ -717,7 +717,17 @@ impl<'a> Lexer<'a> {
                         parse_number(&prev)
                     };
                     match (base, inc) {
-                        (Some(Number::Int(a)), Number::Int(b)) => (a + b).to_string().into_bytes(),
+                        (Some(Number::Int(a)), Number::Int(b)) => match a.checked_add(*b) {
+                            Some(v) => v.to_string().into_bytes(),
+                            None => {
+                                return Err(LexError {
+                                    offset: c.start as u32,
+                                    message: format!(
+                                        "replication increments field {i} beyond the integers ({a} + {b})"
+                                    ),
+                                });
+                            }
+                        },
                         (Some(Number::Real(a)), Number::Real(b)) => format_real(a + b),
                         (Some(Number::Real(a)), Number::Int(b)) => format_real(a + *b as f64),
                         (Some(Number::Int(a)), Number::Real(b)) => format_real(a as f64 + b),
