@@ -159,7 +159,9 @@ struct ElementMass {
 
 /// Lumps an element's mass to its nodes: row sum where it is non-negative, otherwise
 /// HRZ scaling with a first-moment correction. `samples` holds (weight × μ × |J|, N).
-fn lump(positions: &[Point3<f64>], samples: &[(f64, Vec<f64>)]) -> Vec<f64> {
+/// The flag is false when no non-negative lumping keeping the first moment was found and
+/// the row sum (with its negative masses) is returned.
+fn lump(positions: &[Point3<f64>], samples: &[(f64, Vec<f64>)]) -> (Vec<f64>, bool) {
     let n = positions.len();
     let mut row = vec![0.0; n];
     for (w, sh) in samples {
@@ -170,7 +172,7 @@ fn lump(positions: &[Point3<f64>], samples: &[(f64, Vec<f64>)]) -> Vec<f64> {
     let total: f64 = row.iter().sum();
     let scale = row.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     if row.iter().all(|&v| v >= -1e-14 * scale) {
-        return row;
+        return (row, true);
     }
     // Target first moment (exact) relative to the nodes' centroid.
     let c = positions.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / n as f64;
@@ -213,7 +215,7 @@ fn lump(positions: &[Point3<f64>], samples: &[(f64, Vec<f64>)]) -> Vec<f64> {
         let aat = &a * a.transpose();
         let eps = 1e-12 * aat.norm().max(f64::MIN_POSITIVE);
         let Ok(pinv) = aat.pseudo_inverse(eps) else {
-            return row;
+            return (row, false);
         };
         let delta = a.transpose() * (pinv * b);
         let mut trial = m.clone();
@@ -221,7 +223,7 @@ fn lump(positions: &[Point3<f64>], samples: &[(f64, Vec<f64>)]) -> Vec<f64> {
             trial[i] += delta[k];
         }
         if trial.iter().all(|&v| v >= -1e-14 * scale) {
-            return trial.into_iter().map(|v| v.max(0.0)).collect();
+            return (trial.into_iter().map(|v| v.max(0.0)).collect(), true);
         }
         // hold the most negative node at zero and retry from there
         let (worst, _) = trial.iter().enumerate().filter(|(i, _)| !fixed[*i]).fold(
@@ -236,7 +238,7 @@ fn lump(positions: &[Point3<f64>], samples: &[(f64, Vec<f64>)]) -> Vec<f64> {
             m.iter_mut().for_each(|v| *v *= f);
         }
     }
-    row
+    (row, false)
 }
 
 /// Non-structural mass per element from the selected NSM set: (per measure kg/m² or kg/m).
@@ -475,7 +477,14 @@ pub fn mass_model(model: &Model) -> Result<MassModel, MassError> {
             };
             samples.push((q.w * jac * mu, n[..nn].to_vec()));
         }
-        let masses = lump(&pos, &samples);
+        let (masses, positive) = lump(&pos, &samples);
+        if !positive {
+            warnings.push(format!(
+                "{} {}: no non-negative lumping keeps its first moment; the row sum, with negative nodal masses, is used",
+                e.card.name(),
+                e.id
+            ));
+        }
         let total: f64 = masses.iter().sum();
         *out.breakdown.entry(e.card.name()).or_insert(0.0) += total;
         // virtual nodes: split to the edge ends; collapsed apex: to the apex
@@ -852,8 +861,8 @@ mod tests {
             exact_first += w * x;
             samples.push((w, n[..8].to_vec()));
         }
-        let m = lump(&pos, &samples);
-        assert!(m.iter().all(|&v| v >= 0.0), "{m:?}");
+        let (m, positive) = lump(&pos, &samples);
+        assert!(positive && m.iter().all(|&v| v >= 0.0), "{m:?}");
         let total: f64 = m.iter().sum();
         let first = pos
             .iter()
