@@ -681,3 +681,42 @@ fn long_repeats_are_made_one_card_at_a_time() {
         "{e}"
     );
 }
+
+#[test]
+fn pyramids_wedges_and_quadratic_tetrahedra() {
+    // unit-square base at z = 0, apex (0.5, 0.5, 1): V = 1/3, centroid z = 1/4; ρ = 3
+    let base = "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,1.,1.,0.\nGRID,4,,0.,1.,0.\nGRID,5,,.5,.5,1.\n\
+                PSOLID,1,1\nMAT1,1,1.+9,,.3,3.\n";
+    let m = read(&format!("{base}CPYRAM,1,1,1,2,3,4,5\n"));
+    let p = mass_model(&m).unwrap().properties();
+    assert_relative_eq!(p.total, 1.0, max_relative = 1e-12);
+    assert_relative_eq!(p.cg_model.z, 0.25, max_relative = 1e-12);
+    // a wedge of half the unit cube: V = 1/2, centroid (2/3, 1/3, 1/2) for this triangle
+    let m = read(
+        "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,1.,1.,0.\nGRID,4,,0.,0.,1.\nGRID,5,,1.,0.,1.\nGRID,6,,1.,1.,1.\n\
+         CPENTA,1,1,1,2,3,4,5,6\nPSOLID,1,1\nMAT1,1,1.+9,,.3,2.\n",
+    );
+    let p = mass_model(&m).unwrap().properties();
+    assert_relative_eq!(p.total, 1.0, max_relative = 1e-12);
+    assert_relative_eq!(p.cg_model.x, 2.0 / 3.0, max_relative = 1e-12);
+    assert_relative_eq!(p.cg_model.y, 1.0 / 3.0, max_relative = 1e-12);
+    // a straight-edged 10-node tetrahedron: V = 1/6, centroid (1/4, 1/4, 1/4); the row sum
+    // would give negative corners, the lumping stays non-negative
+    let m = read(
+        "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,0.,1.,0.\nGRID,4,,0.,0.,1.\n\
+         GRID,5,,.5,0.,0.\nGRID,6,,.5,.5,0.\nGRID,7,,0.,.5,0.\nGRID,8,,0.,0.,.5\nGRID,9,,.5,0.,.5\nGRID,10,,0.,.5,.5\n\
+         CTETRA,1,1,1,2,3,4,5,6,7,8\n,9,10\nPSOLID,1,1\nMAT1,1,1.+9,,.3,6.\n",
+    );
+    let mm = mass_model(&m).unwrap();
+    assert!(
+        mm.nodal.iter().all(|n| n.mass >= 0.0) && mm.warnings.is_empty(),
+        "{:?} {:?}",
+        mm.nodal,
+        mm.warnings
+    );
+    let p = mm.properties();
+    assert_relative_eq!(p.total, 1.0, max_relative = 1e-12);
+    for k in 0..3 {
+        assert_relative_eq!(p.cg_model[k], 0.25, max_relative = 1e-12);
+    }
+}
