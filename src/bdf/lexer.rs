@@ -115,9 +115,16 @@ pub struct Line {
     pub end: usize,
     /// End of the text before a `$` comment (`end` when there is none).
     pub code_end: usize,
+    /// True when the text before the comment holds a comma (free field).
+    pub comma: bool,
 }
 
 fn trim(bytes: &[u8], mut s: usize, mut e: usize) -> (usize, usize) {
+    // right-aligned fixed fields start with runs of blanks: skip them eight at a time
+    const BLANKS: u64 = u64::from_ne_bytes([b' '; 8]);
+    while s + 8 <= e && u64::from_ne_bytes(bytes[s..s + 8].try_into().expect("8 bytes")) == BLANKS {
+        s += 8;
+    }
     while s < e && (bytes[s] == b' ' || bytes[s] == b'\t') {
         s += 1;
     }
@@ -201,27 +208,40 @@ impl<'a> Lexer<'a> {
 
     /// The line starting at `start` and the offset of the next one.
     fn scan_line(&self, start: usize) -> Option<(Line, usize)> {
-        if start >= self.bytes.len() {
+        let b = self.bytes;
+        if start >= b.len() {
             return None;
         }
-        let (end, next) = match memchr::memchr(b'\n', &self.bytes[start..]) {
-            Some(i) => (start + i, start + i + 1),
-            None => (self.bytes.len(), self.bytes.len()),
+        // one scan for the line end, a comment and a comma (what makes it free field)
+        let mut code_end = None;
+        let mut comma = false;
+        let mut at = start;
+        let nl = loop {
+            match memchr::memchr3(b'\n', b'$', b',', &b[at..]) {
+                None => break None,
+                Some(i) => {
+                    let p = at + i;
+                    match b[p] {
+                        b'\n' => break Some(p),
+                        b'$' => {
+                            code_end = Some(p);
+                            break memchr::memchr(b'\n', &b[p..]).map(|j| p + j);
+                        }
+                        _ => {
+                            comma = true;
+                            at = p + 1;
+                        }
+                    }
+                }
+            }
         };
-        let end = if end > start && self.bytes[end - 1] == b'\r' {
-            end - 1
-        } else {
-            end
+        let (end, next) = match nl {
+            Some(p) => (p, p + 1),
+            None => (b.len(), b.len()),
         };
-        let code_end = memchr::memchr(b'$', &self.bytes[start..end]).map_or(end, |i| start + i);
-        Some((
-            Line {
-                start,
-                end,
-                code_end,
-            },
-            next,
-        ))
+        let end = if end > start && b[end - 1] == b'\r' { end - 1 } else { end };
+        let code_end = code_end.map_or(end, |c| c.min(end));
+        Some((Line { start, end, code_end, comma }, next))
     }
 
     /// The next line without consuming it.
@@ -281,12 +301,7 @@ impl<'a> Lexer<'a> {
             owned: false,
         };
         // one scan finds what decides the format: a comma (free field) or a tab
-        let (comma, tab) = match memchr::memchr2(b',', b'\t', text) {
-            None => (false, false),
-            Some(i) if text[i] == b',' => (true, false),
-            Some(i) => (memchr::memchr(b',', &text[i..]).is_some(), true),
-        };
-        if comma {
+        if l.comma {
             // free field: the head, then data fields straight into `out`
             let before = out.len();
             let first = memchr::memchr(b',', text).unwrap_or(text.len());
@@ -300,7 +315,7 @@ impl<'a> Lexer<'a> {
                 }
             }
             out.push(field(trim(b, seg_start, l.end)));
-            let large = memchr::memchr(b'*', &b[head.0..head.1]).is_some();
+            let large = b[head.0..head.1].contains(&b'*');
             let per_line = if large { 4 } else { 8 };
             // a line of exactly 10 fields (6 for large) ends with a continuation marker
             if out.len() - before == per_line + 1 {
@@ -309,10 +324,10 @@ impl<'a> Lexer<'a> {
             pad(out, before, per_line);
             return head;
         }
-        let large = memchr::memchr(b'*', &text[..text.len().min(8)]).is_some();
+        let large = text[..text.len().min(8)].contains(&b'*');
         let (width, count) = if large { (16usize, 4usize) } else { (8, 8) };
         let before = out.len();
-        if !tab {
+        if memchr::memchr(b'\t', text).is_none() {
             // no tabs: columns are bytes
             let end = text.len().min(72);
             for k in 0..count {
@@ -448,8 +463,10 @@ impl<'a> Lexer<'a> {
                 owned: false,
             };
             card.name.clear();
-            card.name
-                .push_str(&String::from_utf8_lossy(&self.bytes[hs..name_end]));
+            match std::str::from_utf8(&self.bytes[hs..name_end]) {
+                Ok(n) => card.name.push_str(n),
+                Err(_) => card.name.push_str(&String::from_utf8_lossy(&self.bytes[hs..name_end])),
+            }
             card.name.make_ascii_uppercase();
             if !self.bytes[hs..name_end]
                 .first()
