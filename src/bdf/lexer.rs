@@ -217,7 +217,13 @@ impl<'a> Lexer<'a> {
         let mut comma = false;
         let mut at = start;
         let nl = loop {
-            match memchr::memchr3(b'\n', b'$', b',', &b[at..]) {
+            // after the first comma only the end and a comment matter
+            let hit = if comma {
+                memchr::memchr2(b'\n', b'$', &b[at..])
+            } else {
+                memchr::memchr3(b'\n', b'$', b',', &b[at..])
+            };
+            match hit {
                 None => break None,
                 Some(i) => {
                     let p = at + i;
@@ -239,9 +245,21 @@ impl<'a> Lexer<'a> {
             Some(p) => (p, p + 1),
             None => (b.len(), b.len()),
         };
-        let end = if end > start && b[end - 1] == b'\r' { end - 1 } else { end };
+        let end = if end > start && b[end - 1] == b'\r' {
+            end - 1
+        } else {
+            end
+        };
         let code_end = code_end.map_or(end, |c| c.min(end));
-        Some((Line { start, end, code_end, comma }, next))
+        Some((
+            Line {
+                start,
+                end,
+                code_end,
+                comma,
+            },
+            next,
+        ))
     }
 
     /// The next line without consuming it.
@@ -465,7 +483,9 @@ impl<'a> Lexer<'a> {
             card.name.clear();
             match std::str::from_utf8(&self.bytes[hs..name_end]) {
                 Ok(n) => card.name.push_str(n),
-                Err(_) => card.name.push_str(&String::from_utf8_lossy(&self.bytes[hs..name_end])),
+                Err(_) => card
+                    .name
+                    .push_str(&String::from_utf8_lossy(&self.bytes[hs..name_end])),
             }
             card.name.make_ascii_uppercase();
             if !self.bytes[hs..name_end]

@@ -84,13 +84,13 @@ fn tflag(c: &Card, i: usize) -> FieldResult<u8> {
 fn push(
     m: &mut Model,
     c: &Card,
+    id: Id,
     kind: ElementKind,
     pid: Id,
     nodes: NodeIds,
     data: ElementData,
     span: Span,
 ) -> FieldResult<()> {
-    let id = c.id(1, "EID")?;
     m.elements.push(Element {
         id,
         kind,
@@ -125,7 +125,16 @@ fn shell(c: &Card, span: Span, m: &mut Model, l: ShellLayout) -> FieldResult<()>
         tflag: tflag(c, l.tflag)?,
         thickness: thicknesses(c, l.t.0, l.t.1)?,
     };
-    push(m, c, l.kind, pid, nodes, ElementData::Shell(data), span)
+    push(
+        m,
+        c,
+        eid,
+        l.kind,
+        pid,
+        nodes,
+        ElementData::Shell(data),
+        span,
+    )
 }
 
 /// `CQUAD4 EID PID G1 G2 G3 G4 THETA/MCID ZOFFS / _ TFLAG T1 T2 T3 T4` (fields 1–8, 10–14);
@@ -211,6 +220,7 @@ pub fn cshear(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     push(
         m,
         c,
+        eid,
         ElementKind::Shear,
         pid,
         nodes,
@@ -290,6 +300,7 @@ pub fn cbar(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     push(
         m,
         c,
+        eid,
         kind,
         pid,
         NodeIds::from_slice(&[ga, gb]),
@@ -303,11 +314,21 @@ pub fn crod(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     let eid = c.id(1, "EID")?;
     let pid = c.id_or(2, "PID", eid)?;
     let nodes = NodeIds::from_slice(&[c.id(3, "G1")?, c.id(4, "G2")?]);
-    push(m, c, ElementKind::Rod, pid, nodes, ElementData::None, span)
+    push(
+        m,
+        c,
+        eid,
+        ElementKind::Rod,
+        pid,
+        nodes,
+        ElementData::None,
+        span,
+    )
 }
 
 /// `CONROD EID G1 G2 MID A J C NSM` (fields 1–8).
 pub fn conrod(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
+    let eid = c.id(1, "EID")?;
     let nodes = NodeIds::from_slice(&[c.id(2, "G1")?, c.id(3, "G2")?]);
     let data = ConrodData {
         mid: c.id(4, "MID")?,
@@ -319,6 +340,7 @@ pub fn conrod(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     push(
         m,
         c,
+        eid,
         ElementKind::Conrod,
         0,
         nodes,
@@ -331,6 +353,7 @@ pub fn conrod(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
 /// `CPYRAM EID PID G1 … G13` (grids from field 3). The linear or quadratic kind follows
 /// from the number of grids given.
 pub fn solid(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
+    let eid = c.id(1, "EID")?;
     let pid = c.id(2, "PID")?;
     let (corners, max, lin, quad) = match c.name() {
         "CHEXA" => (8, 20, ElementKind::Hexa8, ElementKind::Hexa20),
@@ -345,5 +368,5 @@ pub fn solid(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     } else {
         (lin, NodeIds::from_slice(&nodes[..corners]))
     };
-    push(m, c, kind, pid, nodes, ElementData::None, span)
+    push(m, c, eid, kind, pid, nodes, ElementData::None, span)
 }

@@ -15,22 +15,23 @@ use crate::source::Span;
 /// A card reader.
 type Reader = fn(&Card, Span, &mut Model) -> FieldResult<()>;
 
-/// The reader of a card and the name of its field 1 (`None` for PARAM, whose field 1
-/// is a word): the one list of the cards seaload reads.
+/// The reader of a card, and the name of its field 1 when the reader does not read that
+/// field first itself (so that the dispatcher checks it first: a shifted card is then
+/// reported where it starts to be wrong): the one list of the cards seaload reads.
 fn reader_of(name: &str) -> Option<(Reader, Option<&'static str>)> {
     let r: (Reader, Option<&'static str>) = match name {
-        "GRID" => (grid::grid, Some("ID")),
-        "CQUAD4" | "CQUADR" => (elements::cquad4, Some("EID")),
-        "CTRIA3" | "CTRIAR" => (elements::ctria3, Some("EID")),
-        "CORD2R" | "CORD2C" | "CORD2S" => (grid::cord2, Some("CID")),
-        "CORD1R" | "CORD1C" | "CORD1S" => (grid::cord1, Some("CIDA")),
-        "CQUAD8" => (elements::cquad8, Some("EID")),
-        "CTRIA6" => (elements::ctria6, Some("EID")),
-        "CSHEAR" => (elements::cshear, Some("EID")),
-        "CBAR" | "CBEAM" => (elements::cbar, Some("EID")),
-        "CROD" => (elements::crod, Some("EID")),
-        "CONROD" => (elements::conrod, Some("EID")),
-        "CHEXA" | "CPENTA" | "CTETRA" | "CPYRAM" => (elements::solid, Some("EID")),
+        "GRID" => (grid::grid, None),
+        "CQUAD4" | "CQUADR" => (elements::cquad4, None),
+        "CTRIA3" | "CTRIAR" => (elements::ctria3, None),
+        "CORD2R" | "CORD2C" | "CORD2S" => (grid::cord2, None),
+        "CORD1R" | "CORD1C" | "CORD1S" => (grid::cord1, None),
+        "CQUAD8" => (elements::cquad8, None),
+        "CTRIA6" => (elements::ctria6, None),
+        "CSHEAR" => (elements::cshear, None),
+        "CBAR" | "CBEAM" => (elements::cbar, None),
+        "CROD" => (elements::crod, None),
+        "CONROD" => (elements::conrod, None),
+        "CHEXA" | "CPENTA" | "CTETRA" | "CPYRAM" => (elements::solid, None),
         "PSHELL" => (properties::pshell, Some("PID")),
         "PCOMP" => (properties::pcomp, Some("PID")),
         "PCOMPG" => (properties::pcompg, Some("PID")),
@@ -41,25 +42,25 @@ fn reader_of(name: &str) -> Option<(Reader, Option<&'static str>)> {
         "PBEAML" => (properties::pbeaml, Some("PID")),
         "PROD" => (properties::prod, Some("PID")),
         "PSOLID" => (properties::psolid, Some("PID")),
-        "MAT1" | "MAT2" | "MAT8" => (materials::material, Some("MID")),
-        "CONM2" => (masses::conm2, Some("EID")),
-        "CONM1" => (masses::conm1, Some("EID")),
-        "CMASS2" => (masses::cmass2, Some("EID")),
-        "NSM" | "NSM1" | "NSML" | "NSML1" => (masses::nsm, Some("SID")),
+        "MAT1" | "MAT2" | "MAT8" => (materials::material, None),
+        "CONM2" => (masses::conm2, None),
+        "CONM1" => (masses::conm1, None),
+        "CMASS2" => (masses::cmass2, None),
+        "NSM" | "NSM1" | "NSML" | "NSML1" => (masses::nsm, None),
         "PARAM" => (|c, _, m| grid::param(c, m), None),
-        "SPC" => (|c, _, m| loads::spc(c, m), Some("SID")),
-        "SPC1" => (|c, _, m| loads::spc1(c, m), Some("SID")),
-        "FORCE" | "MOMENT" => (|c, _, m| loads::force(c, m), Some("SID")),
-        "GRAV" => (|c, _, m| loads::grav(c, m), Some("SID")),
-        "LOAD" => (|c, _, m| loads::load(c, m), Some("SID")),
-        "RBE2" | "RBE3" => (loads::rigid, Some("EID")),
+        "SPC" => (|c, _, m| loads::spc(c, m), None),
+        "SPC1" => (|c, _, m| loads::spc1(c, m), None),
+        "FORCE" | "MOMENT" => (|c, _, m| loads::force(c, m), None),
+        "GRAV" => (|c, _, m| loads::grav(c, m), None),
+        "LOAD" => (|c, _, m| loads::load(c, m), None),
+        "RBE2" | "RBE3" => (loads::rigid, None),
         "SPOINT" => (
             |c, _, m| {
                 let ids = c.id_list(1, "ID")?;
                 m.scalar_points.extend(ids);
                 Ok(())
             },
-            Some("ID"),
+            None,
         ),
         _ => return None,
     };
