@@ -84,9 +84,8 @@ fn tflag(c: &Card, i: usize) -> FieldResult<u8> {
 fn push(
     m: &mut Model,
     c: &Card,
-    id: Id,
+    (id, pid): (Id, Id),
     kind: ElementKind,
-    pid: Id,
     nodes: NodeIds,
     data: ElementData,
     span: Span,
@@ -128,9 +127,8 @@ fn shell(c: &Card, span: Span, m: &mut Model, l: ShellLayout) -> FieldResult<()>
     push(
         m,
         c,
-        eid,
+        (eid, pid),
         l.kind,
-        pid,
         nodes,
         ElementData::Shell(data),
         span,
@@ -220,9 +218,8 @@ pub fn cshear(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     push(
         m,
         c,
-        eid,
+        (eid, pid),
         ElementKind::Shear,
-        pid,
         nodes,
         ElementData::None,
         span,
@@ -300,9 +297,8 @@ pub fn cbar(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     push(
         m,
         c,
-        eid,
+        (eid, pid),
         kind,
-        pid,
         NodeIds::from_slice(&[ga, gb]),
         ElementData::Line(Box::new(data)),
         span,
@@ -317,9 +313,8 @@ pub fn crod(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     push(
         m,
         c,
-        eid,
+        (eid, pid),
         ElementKind::Rod,
-        pid,
         nodes,
         ElementData::None,
         span,
@@ -340,9 +335,8 @@ pub fn conrod(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     push(
         m,
         c,
-        eid,
+        (eid, 0),
         ElementKind::Conrod,
-        0,
         nodes,
         ElementData::Conrod(Box::new(data)),
         span,
@@ -368,5 +362,5 @@ pub fn solid(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     } else {
         (lin, NodeIds::from_slice(&nodes[..corners]))
     };
-    push(m, c, eid, kind, pid, nodes, ElementData::None, span)
+    push(m, c, (eid, pid), kind, nodes, ElementData::None, span)
 }
