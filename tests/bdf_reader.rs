@@ -441,37 +441,24 @@ fn assert_identical(a: &Model, b: &Model) {
             .collect()
     }
     let span = seaload::source::Span::default();
-    assert_eq!(
-        strip(&a.nodes, |n| n.span = span),
-        strip(&b.nodes, |n| n.span = span)
-    );
-    assert_eq!(
-        strip(&a.elements, |e| e.span = span),
-        strip(&b.elements, |e| e.span = span)
-    );
-    assert_eq!(
-        strip(&a.coords, |c| c.span = span),
-        strip(&b.coords, |c| c.span = span)
-    );
-    assert_eq!(
-        strip(&a.point_masses, |c| c.span = span),
-        strip(&b.point_masses, |c| c.span = span)
-    );
-    assert_eq!(
-        strip(&a.nsm, |c| c.span = span),
-        strip(&b.nsm, |c| c.span = span)
-    );
-    assert_eq!(
-        strip(&a.properties, |c| c.span = span),
-        strip(&b.properties, |c| c.span = span)
-    );
-    assert_eq!(
-        strip(&a.materials, |c| c.span = span),
-        strip(&b.materials, |c| c.span = span)
-    );
-    assert_eq!(
-        strip(&a.rigid, |c| c.span = span),
-        strip(&b.rigid, |c| c.span = span)
+    macro_rules! same_without_spans {
+        ($($field:ident),*) => {$(
+            assert_eq!(
+                strip(&a.$field, |x| x.span = span),
+                strip(&b.$field, |x| x.span = span),
+                stringify!($field)
+            );
+        )*};
+    }
+    same_without_spans!(
+        nodes,
+        elements,
+        coords,
+        point_masses,
+        nsm,
+        properties,
+        materials,
+        rigid
     );
     assert_eq!(a.loads, b.loads);
     assert_eq!(a.params, b.params);

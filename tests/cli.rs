@@ -8,23 +8,28 @@ fn seaload() -> Command {
     Command::new(env!("CARGO_BIN_EXE_seaload"))
 }
 
+/// Runs seaload with `args`, asserts success and returns its JSON output.
+fn json(args: &[&std::ffi::OsStr]) -> serde_json::Value {
+    let out = seaload().current_dir(root()).args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 #[test]
 fn info_json_on_the_demo_deck() {
-    let out = seaload()
-        .current_dir(root())
-        .args(["info", "--json", "fixtures/demo.bdf"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json(&[
+        "info".as_ref(),
+        "--json".as_ref(),
+        "fixtures/demo.bdf".as_ref(),
+    ]);
     assert_eq!(v["format"], "bdf");
     assert_eq!(v["units"], "m-kg-s");
     assert_eq!(v["counts"]["nodes"], 19);
@@ -52,17 +57,13 @@ fn units_flag_scales_to_si() {
     let deck = dir.join("mm.bdf");
     // 1000 mm bar, 100 mm² steel (7.85e-9 t/mm³): 0.785 kg at x = 0.5 m
     std::fs::write(&deck, "GRID,1,,0.,0.,0.\nGRID,2,,1000.,0.,0.\nCROD,1,1,1,2\nPROD,1,1,100.\nMAT1,1,2.1+5,,.3,7.85-9\n").unwrap();
-    let out = seaload()
-        .args(["info", "--json", "--units", "mm-t-s"])
-        .arg(&deck)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json(&[
+        "info".as_ref(),
+        "--json".as_ref(),
+        "--units".as_ref(),
+        "mm-t-s".as_ref(),
+        deck.as_os_str(),
+    ]);
     assert!((v["mass"]["total"].as_f64().unwrap() - 0.785).abs() < 1e-12);
     assert!((v["mass"]["cg"][0].as_f64().unwrap() - 0.5).abs() < 1e-12);
     let out = seaload()
@@ -159,17 +160,12 @@ fn partial_fragments_are_counted_without_mass() {
         Some(2),
         "without --partial the dangling grids are errors"
     );
-    let out = seaload()
-        .args(["info", "--json", "--partial"])
-        .arg(&frag)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json(&[
+        "info".as_ref(),
+        "--json".as_ref(),
+        "--partial".as_ref(),
+        frag.as_os_str(),
+    ]);
     assert_eq!(v["counts"]["elements"]["CQUAD4"], 1);
     assert!(v["mass"].is_null());
     let w = v["warnings"][0].as_str().unwrap();
