@@ -120,7 +120,7 @@ pub struct Line {
 }
 
 fn trim(bytes: &[u8], mut s: usize, mut e: usize) -> (usize, usize) {
-    // right-aligned fixed fields start with runs of blanks: skip them eight at a time
+    // right-aligned fields start with runs of blanks: skip them eight at a time
     const BLANKS: u64 = u64::from_ne_bytes([b' '; 8]);
     while s + 8 <= e && u64::from_ne_bytes(bytes[s..s + 8].try_into().expect("8 bytes")) == BLANKS {
         s += 8;
@@ -129,6 +129,17 @@ fn trim(bytes: &[u8], mut s: usize, mut e: usize) -> (usize, usize) {
         s += 1;
     }
     while e > s && (bytes[e - 1] == b' ' || bytes[e - 1] == b'\t' || bytes[e - 1] == b'\r') {
+        e -= 1;
+    }
+    (s, e)
+}
+
+/// [`trim`] for a line known to hold no tab: blanks only (and a `\r` at the end).
+fn trim_spaces(bytes: &[u8], mut s: usize, mut e: usize) -> (usize, usize) {
+    while s < e && bytes[s] == b' ' {
+        s += 1;
+    }
+    while e > s && (bytes[e - 1] == b' ' || bytes[e - 1] == b'\r') {
         e -= 1;
     }
     (s, e)
@@ -351,7 +362,7 @@ impl<'a> Lexer<'a> {
             for k in 0..count {
                 let s = (8 + k * width).min(end);
                 let e = (8 + (k + 1) * width).min(end);
-                let (s, e) = trim(b, l.start + s, l.start + e);
+                let (s, e) = trim_spaces(b, l.start + s, l.start + e);
                 out.push(if s == e {
                     Field::default()
                 } else {
@@ -359,7 +370,7 @@ impl<'a> Lexer<'a> {
                 });
             }
             pad(out, before, count);
-            return trim(b, l.start, l.start + text.len().min(8));
+            return trim_spaces(b, l.start, l.start + text.len().min(8));
         }
         // tabs: assign bytes to columns
         let mut ranges = [(usize::MAX, 0usize); 9];
