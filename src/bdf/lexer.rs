@@ -359,17 +359,17 @@ impl<'a> Lexer<'a> {
         if memchr::memchr(b'\t', text).is_none() {
             // no tabs: columns are bytes
             let end = text.len().min(72);
-            for k in 0..count {
-                let s = (8 + k * width).min(end);
-                let e = (8 + (k + 1) * width).min(end);
+            out.resize(before + count, Field::default());
+            // fields past the end of the line stay blank
+            let used = (end.saturating_sub(8)).div_ceil(width).min(count);
+            for (k, slot) in out[before..before + used].iter_mut().enumerate() {
+                let s = 8 + k * width;
+                let e = (s + width).min(end);
                 let (s, e) = trim_spaces(b, l.start + s, l.start + e);
-                out.push(if s == e {
-                    Field::default()
-                } else {
-                    field((s, e))
-                });
+                if s != e {
+                    *slot = field((s, e));
+                }
             }
-            pad(out, before, count);
             return trim_spaces(b, l.start, l.start + text.len().min(8));
         }
         // tabs: assign bytes to columns
