@@ -413,14 +413,8 @@ impl<'a> Lexer<'a> {
     /// Reads the next bulk-data item. Blank and comment lines are skipped. `None` at the
     /// end of the file.
     pub fn next_item(&mut self, card: &mut RawCard) -> Result<Option<Item>, LexError> {
-        if let Some((line, left)) = self.repeat.take() {
-            let ops = std::mem::take(&mut self.last_repl);
-            let made = self.apply_replication(card, &ops, line);
-            self.last_repl = ops;
-            made?;
-            if left > 1 {
-                self.repeat = Some((line, left - 1));
-            }
+        if self.repeat.is_some() {
+            self.repeat_once(card)?;
             return Ok(Some(Item::Card));
         }
         loop {
@@ -682,14 +676,8 @@ impl<'a> Lexer<'a> {
                     message: "repeat line (=n) with no replication line before it".into(),
                 });
             }
-            let ops = std::mem::take(&mut self.last_repl);
-            let made = self.apply_replication(card, &ops, c);
-            self.last_repl = ops;
-            made?;
-            if n > 1 {
-                self.repeat = Some((c, n - 1));
-            }
-            return Ok(());
+            self.repeat = Some((c, n.max(1)));
+            return self.repeat_once(card);
         }
         let ops: Vec<ReplField> = {
             let mut fields = Vec::new();
@@ -738,6 +726,22 @@ impl<'a> Lexer<'a> {
         self.apply_replication(card, &ops, c)?;
         self.last_repl = ops;
         Ok(())
+    }
+
+    /// Makes the next card of an `=n` repeat under way (the last replication applied
+    /// once more to the card above).
+    fn repeat_once(&mut self, card: &mut RawCard) -> Result<(), LexError> {
+        let Some((line, left)) = self.repeat.take() else {
+            return Ok(());
+        };
+        let ops = std::mem::take(&mut self.last_repl);
+        let made = self.apply_replication(card, &ops, line);
+        self.last_repl = ops;
+        // a repeat that fails once fails every time: it stops at the first error
+        if made.is_ok() && left > 1 {
+            self.repeat = Some((line, left - 1));
+        }
+        made
     }
 
     fn apply_replication(

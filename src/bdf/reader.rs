@@ -275,11 +275,9 @@ impl Reader<'_> {
                             *self.model.unsupported.entry(name.to_string()).or_insert(0) += 1
                         }
                         Err(fe) => {
-                            let off = if fe.in_file { fe.offset } else { raw.start };
-                            let span_at = |o: usize| Span::new(id, base + o, base + o + 1);
-                            let at = off;
-                            let mut d = Diagnostic::at(span_at(at as usize), fe.message)
-                                .with_card(card.name());
+                            let off = if fe.in_file { fe.offset } else { raw.start } as usize;
+                            let mut d =
+                                Diagnostic::at(at(off, off + 1), fe.message).with_card(card.name());
                             d.field = Some((fe.index, fe.name.to_string()));
                             self.error(d);
                         }
