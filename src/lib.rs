@@ -80,5 +80,6 @@ pub mod radiation;
 pub mod report;
 pub mod source;
 pub mod timedomain;
+pub mod transfer;
 pub mod units;
 pub mod waves;
