@@ -8,7 +8,7 @@ use super::TimeDomainError;
 pub type C64 = Complex<f64>;
 
 /// Linear hydrodynamic coefficients from the frequency domain, as the time domain uses
-/// them (glue from the BEM results is one function later).
+/// them ([`LinearHydro::from_results`] takes them from a BEM database).
 ///
 /// **Frames and reference.** Rows and columns are surge, sway, heave, roll, pitch, yaw
 /// about the centre of gravity, in earth-fixed axes parallel to the earth frame through
@@ -43,6 +43,47 @@ pub struct LinearHydro {
 }
 
 impl LinearHydro {
+    /// The coefficients of a BEM database `results` (solved about the CG: its
+    /// `rotation_center` must be the centre of gravity of the balanced ship in the earth
+    /// frame), with the hydrostatic stiffness `stiffness` about the CG (gravity's
+    /// restoring terms included, e.g. [`crate::hydrostatics::BalanceResult`]'s).
+    ///
+    /// Headings are sorted into increasing radians (the database keeps the user's order);
+    /// a repeated heading is an error, as are fewer than two frequencies.
+    pub fn from_results(
+        results: &crate::bem::results::HydroResults,
+        stiffness: &Matrix6<f64>,
+    ) -> Result<Self, TimeDomainError> {
+        let m6 = |m: &[[f64; 6]; 6]| Matrix6::from_fn(|i, j| m[i][j]);
+        let mut order: Vec<usize> = (0..results.heading_deg.len()).collect();
+        order.sort_by(|&a, &b| results.heading_deg[a].total_cmp(&results.heading_deg[b]));
+        let table = |x: &crate::bem::results::ComplexArray| -> Vec<Vec<[C64; 6]>> {
+            (0..results.omega.len())
+                .map(|w| {
+                    order
+                        .iter()
+                        .map(|&b| std::array::from_fn(|d| x.get(w, b, d)))
+                        .collect()
+                })
+                .collect()
+        };
+        let hydro = LinearHydro {
+            omega_rad_s: results.omega.clone(),
+            heading_rad: order
+                .iter()
+                .map(|&b| results.heading_deg[b].to_radians())
+                .collect(),
+            added_mass: results.added_mass.iter().map(m6).collect(),
+            damping: results.damping.iter().map(m6).collect(),
+            added_mass_inf: m6(&results.added_mass_inf),
+            diffraction: table(&results.diffraction),
+            froude_krylov: table(&results.froude_krylov),
+            hydrostatic_stiffness: *stiffness,
+        };
+        hydro.validate()?;
+        Ok(hydro)
+    }
+
     /// Checks the sizes and values.
     pub fn validate(&self) -> Result<(), TimeDomainError> {
         let nw = self.omega_rad_s.len();

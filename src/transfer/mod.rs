@@ -22,7 +22,7 @@
 //!   give the columns of A(ω) and B(ω) integrated over the FEM mesh.
 //! - Diffraction and Froude–Krylov (linear incident pressure on the mean wetted surface)
 //!   are complex, per unit wave amplitude, with the wave phase referred to the origin of
-//!   the earth frame (as [`crate::bem::HydroResults`]).
+//!   the earth frame (as [`crate::bem::results::HydroResults`]).
 
 /// Complex amplitude type of the crate.
 pub use crate::bem::kernel::C64;
