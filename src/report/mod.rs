@@ -1,4 +1,5 @@
-//! Files for people and other programs: VTK files for ParaView ([`vtu`]); later JSON
-//! summaries, CSV time series and plots. Writers take a `Write` and never print.
+//! Files for people and other programs: VTK files for ParaView ([`vtu`]) and PNG line
+//! plots ([`plot`]). Writers take a `Write` or return bytes, and never print.
 
+pub mod plot;
 pub mod vtu;
