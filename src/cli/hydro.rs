@@ -365,7 +365,7 @@ fn bem_panels(mesh: &HydroMesh, name: &str) -> Result<(Vec<Panel>, Vec<Panel>), 
 /// The solver's mesh: a stored half stays a half only with symmetry wanted and the
 /// rotation centre on y = 0; a whole mesh is searched for symmetry under the same
 /// conditions.
-fn bem_mesh(
+pub(super) fn bem_mesh(
     mesh: &HydroMesh,
     name: &str,
     symmetry: bool,
@@ -398,14 +398,14 @@ fn bem_mesh(
 }
 
 /// `diag(R, R) · M · diag(R, R)ᵀ`: a 6×6 matrix in model axes turned into earth axes.
-fn rotate6(m: &Matrix6<f64>, r: &Matrix3<f64>) -> Matrix6<f64> {
+pub(super) fn rotate6(m: &Matrix6<f64>, r: &Matrix3<f64>) -> Matrix6<f64> {
     let mut t = Matrix6::zeros();
     t.fixed_view_mut::<3, 3>(0, 0).copy_from(r);
     t.fixed_view_mut::<3, 3>(3, 3).copy_from(r);
     t * m * t.transpose()
 }
 
-fn to_array(m: &Matrix6<f64>) -> [[f64; 6]; 6] {
+pub(super) fn to_array(m: &Matrix6<f64>) -> [[f64; 6]; 6] {
     let mut a = [[0.0; 6]; 6];
     for (i, row) in a.iter_mut().enumerate() {
         for (j, c) in row.iter_mut().enumerate() {
@@ -587,7 +587,7 @@ fn prepare_mesh(path: &Path, job: &Job) -> Result<Prepared, CliError> {
     })
 }
 
-fn progress_reporter(show: bool) -> Option<indicatif::ProgressBar> {
+pub(super) fn progress_reporter(show: bool) -> Option<indicatif::ProgressBar> {
     if !show || !std::io::stderr().is_terminal() {
         return None;
     }

@@ -3,12 +3,14 @@
 
 mod balance;
 mod check;
+mod config;
 mod convert;
 mod fixture;
 mod hull;
 mod hydro;
 mod info;
 mod mesh;
+mod run;
 
 use std::fmt;
 use std::io::Write;
@@ -146,6 +148,10 @@ pub enum Command {
     /// Equilibrium of every load case of a deck: applied totals, imbalance, and the
     /// reactions of a statically determinate 3-2-1 support.
     Check(check::CheckArgs),
+    /// The whole job: deck → hull → balance → hydro mesh → BEM database → time domain →
+    /// plots, into an output folder, from a TOML configuration (none: the built-in
+    /// frigate in Hs = 10 m head seas).
+    Run(run::RunArgs),
     /// Write the man pages (seaload.1 and one per subcommand) into a directory.
     #[command(hide = true)]
     Man {
@@ -189,6 +195,7 @@ pub fn run() -> Result<Exit, CliError> {
         Command::Mesh(args) => mesh::run(args, &cli),
         Command::Hydro(args) => hydro::run(args, &cli),
         Command::Check(args) => check::run(args, &cli),
+        Command::Run(args) => run::run(args, &cli),
         Command::Man { dir } => man(dir),
     }
 }

@@ -212,7 +212,9 @@ mod tests {
             series: vec![
                 Series::new(
                     "a",
-                    (0..100).map(|i| (i as f64, (i as f64 / 10.0).sin())).collect(),
+                    (0..100)
+                        .map(|i| (i as f64, (i as f64 / 10.0).sin()))
+                        .collect(),
                 ),
                 Series::new("b", vec![(0.0, 0.0), (99.0, 0.5)]),
             ],

@@ -57,6 +57,7 @@ use nalgebra::{Complex, Point3, Rotation3, Unit, Vector3};
 use rayon::prelude::*;
 
 use crate::hull::Hull;
+use crate::hydromesh::HydroMesh;
 use crate::hydrostatics::{FloatingPosition, TriSurface};
 use crate::waves::WaveField;
 
@@ -139,6 +140,54 @@ impl IntegrationSurface {
                 s.points_body.push(r * (c - cg_model));
                 s.normals_body.push(r * (a / area));
                 s.weights_m2.push(area);
+            }
+        }
+        s
+    }
+
+    /// The panels of a hydro mesh ("hydro"): its wetted panels and, when it has them, its
+    /// panels above the waterline ([`HydroMesh::dry_panels`]; without them the surface
+    /// ends at the calm waterline and cannot get wet higher up). Each panel is split
+    /// into `split × split` bilinear sub-panels (`split` ≥ 1), one point at the centre
+    /// of each with its area and normal. The mesh is in the earth frame of the balanced
+    /// position, where the CG is `cg_earth` (m); a half mesh (`symmetric_y`) is mirrored.
+    pub fn from_hydro_mesh(mesh: &HydroMesh, cg_earth: &Point3<f64>, split: usize) -> Self {
+        let split = split.max(1);
+        let mut s = Self::default();
+        let mut add = |c: [Point3<f64>; 4]| {
+            for i in 0..split {
+                for j in 0..split {
+                    let (u, v) = (
+                        (i as f64 + 0.5) / split as f64,
+                        (j as f64 + 0.5) / split as f64,
+                    );
+                    let at = |u: f64, v: f64| {
+                        c[0].coords * (1.0 - u) * (1.0 - v)
+                            + c[1].coords * u * (1.0 - v)
+                            + c[2].coords * u * v
+                            + c[3].coords * (1.0 - u) * v
+                    };
+                    let du = (at(u + 1e-3, v) - at(u - 1e-3, v)) / 2e-3;
+                    let dv = (at(u, v + 1e-3) - at(u, v - 1e-3)) / 2e-3;
+                    let a = du.cross(&dv) / (split * split) as f64;
+                    let area = a.norm();
+                    if area <= 0.0 {
+                        continue;
+                    }
+                    s.points_body.push(at(u, v) - cg_earth.coords);
+                    s.normals_body.push(a / area);
+                    s.weights_m2.push(area);
+                }
+            }
+        };
+        for p in mesh.panels.iter().chain(&mesh.dry_panels) {
+            let c = mesh.corners(p);
+            let quad = [c[0], c[1], c[2], c[3 % c.len()]];
+            add(quad);
+            if mesh.symmetric_y {
+                // mirrored about y = 0, order reversed to keep the normal outward
+                let m = |p: Point3<f64>| Point3::new(p.x, -p.y, p.z);
+                add([m(quad[0]), m(quad[3]), m(quad[2]), m(quad[1])]);
             }
         }
         s

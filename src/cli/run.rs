@@ -1,0 +1,921 @@
+//! `seaload run [CONFIG.toml] [-o DIR]`: the whole pipeline (DESIGN.md §4, formats/run.md).
+//!
+//! read → hull → balance → hydro mesh → BEM database (cached by content hash) → time
+//! domain → plots, each stage a call into the library. After every stage its figures
+//! go into `summary.json` (rewritten atomically), so a run that stops at a stage leaves a
+//! valid summary of the stages before it and names the failing stage.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use nalgebra::{Matrix6, Point3};
+use serde_json::{Value, json};
+
+use super::config::RunConfig;
+use super::hull::parse_selection;
+use super::hydro::{bem_mesh, rotate6, to_array};
+use super::{Cli, CliError, DeckArgs, Exit, write_atomically};
+use seaload::bem::database;
+use seaload::bem::results::{HydroResults, Hydrostatics as BemHydrostatics};
+use seaload::bem::solve::{BodyDynamics, SolveOptions, solve};
+use seaload::bem::wamit;
+use seaload::hull::{Hull, HullOptions, extract_hull};
+use seaload::hydromesh::{MeshFormat, MeshOptions, PanelSize, Symmetry, build_mesh, write_mesh};
+use seaload::hydrostatics::{BalanceOptions, BalanceResult, Surface, TriSurface, balance};
+use seaload::model::Model;
+use seaload::model::mass::{MassModel, MassProperties, mass_model};
+use seaload::report::plot::{LinePlot, Series};
+use seaload::timedomain::{
+    FroudeKrylov, IntegrationSurface, LinearHydro, RadiationMethod, Ship, SimulationParams,
+    TimeSeries, simulate,
+};
+use seaload::waves::{DiscretisationParams, Ramp, Spectrum, Water, WaveField, irregular, regular};
+
+/// Arguments of `run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// The configuration (TOML, formats/run.md). Without it: the built-in frigate in
+    /// Hs = 10 m head seas.
+    #[arg(value_name = "CONFIG")]
+    config: Option<PathBuf>,
+    /// Output folder (default: the configuration's `output.dir`, `seaload-out`).
+    #[arg(short, long, value_name = "DIR")]
+    output: Option<PathBuf>,
+    /// Write into an output folder that already has files in it.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Stage bookkeeping: progress lines, timings and the summary file.
+struct Stages {
+    dir: PathBuf,
+    quiet: bool,
+    bars: bool,
+    total: usize,
+    done: usize,
+    summary: serde_json::Map<String, Value>,
+    timings: serde_json::Map<String, Value>,
+    started: Instant,
+    current: Option<(String, Instant)>,
+}
+
+impl Stages {
+    fn begin(&mut self, name: &str, what: &str) -> Result<(), CliError> {
+        self.current = Some((name.to_string(), Instant::now()));
+        if !self.quiet {
+            let mut e = std::io::stderr().lock();
+            writeln!(e, "[{}/{}] {name}: {what}", self.done + 1, self.total)?;
+        }
+        Ok(())
+    }
+
+    /// Records the finished stage's figures and rewrites summary.json.
+    fn end(&mut self, figures: Value, line: &str) -> Result<(), CliError> {
+        let (name, t0) = self
+            .current
+            .take()
+            .unwrap_or_else(|| ("?".into(), Instant::now()));
+        let s = t0.elapsed().as_secs_f64();
+        self.summary.insert(name.clone(), figures);
+        self.timings.insert(name.clone(), json!(round3(s)));
+        self.done += 1;
+        self.write_summary(None)?;
+        if !self.quiet {
+            let mut e = std::io::stderr().lock();
+            writeln!(e, "      {line} ({s:.1} s)")?;
+        }
+        Ok(())
+    }
+
+    fn write_summary(&self, failed: Option<(&str, &str)>) -> Result<(), CliError> {
+        let mut s = self.summary.clone();
+        s.insert(
+            "timings_s".into(),
+            json!({
+                "stages": Value::Object(self.timings.clone()),
+                "total": round3(self.started.elapsed().as_secs_f64()),
+            }),
+        );
+        s.insert(
+            "status".into(),
+            match failed {
+                None if self.done == self.total => json!("complete"),
+                None => json!("running"),
+                Some((stage, message)) => json!({"failed_stage": stage, "message": message}),
+            },
+        );
+        let path = self.dir.join("summary.json");
+        write_atomically(&path, |w| {
+            serde_json::to_writer_pretty(&mut *w, &Value::Object(s))?;
+            writeln!(w)
+        })
+    }
+
+    /// Wraps a stage's error: the message names the stage and the summary says so.
+    fn fail(&mut self, e: CliError) -> CliError {
+        let stage = self
+            .current
+            .as_ref()
+            .map(|c| c.0.clone())
+            .unwrap_or_default();
+        let message = e.to_string();
+        let _ = self.write_summary(Some((&stage, &message)));
+        let text = message.strip_prefix("error: ").unwrap_or(&message);
+        CliError::new(format!("error: stage {stage}: {text}"), e.exit())
+    }
+}
+
+fn round3(x: f64) -> f64 {
+    (x * 1000.0).round() / 1000.0
+}
+
+/// FNV-1a, 64 bit: the content hash of the BEM cache (not a security hash).
+struct Fnv(u64);
+
+impl Fnv {
+    fn new() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+    fn bytes(&mut self, b: &[u8]) {
+        for &x in b {
+            self.0 ^= x as u64;
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    fn f64(&mut self, x: f64) {
+        self.bytes(&x.to_bits().to_le_bytes());
+    }
+}
+
+/// The folder of cached BEM databases: `hydro.cache` of the configuration (empty: no
+/// cache), else `$SEALOAD_CACHE`, `$XDG_CACHE_HOME/seaload`, `~/.cache/seaload`.
+fn cache_dir(config: &RunConfig) -> Option<PathBuf> {
+    if let Some(p) = &config.hydro.cache {
+        return (!p.as_os_str().is_empty()).then(|| p.clone());
+    }
+    let var = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty());
+    if let Some(p) = var("SEALOAD_CACHE") {
+        return Some(PathBuf::from(p));
+    }
+    if let Some(p) = var("XDG_CACHE_HOME") {
+        return Some(PathBuf::from(p).join("seaload"));
+    }
+    var("HOME").map(|h| PathBuf::from(h).join(".cache").join("seaload"))
+}
+
+fn check_output_dir(dir: &Path, force: bool) -> Result<(), CliError> {
+    if dir.exists() {
+        if !dir.is_dir() {
+            return Err(CliError::input(format!(
+                "error: {}: exists and is not a folder",
+                dir.display()
+            )));
+        }
+        let has_files = std::fs::read_dir(dir)
+            .map_err(|e| CliError::input(format!("error: {}: {e}", dir.display())))?
+            .next()
+            .is_some();
+        if has_files && !force {
+            return Err(CliError::input(format!(
+                "error: {}: the output folder has files in it; give --force to write into it, \
+                 or -o another folder",
+                dir.display()
+            )));
+        }
+    }
+    std::fs::create_dir_all(dir.join("plots"))
+        .map_err(|e| CliError::input(format!("error: {}: {e}", dir.display())))?;
+    Ok(())
+}
+
+/// The ship of the run: read from the deck, or the built-in fixture.
+fn read_model(config: &RunConfig) -> Result<(Model, String), CliError> {
+    match &config.model.path {
+        Some(p) => {
+            let deck = DeckArgs {
+                model: p.clone(),
+                units: config.model.units.clone(),
+                partial: false,
+            };
+            Ok((deck.read()?, p.display().to_string()))
+        }
+        None => {
+            let f = match config.model.fixture.as_str() {
+                "wigley" => seaload::fixture::wigley(&Default::default()),
+                "barge" => seaload::fixture::barge(&Default::default()),
+                _ => seaload::fixture::frigate(&Default::default()),
+            }
+            .map_err(|e| CliError::input(format!("error: built-in fixture: {e}")))?;
+            Ok((f.model, format!("built-in {}", f.name)))
+        }
+    }
+}
+
+/// Everything the later stages need from the ones before.
+struct Floated {
+    model: Model,
+    name: String,
+    hull: Hull,
+    masses: MassModel,
+    mass: MassProperties,
+    tri: TriSurface,
+    balanced: BalanceResult,
+}
+
+fn mat6(a: &[[f64; 6]; 6]) -> Matrix6<f64> {
+    Matrix6::from_fn(|i, j| a[i][j])
+}
+
+/// Runs `run`.
+pub fn run(args: &RunArgs, cli: &Cli) -> Result<Exit, CliError> {
+    let config = match &args.config {
+        Some(p) => RunConfig::read(p)?,
+        None => RunConfig::default(),
+    };
+    let dir = args
+        .output
+        .clone()
+        .unwrap_or_else(|| config.output.dir.clone());
+    if let Some(p) = &config.model.path
+        && (p.starts_with(&dir) || same_dir(p, &dir))
+    {
+        return Err(CliError::input(format!(
+            "error: the model {} lies in the output folder {}; choose another folder",
+            p.display(),
+            dir.display()
+        )));
+    }
+    check_output_dir(&dir, args.force)?;
+    let interactive = std::io::stderr().is_terminal();
+    let mut st = Stages {
+        dir: dir.clone(),
+        quiet: cli.quiet,
+        bars: !cli.quiet && !cli.no_progress && interactive,
+        total: 6 + usize::from(config.output.plots),
+        done: 0,
+        summary: serde_json::Map::new(),
+        timings: serde_json::Map::new(),
+        started: Instant::now(),
+        current: None,
+    };
+    st.summary
+        .insert("seaload_version".into(), json!(env!("CARGO_PKG_VERSION")));
+    st.summary.insert(
+        "config".into(),
+        serde_json::to_value(&config).unwrap_or(Value::Null),
+    );
+    match pipeline(&config, &dir, &mut st, cli) {
+        Ok(()) => {
+            if !cli.quiet {
+                let mut e = std::io::stderr().lock();
+                writeln!(
+                    e,
+                    "done in {:.1} s: {}",
+                    st.started.elapsed().as_secs_f64(),
+                    dir.join("summary.json").display()
+                )?;
+            }
+            Ok(Exit::Ok)
+        }
+        Err(e) => Err(st.fail(e)),
+    }
+}
+
+fn same_dir(file: &Path, dir: &Path) -> bool {
+    match (
+        file.parent().and_then(|p| std::fs::canonicalize(p).ok()),
+        std::fs::canonicalize(dir),
+    ) {
+        (Some(a), Ok(b)) => a.starts_with(b),
+        _ => false,
+    }
+}
+
+fn pipeline(config: &RunConfig, dir: &Path, st: &mut Stages, cli: &Cli) -> Result<(), CliError> {
+    let floated = stage_model(config, dir, st)?;
+    let mesh = stage_mesh(config, &floated, dir, st)?;
+    let results = stage_hydro(config, &floated, &mesh, dir, st, cli)?;
+    let runs = stage_time_domain(config, &floated, &mesh, &results, dir, st)?;
+    if config.output.plots {
+        stage_plots(&results, &runs, dir, st)?;
+    }
+    st.begin("check", "stage figures")?;
+    let fig = json!({"stages_completed": st.done + 1});
+    st.end(fig, "all stages done")
+}
+
+fn stage_model(config: &RunConfig, dir: &Path, st: &mut Stages) -> Result<Floated, CliError> {
+    st.begin("model", "read the deck, select the outer shell")?;
+    let (model, name) = read_model(config)?;
+    let selection = parse_selection(&config.model.hull)
+        .map_err(|e| CliError::input(format!("error: model.hull: {e}")))?;
+    let hull = extract_hull(
+        &model,
+        &HullOptions {
+            selection,
+            quad_order: config.model.gauss_order,
+            ..HullOptions::default()
+        },
+    )
+    .map_err(|e| CliError::input(format!("error: {name}: outer shell: {e}")))?;
+    let masses = mass_model(&model).map_err(|e| CliError::input(format!("error: {name}: {e}")))?;
+    let mass = masses.properties();
+    let tri = Surface::from_hull(&hull)
+        .and_then(|s| TriSurface::new(&s))
+        .map_err(|e| CliError::input(format!("error: {name}: outer shell: {e}")))?;
+    write_atomically(&dir.join("hull.vtu"), |w| {
+        seaload::report::vtu::write_hull_vtu(&hull, w)
+    })?;
+    let area: f64 = hull.faces.iter().map(|f| f.area_m2()).sum();
+    let gauss: usize = hull.faces.iter().map(|f| f.gauss.len()).sum();
+    let fig = json!({
+        "source": name,
+        "nodes": model.nodes.len(),
+        "elements": model.elements.len(),
+        "mass_kg": mass.total,
+        "cg_model_m": [mass.cg_model.x, mass.cg_model.y, mass.cg_model.z],
+        "hull": {
+            "elements": hull.faces.len(),
+            "area_m2": area,
+            "gauss_points": gauss,
+            "closed": hull.closed,
+            "warnings": hull.warnings.iter().map(|w| json!({"kind": w.kind.name(), "message": w.message})).collect::<Vec<_>>(),
+        },
+    });
+    let line = format!(
+        "{name}: {} nodes, {} elements, {:.1} t; outer shell {} elements, {:.0} m², {gauss} Gauss points -> hull.vtu",
+        model.nodes.len(),
+        model.elements.len(),
+        mass.total / 1000.0,
+        hull.faces.len(),
+        area
+    );
+    st.end(fig, &line)?;
+    st.begin("balance", "float the ship in still water")?;
+    let balanced = balance(
+        &tri,
+        &mass,
+        &BalanceOptions {
+            rho_water_kg_m3: config.environment.rho,
+            g_m_s2: config.environment.g,
+            ..BalanceOptions::default()
+        },
+    )
+    .map_err(|e| CliError::new(format!("error: {name}: {e}"), Exit::CheckFailed))?;
+    let line = format!(
+        "waterline at the CG {:.3} m, heel {:.3}°, trim {:.3}°, GM_T {:.2} m, GM_L {:.1} m, {} iterations",
+        balanced.z_waterline_at_cg,
+        balanced.heel_deg,
+        balanced.trim_deg,
+        balanced.gm_t,
+        balanced.gm_l,
+        balanced.iterations
+    );
+    let fig = serde_json::to_value(&balanced).unwrap_or(Value::Null);
+    st.end(fig, &line)?;
+    Ok(Floated {
+        model,
+        name,
+        hull,
+        masses,
+        mass,
+        tri,
+        balanced,
+    })
+}
+
+fn stage_mesh(
+    config: &RunConfig,
+    f: &Floated,
+    dir: &Path,
+    st: &mut Stages,
+) -> Result<seaload::hydromesh::HydroMesh, CliError> {
+    st.begin("mesh", "hydro mesh from transverse sections")?;
+    let built = build_mesh(
+        &f.tri,
+        &f.balanced.position,
+        &MeshOptions {
+            size: PanelSize::Panels(config.hydro.panels),
+            lid: config.hydro.lid,
+            knuckle_angle_deg: 5.0,
+            symmetry: Symmetry::Auto,
+            above_waterline: config.simulation.surface == "hydro",
+            ..MeshOptions::default()
+        },
+    )
+    .map_err(|e| CliError::input(format!("error: {}: {e}", f.name)))?;
+    let q = &built.quality;
+    write_atomically(&dir.join("hydro-mesh.gdf"), |w| {
+        write_mesh(
+            &built.mesh,
+            MeshFormat::Gdf,
+            &format!("seaload hydro mesh of {}", f.name),
+            config.environment.g,
+            w,
+        )
+    })?;
+    let fig = json!({
+        "panels": q.panels,
+        "lid_panels": q.lid_panels,
+        "dry_panels": q.dry_panels,
+        "symmetric": built.mesh.symmetric_y,
+        "volume_m3": q.volume,
+        "volume_error_rel": q.volume_error_rel,
+        "waterplane_area_error_rel": q.waterplane_area_error_rel,
+        "max_panel_size_m": q.max_panel_size,
+        "warnings": q.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
+    });
+    let line = format!(
+        "{} panels{}{}, volume {:.1} m³ ({:+.2e} against the FEM hull) -> hydro-mesh.gdf",
+        q.panels,
+        if built.mesh.symmetric_y {
+            " (half, symmetric)"
+        } else {
+            ""
+        },
+        if q.lid_panels > 0 {
+            format!(", {} lid", q.lid_panels)
+        } else {
+            String::new()
+        },
+        q.volume,
+        q.volume_error_rel
+    );
+    st.end(fig, &line)?;
+    Ok(built.mesh)
+}
+
+/// The CG in the earth frame of the balanced position, on y = 0 exactly when the mesh is
+/// a symmetric half and the CG is there to round-off.
+fn cg_earth(f: &Floated, mesh: &seaload::hydromesh::HydroMesh) -> Point3<f64> {
+    let mut c = f.balanced.position.to_earth(&f.mass.cg_model);
+    if mesh.symmetric_y && c.y.abs() <= 1e-9 * c.coords.norm().max(1.0) {
+        c.y = 0.0;
+    }
+    c
+}
+
+fn stage_hydro(
+    config: &RunConfig,
+    f: &Floated,
+    mesh: &seaload::hydromesh::HydroMesh,
+    dir: &Path,
+    st: &mut Stages,
+    cli: &Cli,
+) -> Result<HydroResults, CliError> {
+    st.begin("hydro", "radiation and diffraction (BEM)")?;
+    if config.depth_m().is_some() {
+        return Err(CliError::input(
+            "error: environment.depth: finite depth is not available in the solver yet; \
+             use \"infinite\"",
+        ));
+    }
+    let center = cg_earth(f, mesh);
+    let bem = bem_mesh(mesh, &f.name, true, &center)?;
+    let rotation = f.balanced.position.rotation();
+    let mass_earth = rotate6(
+        &f.masses.rigid_body_matrix(f.mass.cg_model),
+        rotation.matrix(),
+    );
+    let h = &f.balanced.hydrostatics;
+    let dynamics = BodyDynamics {
+        mass_matrix: to_array(&mass_earth),
+        stiffness: f.balanced.hydrostatic_stiffness,
+        external_damping: [[0.0; 6]; 6],
+        hydrostatics: Some(BemHydrostatics {
+            volume: h.volume_m3,
+            cob: h.cob_earth.coords.into(),
+            waterplane_area: h.waterplane_area_m2,
+            stiffness: f.balanced.hydrostatic_stiffness,
+        }),
+    };
+    let options = SolveOptions {
+        rho: config.environment.rho,
+        g: config.environment.g,
+        rotation_center: center,
+        omegas: config.hydro.omega.values(),
+        headings_deg: config.hydro.headings_deg.clone(),
+        threads: cli.threads.unwrap_or(0),
+        ..SolveOptions::default()
+    };
+    // the content hash: every input of the solve
+    let mut hash = Fnv::new();
+    hash.bytes(env!("CARGO_PKG_VERSION").as_bytes());
+    for p in bem.hull.iter().chain(&bem.lid) {
+        for v in p.vertices() {
+            hash.f64(v.x);
+            hash.f64(v.y);
+            hash.f64(v.z);
+        }
+    }
+    for n in [
+        bem.hull.len(),
+        bem.lid.len(),
+        usize::from(matches!(
+            bem.symmetry,
+            seaload::bem::mesh::Symmetry::PortStarboard
+        )),
+    ] {
+        hash.bytes(&(n as u64).to_le_bytes());
+    }
+    for x in [options.rho, options.g, center.x, center.y, center.z]
+        .into_iter()
+        .chain(options.omegas.iter().copied())
+        .chain(options.headings_deg.iter().copied())
+        .chain(dynamics.mass_matrix.iter().flatten().copied())
+        .chain(dynamics.stiffness.iter().flatten().copied())
+    {
+        hash.f64(x);
+    }
+    let key = format!("hydro-{:016x}.json", hash.0);
+    let cache = cache_dir(config).map(|d| d.join(&key));
+    let cached = cache
+        .as_ref()
+        .filter(|p| p.is_file())
+        .and_then(|p| database::read(p).ok());
+    let (results, from_cache, warnings) = match cached {
+        Some(r) => (r, true, Vec::new()),
+        None => {
+            let bar = if st.bars {
+                super::hydro::progress_reporter(true)
+            } else {
+                None
+            };
+            let report = |done: usize, total: usize| {
+                if let Some(b) = &bar {
+                    b.set_length(total as u64);
+                    b.set_position(done as u64);
+                }
+            };
+            let sol = solve(&bem, &options, Some(&dynamics), &report)
+                .map_err(|e| CliError::input(format!("error: {}: solve: {e}", f.name)))?;
+            if let Some(b) = &bar {
+                b.finish_and_clear();
+            }
+            if let Some(p) = &cache {
+                // a cache that cannot be written is not an error of the run
+                if std::fs::create_dir_all(p.parent().unwrap_or(Path::new("."))).is_ok() {
+                    let _ = write_atomically(p, |w| database::write(&sol.results, w));
+                }
+            }
+            let w: Vec<String> = sol.warnings.iter().map(|w| w.to_string()).collect();
+            (sol.results, false, w)
+        }
+    };
+    write_atomically(&dir.join("hydro.json"), |w| database::write(&results, w))?;
+    let prefix = dir.join("hydro");
+    let [p1, p3, p4] = wamit::paths(&prefix);
+    write_atomically(&p1, |w| wamit::write_1(&results, 1.0, w))?;
+    write_atomically(&p3, |w| wamit::write_3(&results, 1.0, w))?;
+    if results.rao.is_some() {
+        write_atomically(&p4, |w| wamit::write_4(&results, 1.0, w))?;
+    }
+    let fig = json!({
+        "panels": results.panels,
+        "lid_panels": results.lid_panels,
+        "symmetry": results.symmetry,
+        "frequencies": results.omega.len(),
+        "headings_deg": results.heading_deg,
+        "rotation_center_earth_m": results.rotation_center,
+        "cache": {"key": key, "hit": from_cache},
+        "warnings": warnings,
+    });
+    let line = format!(
+        "{} panels, {} frequencies × {} headings{} -> hydro.json, hydro.1/.3/.4",
+        results.panels,
+        results.omega.len(),
+        results.heading_deg.len(),
+        if from_cache { " (from the cache)" } else { "" }
+    );
+    st.end(fig, &line)?;
+    Ok(results)
+}
+
+/// One time-domain run and what it was.
+struct TdRun {
+    label: &'static str,
+    series: TimeSeries,
+}
+
+fn stage_time_domain(
+    config: &RunConfig,
+    f: &Floated,
+    mesh: &seaload::hydromesh::HydroMesh,
+    results: &HydroResults,
+    dir: &Path,
+    st: &mut Stages,
+) -> Result<Vec<TdRun>, CliError> {
+    st.begin("timedomain", "seakeeping in the extreme sea")?;
+    let sim = &config.simulation;
+    let sea = &config.sea;
+    let stiffness = mat6(&f.balanced.hydrostatic_stiffness);
+    let hydro = LinearHydro::from_results(results, &stiffness)
+        .map_err(|e| CliError::input(format!("error: hydro database: {e}")))?;
+    let pose = &f.balanced.position;
+    let ship = Ship::from_mass(&f.mass, pose);
+    let heading = sea.heading_deg.to_radians();
+    let bad_sea = |e: seaload::waves::WaveError| CliError::input(format!("error: sea: {e}"));
+    let train = if sea.kind == "regular" {
+        regular(sea.hs, sea.tp, heading, 0.0).map_err(bad_sea)?
+    } else {
+        let spectrum = match sea.kind.as_str() {
+            "pierson-moskowitz" => Spectrum::pierson_moskowitz(sea.hs, sea.tp),
+            "ittc" => Spectrum::pierson_moskowitz(sea.hs, sea.tp),
+            _ => Spectrum::jonswap(sea.hs, sea.tp, sea.gamma),
+        }
+        .map_err(bad_sea)?;
+        let w_max = results.omega.last().copied().unwrap_or(2.0);
+        let wp = spectrum.omega_peak();
+        irregular(
+            &spectrum,
+            heading,
+            &DiscretisationParams {
+                count: sea.components,
+                omega_min: Some((0.5 * wp).max(results.omega[0])),
+                omega_max: Some((3.5 * wp).min(w_max)),
+                seed: sea.seed,
+                ..DiscretisationParams::default()
+            },
+        )
+        .map_err(bad_sea)?
+    };
+    let water = Water {
+        rho_kg_m3: config.environment.rho,
+        g_m_s2: config.environment.g,
+    };
+    let mut field = WaveField::new(train.components.clone(), water);
+    if sea.ramp > 0.0 {
+        field = field.with_ramp(Ramp {
+            duration_s: sea.ramp,
+        });
+    }
+    let surface = if sim.surface == "hydro" {
+        IntegrationSurface::from_hydro_mesh(mesh, &cg_earth(f, mesh), 2)
+    } else {
+        IntegrationSurface::from_hull(&f.hull, pose, &f.mass.cg_model)
+    };
+    let radiation = if sim.radiation == "state-space" {
+        RadiationMethod::StateSpace(Default::default())
+    } else {
+        RadiationMethod::Convolution {
+            memory_s: sim.memory,
+        }
+    };
+    let main_fk = if sim.froude_krylov == "linear" {
+        FroudeKrylov::Linear
+    } else {
+        FroudeKrylov::Nonlinear
+    };
+    let mut modes = vec![main_fk];
+    if sim.compare_linear {
+        modes.push(match main_fk {
+            FroudeKrylov::Linear => FroudeKrylov::Nonlinear,
+            FroudeKrylov::Nonlinear => FroudeKrylov::Linear,
+        });
+    }
+    let mut runs = Vec::new();
+    let mut figures = serde_json::Map::new();
+    for fk in modes {
+        let label = match fk {
+            FroudeKrylov::Linear => "linear",
+            FroudeKrylov::Nonlinear => "nonlinear",
+        };
+        let params = SimulationParams {
+            dt_s: sim.dt,
+            duration_s: sim.duration,
+            radiation: radiation.clone(),
+            froude_krylov: fk,
+            roll_damping_linear: sim.roll_damping_linear,
+            roll_damping_quadratic: sim.roll_damping_quadratic,
+            ..SimulationParams::default()
+        };
+        let bar = st.bars.then(|| {
+            let b = indicatif::ProgressBar::new((sim.duration * 10.0).round() as u64);
+            b.set_style(
+                indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {elapsed} (eta {eta})")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+                    .progress_chars("=> "),
+            );
+            b
+        });
+        let mut progress = |p: &seaload::timedomain::Progress| {
+            if let Some(b) = &bar {
+                b.set_position((p.t_s * 10.0).round() as u64);
+                let speed = if p.wall_s > 0.0 {
+                    p.t_s / p.wall_s
+                } else {
+                    0.0
+                };
+                b.set_message(format!(
+                    "timedomain ({label} FK): t = {:.1} / {:.0} s, {speed:.1}× real time",
+                    p.t_s, p.duration_s
+                ));
+            }
+        };
+        let series = simulate(
+            &ship,
+            &hydro,
+            &field,
+            Some(&surface),
+            &params,
+            &mut progress,
+        )
+        .map_err(|e| CliError::input(format!("error: {label} run: {e}")))?;
+        if let Some(b) = &bar {
+            b.finish_and_clear();
+        }
+        let stat = |dof: usize| {
+            let v = series.column(|s| s.motion[dof]);
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                    (a.min(*x), b.max(*x))
+                });
+            json!({"min": lo, "max": hi})
+        };
+        figures.insert(
+            label.into(),
+            json!({
+                "steps": series.stats.steps,
+                "points": series.stats.points,
+                "heave_m": stat(2),
+                "roll_rad": stat(3),
+                "pitch_rad": stat(4),
+            }),
+        );
+        st.timings.insert(
+            format!("timedomain_{label}_x_real_time"),
+            json!(round3(series.stats.speed)),
+        );
+        runs.push(TdRun { label, series });
+    }
+    let main = &runs[0].series;
+    write_atomically(&dir.join("timeseries.csv"), |w| main.write_csv(w))?;
+    if let Some(other) = runs.get(1) {
+        let name = format!("timeseries-{}.csv", other.label);
+        write_atomically(&dir.join(&name), |w| other.series.write_csv(w))?;
+    }
+    figures.insert("wave_components".into(), json!(train.components.len()));
+    figures.insert(
+        "nominal_repeat_period_s".into(),
+        json!(if train.nominal_repeat_period_s.is_finite() {
+            Some(train.nominal_repeat_period_s)
+        } else {
+            None
+        }),
+    );
+    figures.insert("surface".into(), json!(sim.surface));
+    figures.insert("integration_points".into(), json!(surface.len()));
+    let line = format!(
+        "{} s at dt {} s, {} wave components, {} points on the {} surface, {:.1}× real time -> timeseries.csv",
+        sim.duration,
+        sim.dt,
+        train.components.len(),
+        surface.len(),
+        sim.surface,
+        main.stats.speed
+    );
+    st.end(Value::Object(figures), &line)?;
+    Ok(runs)
+}
+
+fn png(dir: &Path, name: &str, plot: &LinePlot) -> Result<String, CliError> {
+    let bytes = plot
+        .to_png()
+        .map_err(|e| CliError::input(format!("error: {e}")))?;
+    let path = dir.join("plots").join(name);
+    write_atomically(&path, |w| w.write_all(&bytes))?;
+    Ok(format!("plots/{name}"))
+}
+
+fn stage_plots(
+    results: &HydroResults,
+    runs: &[TdRun],
+    dir: &Path,
+    st: &mut Stages,
+) -> Result<(), CliError> {
+    st.begin("plots", "figures")?;
+    let mut written = Vec::new();
+    let main = &runs[0];
+    let t = main.series.column(|s| s.t_s);
+    let curve = |name: &str, v: Vec<f64>| Series::new(name, t.iter().copied().zip(v).collect());
+    let s = &main.series;
+    let heave = LinePlot {
+        title: "Heave force components (body frame)".into(),
+        x_label: "t (s)".into(),
+        y_label: "F_z (N)".into(),
+        series: vec![
+            curve("diffraction", s.column(|x| x.forces.diffraction[2])),
+            curve("Froude–Krylov", s.column(|x| x.forces.froude_krylov[2])),
+            curve(
+                "hydrostatic + gravity",
+                s.column(|x| x.forces.hydrostatic[2] + x.forces.gravity[2]),
+            ),
+            curve("radiation", s.column(|x| x.forces.radiation[2])),
+        ],
+    };
+    written.push(png(dir, "heave-force-components.png", &heave)?);
+    for (file, title, unit, dof) in [
+        (
+            "total-heave-force.png",
+            "Total heave force",
+            "F_z (N)",
+            2usize,
+        ),
+        (
+            "total-pitch-moment.png",
+            "Total pitch moment",
+            "M_y (N·m)",
+            4,
+        ),
+    ] {
+        let p = LinePlot {
+            title: title.into(),
+            x_label: "t (s)".into(),
+            y_label: unit.into(),
+            series: runs
+                .iter()
+                .map(|r| {
+                    Series::new(
+                        format!("{} FK", r.label),
+                        r.series
+                            .samples
+                            .iter()
+                            .map(|x| (x.t_s, x.forces.total[dof]))
+                            .collect(),
+                    )
+                })
+                .collect(),
+        };
+        written.push(png(dir, file, &p)?);
+    }
+    for (file, title, unit, dof, scale) in [
+        (
+            "heave-motion.png",
+            "Heave of the CG",
+            "heave (m)",
+            2usize,
+            1.0,
+        ),
+        (
+            "pitch-motion.png",
+            "Pitch",
+            "pitch (deg)",
+            4,
+            180.0 / std::f64::consts::PI,
+        ),
+    ] {
+        let p = LinePlot {
+            title: title.into(),
+            x_label: "t (s)".into(),
+            y_label: unit.into(),
+            series: runs
+                .iter()
+                .map(|r| {
+                    Series::new(
+                        format!("{} FK", r.label),
+                        r.series
+                            .samples
+                            .iter()
+                            .map(|x| (x.t_s, x.motion[dof] * scale))
+                            .collect(),
+                    )
+                })
+                .collect(),
+        };
+        written.push(png(dir, file, &p)?);
+    }
+    if let Some(rao) = &results.rao {
+        for (b, beta) in results.heading_deg.iter().enumerate() {
+            let p = LinePlot {
+                title: format!("RAOs, heading {beta}°"),
+                x_label: "ω (rad/s)".into(),
+                y_label: "|heave| (m/m), |pitch| (deg/m)".into(),
+                series: vec![
+                    Series::new(
+                        "heave",
+                        results
+                            .omega
+                            .iter()
+                            .enumerate()
+                            .map(|(w, om)| (*om, rao.get(w, b, 2).norm()))
+                            .collect(),
+                    ),
+                    Series::new(
+                        "pitch",
+                        results
+                            .omega
+                            .iter()
+                            .enumerate()
+                            .map(|(w, om)| (*om, rao.get(w, b, 4).norm().to_degrees()))
+                            .collect(),
+                    ),
+                ],
+            };
+            written.push(png(dir, &format!("rao-heading-{b}.png"), &p)?);
+        }
+    }
+    let line = format!("{} PNG files in plots/", written.len());
+    st.end(json!({"files": written}), &line)
+}
