@@ -164,17 +164,9 @@ fn linear_regular_waves_match_the_bem_rao() {
         let train = regular(2.0, 2.0 * PI / omega, PI, 0.0).unwrap();
         let field = WaveField::new(train.components, Water::default());
         let p = fixed_horizontal(SimulationParams {
-            dt_s: std::env::var("DT")
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(0.05),
+            dt_s: 0.05,
             duration_s: 120.0,
-            radiation: RadiationMethod::Convolution {
-                memory_s: std::env::var("MEM")
-                    .ok()
-                    .and_then(|v| v.parse().ok())
-                    .unwrap_or(40.0),
-            },
+            radiation: RadiationMethod::Convolution { memory_s: 40.0 },
             froude_krylov: FroudeKrylov::Linear,
             ..SimulationParams::default()
         });
@@ -266,7 +258,6 @@ fn damped_natural_frequency(hydro: &LinearHydro, m6: &Matrix6<f64>, dof: usize) 
 fn free_decay_periods_equal_the_bem_natural_periods() {
     let s = wigley_setup(false);
     let m6 = s.ship.mass_matrix();
-    let c = s.hydro.hydrostatic_stiffness;
     let calm = WaveField::new(Vec::new(), Water::default());
     for (dof, x0) in [(2usize, 0.2), (4, 0.005)] {
         let mut p = fixed_horizontal(SimulationParams {
