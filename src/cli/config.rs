@@ -289,15 +289,21 @@ impl RunConfig {
     /// written (see [`RunConfig::resolve_paths`]).
     pub fn parse(text: &str, name: &str) -> Result<RunConfig, CliError> {
         let config: RunConfig = toml::from_str(text).map_err(|e| {
-            let at = e
+            let (at, line) = e
                 .span()
                 .map(|s| {
                     let (l, c) = line_col(text, s.start);
-                    format!(":{l}:{c}")
+                    let line = text.lines().nth(l - 1).unwrap_or("").trim().to_string();
+                    (format!(":{l}:{c}"), line)
                 })
                 .unwrap_or_default();
             let message = e.message().trim().to_string();
-            CliError::input(format!("error: {name}{at}: {message}"))
+            let shown = if line.is_empty() {
+                String::new()
+            } else {
+                format!(" (in `{line}`)")
+            };
+            CliError::input(format!("error: {name}{at}: {message}{shown}"))
         })?;
         config
             .check()

@@ -525,20 +525,15 @@ impl PressureIntegrator {
             HeadMethod::Exact => {
                 let field = &self.field;
                 let calm = field.components().is_empty();
-                (0..np)
-                    .into_par_iter()
-                    .with_min_len(256)
-                    .fold(zero, |mut acc, i| {
-                        let x = cg_earth + m * surface.points_body[i];
-                        let h = if calm {
-                            0.0
-                        } else {
-                            field.dynamic_pressure_at(&[x], t_s)[0] / rg
-                        };
-                        add(&mut acc, i, h, x.z);
-                        acc
-                    })
-                    .reduce(zero, reduce)
+                blocks(np, zero, reduce, |acc, i| {
+                    let x = cg_earth + m * surface.points_body[i];
+                    let h = if calm {
+                        0.0
+                    } else {
+                        field.dynamic_pressure_at(&[x], t_s)[0] / rg
+                    };
+                    add(acc, i, h, x.z);
+                })
             }
             HeadMethod::Taylor { order, .. } => {
                 let (cb, sb) = (self.heading.cos(), self.heading.sin());
@@ -550,28 +545,22 @@ impl PressureIntegrator {
                 let n1 = order + 1;
                 let (xi0, z0, gs) = (self.grid_xi0, self.grid_z0, self.grid_s);
                 let (nxi, nz) = (self.grid_nxi, self.grid_nz);
-                (0..np)
-                    .into_par_iter()
-                    .with_min_len(256)
-                    .fold(zero, |mut fold, i| {
-                        let x = cg_earth + m * surface.points_body[i];
-                        let xi = x.x * cb + x.y * sb - sums.xi_ref;
-                        let z = x.z.min(0.0) - sums.z_ref;
-                        let ix = (((xi - xi0) / gs + 0.5).floor().max(0.0) as usize).min(nxi - 1);
-                        let iz = (((z - z0) / gs + 0.5).floor().max(0.0) as usize).min(nz - 1);
-                        let node = iz * nxi + ix;
-                        let w =
-                            Complex::new(z - (z0 + iz as f64 * gs), xi - (xi0 + ix as f64 * gs));
-                        let p = &sums.p[node * n1..(node + 1) * n1];
-                        // Horner: Σ wⁿ Pₙ / n!
-                        let mut acc = p[order];
-                        for n in (0..order).rev() {
-                            acc = p[n] + acc * w * INV[n];
-                        }
-                        add(&mut fold, i, acc.re, x.z);
-                        fold
-                    })
-                    .reduce(zero, reduce)
+                blocks(np, zero, reduce, |fold, i| {
+                    let x = cg_earth + m * surface.points_body[i];
+                    let xi = x.x * cb + x.y * sb - sums.xi_ref;
+                    let z = x.z.min(0.0) - sums.z_ref;
+                    let ix = (((xi - xi0) / gs + 0.5).floor().max(0.0) as usize).min(nxi - 1);
+                    let iz = (((z - z0) / gs + 0.5).floor().max(0.0) as usize).min(nz - 1);
+                    let node = iz * nxi + ix;
+                    let w = Complex::new(z - (z0 + iz as f64 * gs), xi - (xi0 + ix as f64 * gs));
+                    let p = &sums.p[node * n1..(node + 1) * n1];
+                    // Horner: Σ wⁿ Pₙ / n!
+                    let mut acc = p[order];
+                    for n in (0..order).rev() {
+                        acc = p[n] + acc * w * INV[n];
+                    }
+                    add(fold, i, acc.re, x.z);
+                })
             }
         };
         let to_earth = |w: Wrench| -> Wrench {
@@ -585,6 +574,29 @@ impl PressureIntegrator {
             wetted: wet,
         }
     }
+}
+
+/// Sums `body` over `0..n` in parallel in fixed blocks, the block sums added in order:
+/// the result does not depend on the thread count or on scheduling (a run is repeatable
+/// bit for bit).
+fn blocks<T: Send>(
+    n: usize,
+    zero: impl Fn() -> T + Sync,
+    reduce: impl Fn(T, T) -> T,
+    body: impl Fn(&mut T, usize) + Sync,
+) -> T {
+    const BLOCK: usize = 512;
+    let parts: Vec<T> = (0..n.div_ceil(BLOCK))
+        .into_par_iter()
+        .map(|b| {
+            let mut acc = zero();
+            for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
+                body(&mut acc, i);
+            }
+            acc
+        })
+        .collect();
+    parts.into_iter().fold(zero(), reduce)
 }
 
 struct KernelArgs<'a> {

@@ -1,0 +1,156 @@
+//! `seaload run`: the output folder of DESIGN.md §4 from a small configuration, the BEM
+//! cache (a changed sea state does not solve again), determinism (same inputs, same
+//! files apart from timings), an existing folder kept without `--force`, configuration
+//! errors with file, line and column (exit 2).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("seaload-run-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_seaload"))
+        .args(args)
+        .current_dir(dir)
+        .env("SEALOAD_CACHE", dir.join("cache"))
+        .output()
+        .unwrap()
+}
+
+/// A quick case: the barge, few panels and frequencies, 20 s of simulation.
+fn small_config(dir: &Path, hs: f64) -> PathBuf {
+    let p = dir.join(format!("small-{hs}.toml"));
+    std::fs::write(
+        &p,
+        format!(
+            r#"[model]
+fixture = "barge"
+
+[hydro]
+omega = {{ min = 0.2, max = 1.8, count = 8 }}
+panels = 300
+
+[sea]
+hs = {hs}
+tp = 10.0
+components = 40
+
+[simulation]
+duration = 20.0
+dt = 0.1
+"#
+        ),
+    )
+    .unwrap();
+    p
+}
+
+fn summary(dir: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn small_run_writes_the_output_folder_and_reuses_the_bem_cache() {
+    let dir = temp_dir("small");
+    let cfg = small_config(&dir, 6.0);
+    let out = run(&dir, &["run", cfg.to_str().unwrap(), "-o", "a"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let a = dir.join("a");
+    for f in [
+        "summary.json",
+        "hull.vtu",
+        "hydro-mesh.gdf",
+        "hydro.json",
+        "hydro.1",
+        "hydro.3",
+        "hydro.4",
+        "timeseries.csv",
+        "plots/heave-force-components.png",
+        "plots/rao-heading-0.png",
+    ] {
+        assert!(a.join(f).is_file(), "{f} missing");
+    }
+    let s = summary(&a);
+    assert_eq!(s["status"], "complete");
+    assert_eq!(s["hydro"]["cache"]["hit"], false);
+    assert!(s["balance"]["converged"].as_bool().unwrap());
+    let csv = std::fs::read_to_string(a.join("timeseries.csv")).unwrap();
+    assert!(csv.starts_with("t,surge,sway,heave"), "{}", &csv[..60]);
+    assert_eq!(csv.lines().count(), 1 + 201);
+    // no temporary files left behind
+    for e in std::fs::read_dir(&a).unwrap() {
+        let n = e.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!n.ends_with(".tmp"), "{n}");
+    }
+
+    // same hydro inputs, another sea state: the database comes from the cache
+    let cfg2 = small_config(&dir, 8.0);
+    let out = run(&dir, &["run", cfg2.to_str().unwrap(), "-o", "b"]);
+    assert!(out.status.success());
+    let s2 = summary(&dir.join("b"));
+    assert_eq!(s2["hydro"]["cache"]["hit"], true);
+    assert_eq!(s2["hydro"]["cache"]["key"], s["hydro"]["cache"]["key"]);
+    let same = std::fs::read(a.join("hydro.json")).unwrap()
+        == std::fs::read(dir.join("b/hydro.json")).unwrap();
+    assert!(same, "the cached database differs from the solved one");
+
+    // the same inputs again (cache hit or not): identical files, timings aside
+    let out = run(&dir, &["run", cfg.to_str().unwrap(), "-o", "c"]);
+    assert!(out.status.success());
+    let c = dir.join("c");
+    for f in ["timeseries.csv", "hydro.json", "hydro-mesh.gdf", "hull.vtu"] {
+        let same = std::fs::read(a.join(f)).unwrap() == std::fs::read(c.join(f)).unwrap();
+        assert!(same, "{f} differs between two runs of the same inputs");
+    }
+    let strip = |mut v: Value| {
+        let o = v.as_object_mut().unwrap();
+        o.remove("timings_s");
+        o["hydro"].as_object_mut().unwrap().remove("cache");
+        v
+    };
+    assert_eq!(strip(summary(&a)), strip(summary(&c)));
+
+    // an existing folder is not written into without --force
+    let out = run(&dir, &["run", cfg.to_str().unwrap(), "-o", "a"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--force"));
+    let out = run(&dir, &["run", cfg.to_str().unwrap(), "-o", "a", "--force"]);
+    assert!(out.status.success());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn configuration_errors_name_file_line_and_key() {
+    let dir = temp_dir("bad");
+    let cases = [
+        ("[sea]\nhs = 4.0\nheigth = 3.0\n", "3:1", "heigth"),
+        ("[simulation]\ndt = \"fast\"\n", "2:", "dt"),
+        ("[sea]\nkind = \"tsunami\"\n", "", "sea.kind"),
+        ("[simulation]\nduration = -5\n", "", "simulation.duration"),
+        ("[events]\ntimes = [1.0, -2.0]\n", "", "events.times"),
+    ];
+    for (k, (text, at, key)) in cases.iter().enumerate() {
+        let p = dir.join(format!("bad{k}.toml"));
+        std::fs::write(&p, text).unwrap();
+        let out = run(&dir, &["run", p.to_str().unwrap(), "-o", "never"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{text}: {err}");
+        assert!(err.contains(&format!("bad{k}.toml:{at}")), "{text}: {err}");
+        assert!(err.contains(key), "{text}: {err}");
+        assert!(!dir.join("never").exists(), "{text}: output folder made");
+    }
+    let out = run(&dir, &["run", "missing.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
