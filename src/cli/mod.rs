@@ -152,6 +152,13 @@ pub enum Command {
     /// plots, into an output folder, from a TOML configuration (none: the built-in
     /// frigate in Hs = 10 m head seas).
     Run(run::RunArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell) on stdout,
+    /// e.g. `seaload completions bash > ~/.local/share/bash-completion/completions/seaload`.
+    Completions {
+        /// The shell.
+        #[arg(value_name = "SHELL")]
+        shell: clap_complete::Shell,
+    },
     /// Write the man pages (seaload.1 and one per subcommand) into a directory.
     #[command(hide = true)]
     Man {
@@ -196,6 +203,11 @@ pub fn run() -> Result<Exit, CliError> {
         Command::Hydro(args) => hydro::run(args, &cli),
         Command::Check(args) => check::run(args, &cli),
         Command::Run(args) => run::run(args, &cli),
+        Command::Completions { shell } => {
+            let mut cmd = command();
+            clap_complete::generate(*shell, &mut cmd, "seaload", &mut std::io::stdout());
+            Ok(Exit::Ok)
+        }
         Command::Man { dir } => man(dir),
     }
 }
