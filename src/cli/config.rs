@@ -175,6 +175,9 @@ pub struct SeaConfig {
     pub components: usize,
     /// Ramp-up (s) at the start of the run.
     pub ramp: f64,
+    /// Zero-crossing period (s) of an `ittc` sea; default `tp / 1.408` (the
+    /// Pierson–Moskowitz ratio).
+    pub tz: Option<f64>,
 }
 
 impl Default for SeaConfig {
@@ -188,6 +191,7 @@ impl Default for SeaConfig {
             seed: 1,
             components: 200,
             ramp: 20.0,
+            tz: None,
         }
     }
 }
@@ -214,6 +218,9 @@ pub struct SimulationConfig {
     pub roll_damping_linear: f64,
     /// Quadratic roll damping (N·m·s²/rad²).
     pub roll_damping_quadratic: f64,
+    /// Surge, sway and yaw: `prescribed` (their frequency-domain responses, so that the
+    /// ship does not drift, as the method does) or `free`.
+    pub horizontal: String,
 }
 
 impl Default for SimulationConfig {
@@ -228,6 +235,7 @@ impl Default for SimulationConfig {
             compare_linear: true,
             roll_damping_linear: 0.0,
             roll_damping_quadratic: 0.0,
+            horizontal: "prescribed".into(),
         }
     }
 }
@@ -445,6 +453,14 @@ impl RunConfig {
             &["nonlinear", "linear"],
         )?;
         one_of("simulation.surface", &t.surface, &["struct", "hydro"])?;
+        one_of(
+            "simulation.horizontal",
+            &t.horizontal,
+            &["prescribed", "free"],
+        )?;
+        if let Some(tz) = s.tz {
+            positive("sea.tz", tz)?;
+        }
         non_negative("simulation.roll_damping_linear", t.roll_damping_linear)?;
         non_negative(
             "simulation.roll_damping_quadratic",

@@ -27,8 +27,8 @@ use seaload::model::Model;
 use seaload::model::mass::{MassModel, MassProperties, mass_model};
 use seaload::report::plot::{LinePlot, Series};
 use seaload::timedomain::{
-    FroudeKrylov, IntegrationSurface, LinearHydro, RadiationMethod, Ship, SimulationParams,
-    TimeSeries, simulate,
+    Constraint, FroudeKrylov, IntegrationSurface, LinearHydro, RadiationMethod, Ship,
+    SimulationParams, TimeSeries, simulate,
 };
 use seaload::waves::{DiscretisationParams, Ramp, Spectrum, Water, WaveField, irregular, regular};
 
@@ -621,7 +621,7 @@ fn stage_time_domain(
     } else {
         let spectrum = match sea.kind.as_str() {
             "pierson-moskowitz" => Spectrum::pierson_moskowitz(sea.hs, sea.tp),
-            "ittc" => Spectrum::pierson_moskowitz(sea.hs, sea.tp),
+            "ittc" => Spectrum::ittc_tz(sea.hs, sea.tz.unwrap_or(sea.tp / 1.408)),
             _ => Spectrum::jonswap(sea.hs, sea.tp, sea.gamma),
         }
         .map_err(bad_sea)?;
@@ -688,6 +688,11 @@ fn stage_time_domain(
             froude_krylov: fk,
             roll_damping_linear: sim.roll_damping_linear,
             roll_damping_quadratic: sim.roll_damping_quadratic,
+            horizontal: if sim.horizontal == "free" {
+                [Constraint::Free; 3]
+            } else {
+                [Constraint::Prescribed; 3]
+            },
             ..SimulationParams::default()
         };
         let bar = st.bars.then(|| {
