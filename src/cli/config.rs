@@ -214,6 +214,8 @@ pub struct SimulationConfig {
     pub surface: String,
     /// Also run the other Froude–Krylov mode, for the linear vs nonlinear comparison.
     pub compare_linear: bool,
+    /// Also run on the other integration surface (FEM shell against hydro mesh).
+    pub compare_surfaces: bool,
     /// Linear roll damping (N·m·s/rad).
     pub roll_damping_linear: f64,
     /// Quadratic roll damping (N·m·s²/rad²).
@@ -233,6 +235,7 @@ impl Default for SimulationConfig {
             froude_krylov: "nonlinear".into(),
             surface: "struct".into(),
             compare_linear: true,
+            compare_surfaces: true,
             roll_damping_linear: 0.0,
             roll_damping_quadratic: 0.0,
             horizontal: "prescribed".into(),

@@ -296,9 +296,9 @@ fn pipeline(config: &RunConfig, dir: &Path, st: &mut Stages, cli: &Cli) -> Resul
     let floated = stage_model(config, dir, st)?;
     let mesh = stage_mesh(config, &floated, dir, st)?;
     let results = stage_hydro(config, &floated, &mesh, dir, st, cli)?;
-    let runs = stage_time_domain(config, &floated, &mesh, &results, dir, st)?;
+    let td = stage_time_domain(config, &floated, &mesh, &results, dir, st)?;
     if config.output.plots {
-        stage_plots(&results, &runs, dir, st)?;
+        stage_plots(&results, &td.runs, dir, st)?;
     }
     st.begin("check", "stage figures")?;
     let fig = json!({"stages_completed": st.done + 1});
@@ -400,7 +400,8 @@ fn stage_mesh(
             lid: config.hydro.lid,
             knuckle_angle_deg: 5.0,
             symmetry: Symmetry::Auto,
-            above_waterline: config.simulation.surface == "hydro",
+            above_waterline: config.simulation.surface == "hydro"
+                || config.simulation.compare_surfaces,
             ..MeshOptions::default()
         },
     )
@@ -594,8 +595,17 @@ fn stage_hydro(
 
 /// One time-domain run and what it was.
 struct TdRun {
-    label: &'static str,
+    /// `struct nonlinear`, `struct linear`, `hydro nonlinear`, ...
+    label: String,
+    /// The CSV it went to.
+    file: String,
     series: TimeSeries,
+}
+
+/// The time-domain stage's results: the runs (the main one first) and the sea.
+struct TimeDomain {
+    runs: Vec<TdRun>,
+    field: WaveField,
 }
 
 fn stage_time_domain(
@@ -605,7 +615,7 @@ fn stage_time_domain(
     results: &HydroResults,
     dir: &Path,
     st: &mut Stages,
-) -> Result<Vec<TdRun>, CliError> {
+) -> Result<TimeDomain, CliError> {
     st.begin("timedomain", "seakeeping in the extreme sea")?;
     let sim = &config.simulation;
     let sea = &config.sea;
@@ -650,11 +660,9 @@ fn stage_time_domain(
             duration_s: sea.ramp,
         });
     }
-    let surface = if sim.surface == "hydro" {
-        IntegrationSurface::from_hydro_mesh(mesh, &cg_earth(f, mesh), 2)
-    } else {
-        IntegrationSurface::from_hull(&f.hull, pose, &f.mass.cg_model)
-    };
+    let on_struct = IntegrationSurface::from_hull(&f.hull, pose, &f.mass.cg_model);
+    let on_hydro = (sim.surface == "hydro" || sim.compare_surfaces)
+        .then(|| IntegrationSurface::from_hydro_mesh(mesh, &cg_earth(f, mesh), 2));
     let radiation = if sim.radiation == "state-space" {
         RadiationMethod::StateSpace(Default::default())
     } else {
@@ -662,24 +670,43 @@ fn stage_time_domain(
             memory_s: sim.memory,
         }
     };
+    let fk_name = |fk: FroudeKrylov| match fk {
+        FroudeKrylov::Linear => "linear",
+        FroudeKrylov::Nonlinear => "nonlinear",
+    };
     let main_fk = if sim.froude_krylov == "linear" {
         FroudeKrylov::Linear
     } else {
         FroudeKrylov::Nonlinear
     };
-    let mut modes = vec![main_fk];
+    let other_fk = match main_fk {
+        FroudeKrylov::Linear => FroudeKrylov::Nonlinear,
+        FroudeKrylov::Nonlinear => FroudeKrylov::Linear,
+    };
+    let main_surface: &'static str = if sim.surface == "hydro" {
+        "hydro"
+    } else {
+        "struct"
+    };
+    let other_surface = if main_surface == "hydro" {
+        "struct"
+    } else {
+        "hydro"
+    };
+    let mut plan = vec![(main_surface, main_fk)];
     if sim.compare_linear {
-        modes.push(match main_fk {
-            FroudeKrylov::Linear => FroudeKrylov::Nonlinear,
-            FroudeKrylov::Nonlinear => FroudeKrylov::Linear,
-        });
+        plan.push((main_surface, other_fk));
+    }
+    if sim.compare_surfaces {
+        plan.push((other_surface, main_fk));
     }
     let mut runs = Vec::new();
     let mut figures = serde_json::Map::new();
-    for fk in modes {
-        let label = match fk {
-            FroudeKrylov::Linear => "linear",
-            FroudeKrylov::Nonlinear => "nonlinear",
+    for (k, (surface_name, fk)) in plan.into_iter().enumerate() {
+        let label = format!("{surface_name} {}", fk_name(fk));
+        let surface = match (surface_name, &on_hydro) {
+            ("hydro", Some(h)) => h,
+            _ => &on_struct,
         };
         let params = SimulationParams {
             dt_s: sim.dt,
@@ -713,20 +740,13 @@ fn stage_time_domain(
                     0.0
                 };
                 b.set_message(format!(
-                    "timedomain ({label} FK): t = {:.1} / {:.0} s, {speed:.1}× real time",
+                    "timedomain ({label}): t = {:.1} / {:.0} s, {speed:.1}× real time",
                     p.t_s, p.duration_s
                 ));
             }
         };
-        let series = simulate(
-            &ship,
-            &hydro,
-            &field,
-            Some(&surface),
-            &params,
-            &mut progress,
-        )
-        .map_err(|e| CliError::input(format!("error: {label} run: {e}")))?;
+        let series = simulate(&ship, &hydro, &field, Some(surface), &params, &mut progress)
+            .map_err(|e| CliError::input(format!("error: {label} run: {e}")))?;
         if let Some(b) = &bar {
             b.finish_and_clear();
         }
@@ -739,28 +759,35 @@ fn stage_time_domain(
                 });
             json!({"min": lo, "max": hi})
         };
+        let file = if k == 0 {
+            "timeseries.csv".to_string()
+        } else {
+            format!("timeseries-{}.csv", label.replace(' ', "-"))
+        };
+        write_atomically(&dir.join(&file), |w| series.write_csv(w))?;
         figures.insert(
-            label.into(),
+            label.clone(),
             json!({
+                "file": file,
                 "steps": series.stats.steps,
                 "points": series.stats.points,
+                "equilibrium_offset": series.stats.equilibrium_offset,
                 "heave_m": stat(2),
                 "roll_rad": stat(3),
                 "pitch_rad": stat(4),
             }),
         );
         st.timings.insert(
-            format!("timedomain_{label}_x_real_time"),
+            format!("timedomain {label} (x real time)"),
             json!(round3(series.stats.speed)),
         );
-        runs.push(TdRun { label, series });
+        runs.push(TdRun {
+            label,
+            file,
+            series,
+        });
     }
-    let main = &runs[0].series;
-    write_atomically(&dir.join("timeseries.csv"), |w| main.write_csv(w))?;
-    if let Some(other) = runs.get(1) {
-        let name = format!("timeseries-{}.csv", other.label);
-        write_atomically(&dir.join(&name), |w| other.series.write_csv(w))?;
-    }
+    figures.insert("main".into(), json!(runs[0].label));
     figures.insert("wave_components".into(), json!(train.components.len()));
     figures.insert(
         "nominal_repeat_period_s".into(),
@@ -770,19 +797,22 @@ fn stage_time_domain(
             None
         }),
     );
-    figures.insert("surface".into(), json!(sim.surface));
-    figures.insert("integration_points".into(), json!(surface.len()));
+    let main = &runs[0].series;
     let line = format!(
-        "{} s at dt {} s, {} wave components, {} points on the {} surface, {:.1}× real time -> timeseries.csv",
+        "{} run(s) of {} s at dt {} s, {} wave components, {} Gauss points, main run {:.1}× real time -> {}",
+        runs.len(),
         sim.duration,
         sim.dt,
         train.components.len(),
-        surface.len(),
-        sim.surface,
-        main.stats.speed
+        on_struct.len(),
+        main.stats.speed,
+        runs.iter()
+            .map(|r| r.file.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     st.end(Value::Object(figures), &line)?;
-    Ok(runs)
+    Ok(TimeDomain { runs, field })
 }
 
 fn png(dir: &Path, name: &str, plot: &LinePlot) -> Result<String, CliError> {
@@ -843,7 +873,7 @@ fn stage_plots(
                 .iter()
                 .map(|r| {
                     Series::new(
-                        format!("{} FK", r.label),
+                        r.label.clone(),
                         r.series
                             .samples
                             .iter()
@@ -879,7 +909,7 @@ fn stage_plots(
                 .iter()
                 .map(|r| {
                     Series::new(
-                        format!("{} FK", r.label),
+                        r.label.clone(),
                         r.series
                             .samples
                             .iter()
