@@ -24,6 +24,8 @@
 //!   are complex, per unit wave amplitude, with the wave phase referred to the origin of
 //!   the earth frame (as [`crate::bem::results::HydroResults`]).
 
+pub mod reconstruct;
+
 /// Complex amplitude type of the crate.
 pub use crate::bem::kernel::C64;
 

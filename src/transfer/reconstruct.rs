@@ -1,0 +1,515 @@
+//! Nodal linear hydrodynamic loads at one instant from the [`NodalCoefficients`]
+//! (DESIGN.md §5, "Loads"): diffraction (and linear Froude–Krylov) from the wave
+//! components, the radiation memory from a Fourier transform of the velocity history,
+//! and the infinite-frequency added-mass force.
+//!
+//! Everything here takes plain numbers (wave terms, velocity samples): this module sits
+//! below [`crate::timedomain`] in the crate's dependency order.
+//!
+//! ## Formulas
+//!
+//! With the coefficients' conventions ([`super`] module docs; forces per node in the
+//! model frame of the balanced position, modes along the earth axes about
+//! [`NodalCoefficients::reference_model`]):
+//!
+//! - **Excitation** (diffraction or linear Froude–Krylov) at time t with the CG displaced
+//!   horizontally by `(x, y)` (m, earth):
+//!   `f_n(t) = Re Σ_j X_n(ω_j, β_j) c_j r e^{i(k_j (x cos β_j + y sin β_j) − ω_j t)}`,
+//!   `c_j = a_j e^{iφ_j}` and `r` the ramp factor, `X_n` interpolated linearly in ω and β
+//!   (real and imaginary parts), clamped at the ends of the tables: the same rule as
+//!   [`crate::timedomain::LinearHydro::excitation_at`], so that summed over the nodes it
+//!   gives the rigid-body force the simulation uses for the summed coefficients.
+//! - **Radiation memory**: the velocity history `ν(τ)` (six modes, equally spaced samples,
+//!   the last one at the instant) is written as the discrete Fourier series
+//!   `ν(t_k) = Re Σ_m V_m e^{−iω_m t_k}`, `ω_m = 2π m / (N Δt)`, `m = 0 … ⌊N/2⌋`, which
+//!   reproduces every sample exactly; each harmonic gets the frequency-domain force
+//!   `−(a_n(ω_m) − a_n(∞)) ν̇ − b_n(ω_m) ν`, i.e. the complex factor
+//!   `iω_m (a_n − a_n(∞)) − b_n`, and the series is summed at the last sample.
+//!   `a_n(ω)` and `b_n(ω)` are interpolated linearly; below the lowest frequency of the
+//!   table `a_n − a_n(∞)` is held and `b_n` goes linearly to zero at ω = 0; above the
+//!   highest frequency both memory terms are zero (the table says nothing there).
+//!   The series treats the window as one period: a window that does not end where it
+//!   starts leaks into neighbouring frequencies, so use a window several times the
+//!   longest natural period.
+//! - **Infinite-frequency added mass**: `f_n = −Σ_j a_nj(∞) ν̇_j`.
+
+use super::{C64, NodalCoefficients};
+
+/// One wave component for [`nodal_excitation`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaveTerm {
+    /// Circular frequency ω (rad/s).
+    pub omega_rad_s: f64,
+    /// Heading β (rad), direction of propagation from +x towards +y.
+    pub heading_rad: f64,
+    /// Wavenumber k (rad/m).
+    pub wavenumber_rad_m: f64,
+    /// Complex amplitude `a e^{iφ}` (m), the phase at the earth origin at t = 0.
+    pub amplitude_m: C64,
+}
+
+/// Which excitation table of the coefficients.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Excitation {
+    /// [`NodalCoefficients::diffraction`].
+    Diffraction,
+    /// [`NodalCoefficients::froude_krylov`].
+    FroudeKrylov,
+}
+
+/// What is wrong with the inputs.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReconstructError {
+    /// An array of the coefficients does not have the size the node, frequency or
+    /// heading lists give it.
+    #[error("nodal coefficients: {what} has {found} entries, {expected} expected")]
+    Shape {
+        /// Which array.
+        what: &'static str,
+        /// Its length.
+        found: usize,
+        /// The length expected.
+        expected: usize,
+    },
+    /// Frequencies not increasing, a heading repeated, a value not finite.
+    #[error("{what}: {value}")]
+    BadValue {
+        /// What, with its unit.
+        what: &'static str,
+        /// The value.
+        value: f64,
+    },
+}
+
+fn shape(what: &'static str, found: usize, expected: usize) -> Result<(), ReconstructError> {
+    if found == expected {
+        Ok(())
+    } else {
+        Err(ReconstructError::Shape {
+            what,
+            found,
+            expected,
+        })
+    }
+}
+
+/// Checks the sizes of every array against `nodes`, `omega_rad_s` and `heading_deg`, and
+/// that the frequencies increase.
+pub fn validate(c: &NodalCoefficients) -> Result<(), ReconstructError> {
+    let (nn, nw, nb) = (c.nodes.len(), c.omega_rad_s.len(), c.heading_deg.len());
+    shape("added_mass_inf", c.added_mass_inf.len(), nn)?;
+    shape("added_mass (frequencies)", c.added_mass.len(), nw)?;
+    shape("damping (frequencies)", c.damping.len(), nw)?;
+    for w in 0..nw {
+        shape("added_mass (nodes)", c.added_mass[w].len(), nn)?;
+        shape("damping (nodes)", c.damping[w].len(), nn)?;
+    }
+    for (what, t) in [
+        ("diffraction", &c.diffraction),
+        ("froude_krylov", &c.froude_krylov),
+    ] {
+        // an excitation table may be left empty (not computed)
+        if t.is_empty() {
+            continue;
+        }
+        shape(what, t.len(), nw)?;
+        for per_w in t {
+            shape(what, per_w.len(), nb)?;
+            for per_b in per_w {
+                shape(what, per_b.len(), nn)?;
+            }
+        }
+    }
+    for w in c.omega_rad_s.windows(2) {
+        if !(w[1] > w[0]) {
+            return Err(ReconstructError::BadValue {
+                what: "frequencies (rad/s) must increase",
+                value: w[1],
+            });
+        }
+    }
+    if let Some(&w) = c.omega_rad_s.iter().find(|w| !w.is_finite()) {
+        return Err(ReconstructError::BadValue {
+            what: "frequency (rad/s)",
+            value: w,
+        });
+    }
+    Ok(())
+}
+
+/// Index and fraction of `x` in the increasing `grid`, clamped at both ends.
+fn bracket(grid: &[f64], x: f64) -> (usize, f64) {
+    let n = grid.len();
+    if n <= 1 || x <= grid[0] {
+        return (0, 0.0);
+    }
+    if x >= grid[n - 1] {
+        return (n - 1, 0.0);
+    }
+    let i = grid.partition_point(|&g| g <= x) - 1;
+    (i, (x - grid[i]) / (grid[i + 1] - grid[i]))
+}
+
+/// The headings sorted (rad) and the position of each in the coefficient arrays.
+fn sorted_headings(c: &NodalCoefficients) -> Result<(Vec<f64>, Vec<usize>), ReconstructError> {
+    let mut order: Vec<usize> = (0..c.heading_deg.len()).collect();
+    order.sort_by(|&a, &b| c.heading_deg[a].total_cmp(&c.heading_deg[b]));
+    let rad: Vec<f64> = order
+        .iter()
+        .map(|&b| c.heading_deg[b].to_radians())
+        .collect();
+    for w in rad.windows(2) {
+        if w[1] == w[0] {
+            return Err(ReconstructError::BadValue {
+                what: "heading repeated (deg)",
+                value: w[0].to_degrees(),
+            });
+        }
+    }
+    Ok((rad, order))
+}
+
+/// `heading` shifted by multiples of 2π into the range of `grid` where possible.
+fn wrap_heading(heading: f64, grid: &[f64]) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let lo = grid[0];
+    let mut h = heading;
+    while h < lo - 1e-12 {
+        h += tau;
+    }
+    while h - tau >= lo - 1e-12 {
+        h -= tau;
+    }
+    h
+}
+
+/// The nodal excitation force (N, model frame, in the order of
+/// [`NodalCoefficients::nodes`]) of the wave `terms` at time `t_s` (s), with the ramp
+/// factor `ramp` and the CG's horizontal displacement `displacement_earth_m` (m) from its
+/// mean position (module docs). An empty table gives zero forces.
+pub fn nodal_excitation(
+    c: &NodalCoefficients,
+    which: Excitation,
+    terms: &[WaveTerm],
+    t_s: f64,
+    ramp: f64,
+    displacement_earth_m: [f64; 2],
+) -> Result<Vec<[f64; 3]>, ReconstructError> {
+    validate(c)?;
+    let table = match which {
+        Excitation::Diffraction => &c.diffraction,
+        Excitation::FroudeKrylov => &c.froude_krylov,
+    };
+    let nn = c.nodes.len();
+    let mut out = vec![[0.0; 3]; nn];
+    if table.is_empty() || c.heading_deg.is_empty() || c.omega_rad_s.is_empty() {
+        return Ok(out);
+    }
+    let (grid_b, order) = sorted_headings(c)?;
+    let nw = c.omega_rad_s.len();
+    let nb = grid_b.len();
+    for t in terms {
+        let (iw, fw) = bracket(&c.omega_rad_s, t.omega_rad_s);
+        let (ib, fb) = bracket(&grid_b, wrap_heading(t.heading_rad, &grid_b));
+        let w1 = (iw + 1).min(nw - 1);
+        let b1 = (ib + 1).min(nb - 1);
+        let phase = t.wavenumber_rad_m
+            * (displacement_earth_m[0] * t.heading_rad.cos()
+                + displacement_earth_m[1] * t.heading_rad.sin())
+            - t.omega_rad_s * t_s;
+        let ph = t.amplitude_m * C64::from_polar(ramp, phase);
+        // bilinear weights of the four table entries
+        let corners = [
+            (iw, order[ib], (1.0 - fw) * (1.0 - fb)),
+            (iw, order[b1], (1.0 - fw) * fb),
+            (w1, order[ib], fw * (1.0 - fb)),
+            (w1, order[b1], fw * fb),
+        ];
+        for (w, b, weight) in corners {
+            if weight == 0.0 {
+                continue;
+            }
+            let f = ph * weight;
+            for (o, x) in out.iter_mut().zip(&table[w][b]) {
+                for d in 0..3 {
+                    o[d] += (x[d] * f).re;
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The nodal force of the infinite-frequency added mass, `−Σ_j a_nj(∞) ν̇_j` (N, model
+/// frame), for the modal acceleration `acceleration` (m/s², rad/s²; earth axes about the
+/// reference point).
+pub fn nodal_added_mass_inf(c: &NodalCoefficients, acceleration: &[f64; 6]) -> Vec<[f64; 3]> {
+    c.added_mass_inf
+        .iter()
+        .map(|a| {
+            let mut f = [0.0; 3];
+            for (j, col) in a.iter().enumerate() {
+                for d in 0..3 {
+                    f[d] -= col[d] * acceleration[j];
+                }
+            }
+            f
+        })
+        .collect()
+}
+
+/// The Fourier series of a velocity history: `(ω_m, V_m)` with
+/// `ν(t_k) = Re Σ_m V_m e^{−iω_m (t_k − t_last)}` (phases referred to the last sample).
+pub fn velocity_harmonics(
+    velocity_history: &[[f64; 6]],
+    dt_s: f64,
+) -> Result<Vec<(f64, [C64; 6])>, ReconstructError> {
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return Err(ReconstructError::BadValue {
+            what: "time step (s) of the velocity history",
+            value: dt_s,
+        });
+    }
+    let n = velocity_history.len();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    if let Some(v) = velocity_history.iter().flatten().find(|v| !v.is_finite()) {
+        return Err(ReconstructError::BadValue {
+            what: "velocity history (m/s, rad/s)",
+            value: *v,
+        });
+    }
+    let mut out = Vec::with_capacity(n / 2 + 1);
+    let base = std::f64::consts::TAU / n as f64;
+    for m in 0..=n / 2 {
+        let weight = if m == 0 || 2 * m == n { 1.0 } else { 2.0 } / n as f64;
+        let mut v = [C64::new(0.0, 0.0); 6];
+        // t_k − t_last = (k − (n − 1)) Δt; the phase m k / n reduced modulo n first
+        for (k, s) in velocity_history.iter().enumerate() {
+            let arg = base * ((m * k) % n) as f64 - base * ((m * (n - 1)) % n) as f64;
+            let e = C64::from_polar(weight, arg);
+            for d in 0..6 {
+                v[d] += e * s[d];
+            }
+        }
+        out.push((base * m as f64 / dt_s, v));
+    }
+    Ok(out)
+}
+
+/// The nodal radiation-memory force at the last sample of `velocity_history` (six modal
+/// velocities per sample, m/s and rad/s, earth axes about the reference point, spaced
+/// `dt_s` s): module docs. The infinite-frequency part is [`nodal_added_mass_inf`].
+pub fn nodal_radiation_memory(
+    c: &NodalCoefficients,
+    velocity_history: &[[f64; 6]],
+    dt_s: f64,
+) -> Result<Vec<[f64; 3]>, ReconstructError> {
+    validate(c)?;
+    let harmonics = velocity_harmonics(velocity_history, dt_s)?;
+    let nn = c.nodes.len();
+    let mut out = vec![[0.0; 3]; nn];
+    let grid = &c.omega_rad_s;
+    if grid.is_empty() {
+        return Ok(out);
+    }
+    let (lo, hi) = (grid[0], grid[grid.len() - 1]);
+    for (w, v) in harmonics {
+        if w > hi {
+            continue;
+        }
+        // (index, fraction, scale of b)
+        let (i, f, bscale) = if w < lo {
+            (0, 0.0, if lo > 0.0 { w / lo } else { 0.0 })
+        } else {
+            let (i, f) = bracket(grid, w);
+            (i, f, 1.0)
+        };
+        let j = (i + 1).min(grid.len() - 1);
+        for (n, o) in out.iter_mut().enumerate() {
+            let ainf = &c.added_mass_inf[n];
+            let (a0, a1) = (&c.added_mass[i][n], &c.added_mass[j][n]);
+            let (b0, b1) = (&c.damping[i][n], &c.damping[j][n]);
+            for mode in 0..6 {
+                if v[mode] == C64::new(0.0, 0.0) {
+                    continue;
+                }
+                for d in 0..3 {
+                    let a = a0[mode][d] * (1.0 - f) + a1[mode][d] * f - ainf[mode][d];
+                    let b = (b0[mode][d] * (1.0 - f) + b1[mode][d] * f) * bscale;
+                    o[d] += (C64::new(-b, w * a) * v[mode]).re;
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The resultant `[Fx, Fy, Fz, Mx, My, Mz]` (N, N·m, model frame) of nodal forces at
+/// `positions_model` (m, in the order of the forces) about `about_model` (m).
+pub fn resultant(
+    forces: &[[f64; 3]],
+    positions_model: &[[f64; 3]],
+    about_model: [f64; 3],
+) -> [f64; 6] {
+    let mut r = [0.0; 6];
+    for (f, p) in forces.iter().zip(positions_model) {
+        let x = [
+            p[0] - about_model[0],
+            p[1] - about_model[1],
+            p[2] - about_model[2],
+        ];
+        r[0] += f[0];
+        r[1] += f[1];
+        r[2] += f[2];
+        r[3] += x[1] * f[2] - x[2] * f[1];
+        r[4] += x[2] * f[0] - x[0] * f[2];
+        r[5] += x[0] * f[1] - x[1] * f[0];
+    }
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::transfer::ModeForces;
+
+    /// Three nodes, three frequencies, two headings, every coefficient different.
+    fn coefficients() -> NodalCoefficients {
+        let nodes = vec![3, 7, 9];
+        let omega = vec![0.4, 0.8, 1.5];
+        let heading = vec![180.0, 90.0];
+        let mf = |s: f64| -> ModeForces {
+            std::array::from_fn(|j| {
+                std::array::from_fn(|d| {
+                    s * (1.0 + j as f64) + 0.1 * d as f64 - 0.3 * (j * d) as f64
+                })
+            })
+        };
+        let added_mass_inf = (0..3).map(|n| mf(100.0 + n as f64)).collect();
+        let added_mass = (0..3)
+            .map(|w| {
+                (0..3)
+                    .map(|n| mf(120.0 + 7.0 * w as f64 + n as f64))
+                    .collect()
+            })
+            .collect();
+        let damping = (0..3)
+            .map(|w| {
+                (0..3)
+                    .map(|n| mf(30.0 + 11.0 * w as f64 - 2.0 * n as f64))
+                    .collect()
+            })
+            .collect();
+        let exc = |s: f64| -> Vec<Vec<Vec<[C64; 3]>>> {
+            (0..3)
+                .map(|w| {
+                    (0..2)
+                        .map(|b| {
+                            (0..3)
+                                .map(|n| {
+                                    std::array::from_fn(|d| {
+                                        C64::new(
+                                            s * (1.0 + w as f64) + b as f64 + d as f64,
+                                            s * 0.5 - n as f64 + 0.2 * (w * d) as f64,
+                                        )
+                                    })
+                                })
+                                .collect()
+                        })
+                        .collect()
+                })
+                .collect()
+        };
+        NodalCoefficients {
+            nodes,
+            omega_rad_s: omega,
+            heading_deg: heading,
+            reference_model: [0.0; 3],
+            added_mass_inf,
+            added_mass,
+            damping,
+            diffraction: exc(1000.0),
+            froude_krylov: exc(-300.0),
+        }
+    }
+
+    #[test]
+    fn excitation_at_table_points_is_the_table() {
+        let c = coefficients();
+        let a = C64::from_polar(1.5, 0.7);
+        let term = WaveTerm {
+            omega_rad_s: 0.8,
+            heading_rad: 90f64.to_radians(),
+            wavenumber_rad_m: 0.8 * 0.8 / 9.81,
+            amplitude_m: a,
+        };
+        let t = 3.0;
+        let f = nodal_excitation(&c, Excitation::Diffraction, &[term], t, 1.0, [0.0, 0.0]).unwrap();
+        for n in 0..3 {
+            for d in 0..3 {
+                let expect = (c.diffraction[1][1][n][d] * a * C64::from_polar(1.0, -0.8 * t)).re;
+                assert!((f[n][d] - expect).abs() < 1e-9 * expect.abs().max(1.0));
+            }
+        }
+    }
+
+    #[test]
+    fn harmonic_velocity_gives_minus_a_acc_minus_b_vel() {
+        let c = coefficients();
+        let dt = 0.05;
+        let n = 2000; // window 100 s
+        let m = 19; // ω = 2π 19 / 100 = 1.194 rad/s, between the 2nd and 3rd frequency
+        let w = std::f64::consts::TAU * m as f64 / (n as f64 * dt);
+        let amp = [0.3, -0.1, 0.5, 0.02, -0.04, 0.01];
+        let ph = [0.1, 1.0, 2.0, -0.5, 0.3, 1.7];
+        let hist: Vec<[f64; 6]> = (0..n)
+            .map(|k| std::array::from_fn(|j| amp[j] * (w * k as f64 * dt + ph[j]).cos()))
+            .collect();
+        let t = (n - 1) as f64 * dt;
+        let acc: [f64; 6] = std::array::from_fn(|j| -amp[j] * w * (w * t + ph[j]).sin());
+        let vel = hist[n - 1];
+        let mem = nodal_radiation_memory(&c, &hist, dt).unwrap();
+        let inf = nodal_added_mass_inf(&c, &acc);
+        let f = (w - 0.8) / (1.5 - 0.8);
+        for node in 0..3 {
+            for d in 0..3 {
+                let mut expect = 0.0;
+                for j in 0..6 {
+                    let a =
+                        c.added_mass[1][node][j][d] * (1.0 - f) + c.added_mass[2][node][j][d] * f;
+                    let b = c.damping[1][node][j][d] * (1.0 - f) + c.damping[2][node][j][d] * f;
+                    expect -= a * acc[j] + b * vel[j];
+                }
+                let got = mem[node][d] + inf[node][d];
+                assert!(
+                    (got - expect).abs() < 1e-9 * expect.abs().max(1.0),
+                    "{got} {expect}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn fourier_series_reproduces_the_last_sample() {
+        let hist: Vec<[f64; 6]> = (0..101)
+            .map(|k| std::array::from_fn(|j| ((k * (j + 3)) as f64 * 0.37).sin() + 0.1 * j as f64))
+            .collect();
+        let h = velocity_harmonics(&hist, 0.1).unwrap();
+        for j in 0..6 {
+            let s: f64 = h.iter().map(|(_, v)| v[j].re).sum();
+            assert!((s - hist[100][j]).abs() < 1e-10, "{s} {}", hist[100][j]);
+        }
+    }
+
+    #[test]
+    fn wrong_shapes_are_errors() {
+        let mut c = coefficients();
+        c.damping[2].pop();
+        assert!(matches!(validate(&c), Err(ReconstructError::Shape { .. })));
+        assert!(nodal_radiation_memory(&c, &[[0.0; 6]], 0.1).is_err());
+        assert!(velocity_harmonics(&[[0.0; 6]], 0.0).is_err());
+        assert!(velocity_harmonics(&[[f64::NAN; 6]], 0.1).is_err());
+    }
+}
