@@ -30,6 +30,9 @@
 mod check;
 mod deck_bdf;
 mod deck_inp;
+pub mod events;
+pub mod hydro_case;
+pub mod sections;
 mod support;
 
 use nalgebra::{Matrix3, Point3, Vector3, Vector6};
@@ -132,6 +135,13 @@ pub enum LoadsError {
     /// field.
     #[error("{0}")]
     Deck(String),
+    /// The nodal hydrodynamic coefficients do not fit (sizes, reference point).
+    #[error("nodal coefficients: {0}")]
+    Coefficients(String),
+    /// An event cannot be selected or built (no such sample, a quantity that needs
+    /// the ship's geometry, a bad specification).
+    #[error("event: {0}")]
+    Event(String),
     /// A value is not finite.
     #[error("load case {case}: {what} is not finite")]
     NotFinite {
