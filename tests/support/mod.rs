@@ -4,4 +4,5 @@
 //! hence the `dead_code` allowance.
 #![allow(dead_code)]
 
+pub mod hydro_run;
 pub mod solvers;

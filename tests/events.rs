@@ -1,0 +1,248 @@
+//! Events of a real Hs = 10 m head-sea run on the barge fixture (BEM about the CG,
+//! nonlinear Froude–Krylov on the FEM Gauss points, 80 s), and the balanced load cases
+//! built at them: balance, agreement of the summed nodal forces with the simulation,
+//! sectional loads, the reconstruction from nodal coefficients whose sums are the
+//! rigid-body database.
+
+mod support;
+
+use std::sync::OnceLock;
+
+use seaload::loads::events::{EventOptions, EventSpec, Quantity, quantity_history, select_events};
+use seaload::loads::hydro_case::{EventContext, event_load_case};
+use seaload::loads::sections::{sectional_loads, stations_at, write_sections_csv};
+use seaload::loads::{LoadCase, check_case, choose_support, model_length_m};
+use seaload::transfer::NodalCoefficients;
+use support::hydro_run::{Run, head_sea_run, spread_coefficients};
+
+fn barge() -> &'static Run {
+    static RUN: OnceLock<Run> = OnceLock::new();
+    RUN.get_or_init(|| head_sea_run("barge", 80.0, 300))
+}
+
+fn context<'a>(run: &'a Run, nodal: Option<&'a NodalCoefficients>) -> EventContext<'a> {
+    EventContext {
+        model: &run.model,
+        mass: &run.mass,
+        hull: &run.hull,
+        pose: &run.pose,
+        field: &run.field,
+        nodal,
+        radiation_window_s: 60.0,
+    }
+}
+
+fn specs() -> Vec<EventSpec> {
+    [
+        "max:vbm@0.5",
+        "min:vbm@0.5",
+        "max:heave",
+        "min:pitch",
+        "max:relmotion@59,0,3",
+        "time:70",
+    ]
+    .iter()
+    .map(|s| EventSpec::parse(s).unwrap())
+    .collect()
+}
+
+const OPTIONS: EventOptions = EventOptions {
+    min_spacing_s: 4.0,
+    after_s: 20.0,
+    stride: 3,
+};
+
+fn ratio(case: &LoadCase, run: &Run) -> (f64, f64, f64) {
+    let support = choose_support(&run.model).unwrap();
+    let c = check_case(
+        &run.model,
+        &run.mass,
+        case,
+        &support,
+        model_length_m(&run.model),
+    )
+    .unwrap();
+    (
+        c.force_imbalance_ratio,
+        c.moment_imbalance_ratio,
+        c.max_reaction_ratio,
+    )
+}
+
+#[test]
+fn events_are_spaced_extremes_and_their_cases_balance() {
+    let run = barge();
+    let ctx = context(run, None);
+    let events = select_events(&run.series, &specs(), &OPTIONS, Some(&ctx)).unwrap();
+    assert_eq!(events.len(), 6, "{events:?}");
+    for (i, a) in events.iter().enumerate() {
+        for b in &events[i + 1..] {
+            assert!((a.time_s - b.time_s).abs() >= 4.0 - 1e-9, "{a:?} {b:?}");
+        }
+        if a.value.is_some() {
+            assert!(a.time_s >= 20.0);
+        }
+    }
+    assert!((events[5].time_s - 70.0).abs() < 1e-9);
+    // the heave maximum is the largest of every sample after 20 s that is 4 s away from
+    // the other events
+    let idx: Vec<usize> = (200..run.series.samples.len())
+        .filter(|&i| {
+            let t = run.series.samples[i].t_s;
+            events
+                .iter()
+                .enumerate()
+                .all(|(k, e)| k == 2 || (e.time_s - t).abs() >= 4.0)
+        })
+        .collect();
+    let heave = quantity_history(&run.series, &Quantity::HeaveForce, &idx, None).unwrap();
+    let best = heave.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(events[2].value, Some(best));
+    let x = stations_at(&run.hull, &[0.5]).unwrap()[0];
+    let cg = run.mass.properties().cg_model;
+    let mut rows = Vec::new();
+    for (k, e) in events.iter().enumerate() {
+        let (case, diag) =
+            event_load_case(&ctx, &run.series, e.index, k as u32 + 1, &e.label).unwrap();
+        let (fr, mr, rr) = ratio(&case, run);
+        eprintln!(
+            "{} t = {:.1} s: |ΣF|/Σ|F| {fr:.2e}, |ΣM|/(Σ|F| L) {mr:.2e}, max reaction ratio {rr:.2e}",
+            e.label, e.time_s
+        );
+        assert!(fr < 1e-9 && mr < 1e-9 && rr < 1e-9, "{}", e.label);
+        // nodal FK and hydrostatics against the simulation's (Taylor head there, exact here)
+        for c in &diag.components {
+            let (df, dm) = c.relative();
+            eprintln!(
+                "  {:<14} force diff {df:.2e}, moment diff {dm:.2e}   (Δ = {:?})",
+                c.name,
+                c.difference().map(|v| (v * 1e3).round() / 1e3)
+            );
+            if c.name != "hydrodynamic" {
+                assert!(df < 2e-3, "{}: {} force {df}", e.label, c.name);
+            }
+        }
+        let hydro = diag.components.last().unwrap();
+        assert!(hydro.relative().0 < 1e-2);
+        // the VBM event's value is its case's sectional moment
+        let s = sectional_loads(&run.model, &run.mass, &case, &[x], [cg.y, cg.z]).unwrap();
+        if k < 2 {
+            let v = e.value.unwrap();
+            assert!(
+                (s[0].vertical_bending_nm - v).abs() <= 1e-9 * v.abs(),
+                "{} vs {v}",
+                s[0].vertical_bending_nm
+            );
+        }
+        rows.push((case, s));
+    }
+    // sagging and hogging both occur in Hs = 10 m on a 60 m barge
+    assert!(events[0].value.unwrap() > events[1].value.unwrap());
+    let mut csv = Vec::new();
+    let r: Vec<(&LoadCase, &[_])> = rows.iter().map(|(c, s)| (c, &s[..])).collect();
+    write_sections_csv(&r, &mut csv).unwrap();
+    assert_eq!(String::from_utf8(csv).unwrap().lines().count(), 7);
+}
+
+#[test]
+fn sectional_loads_vanish_beyond_the_ends_and_are_continuous() {
+    let run = barge();
+    let ctx = context(run, None);
+    let (case, _) = event_load_case(&ctx, &run.series, 500, 1, "t50").unwrap();
+    let cg = run.mass.properties().cg_model;
+    let fractions: Vec<f64> = (0..=40).map(|i| -0.05 + 1.1 * i as f64 / 40.0).collect();
+    let x = stations_at(&run.hull, &fractions).unwrap();
+    let s = sectional_loads(&run.model, &run.mass, &case, &x, [cg.y, cg.z]).unwrap();
+    let weight = run.mass.properties().total * 9.81;
+    let length = model_length_m(&run.model);
+    let peak = s
+        .iter()
+        .map(|v| v.vertical_bending_nm.abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "t = 50 s: peak |VBM| {peak:.4e} N·m, aft end VBM {:.3e}, shear {:.3e} N",
+        s[0].vertical_bending_nm, s[0].shear_z_n
+    );
+    for k in [0, 40] {
+        assert!(s[k].shear_z_n.abs() < 1e-9 * weight, "{:?}", s[k]);
+        assert!(s[k].vertical_bending_nm.abs() < 1e-9 * weight * length);
+        assert!(s[k].torsion_nm.abs() < 1e-9 * weight * length);
+    }
+    assert!(peak > 1e-4 * weight * length);
+}
+
+#[test]
+fn an_unbalanced_event_case_is_caught_by_check() {
+    let run = barge();
+    let ctx = context(run, None);
+    let (mut case, _) = event_load_case(&ctx, &run.series, 400, 1, "t40").unwrap();
+    let support = choose_support(&run.model).unwrap();
+    let nodes = support.nodes();
+    let k = (0..case.nodal.len())
+        .filter(|&k| !nodes.contains(&case.nodal[k].node))
+        .max_by(|&a, &b| {
+            case.nodal[a]
+                .force_model_n
+                .norm()
+                .total_cmp(&case.nodal[b].force_model_n.norm())
+        })
+        .unwrap();
+    let removed = case.nodal.remove(k);
+    let (fr, _, rr) = ratio(&case, run);
+    eprintln!(
+        "removed {:.3e} N at grid {}: force imbalance {fr:.3e}, max reaction ratio {rr:.3e}",
+        removed.force_model_n.norm(),
+        removed.node
+    );
+    assert!(fr > 1e-5 && rr > 1e-5);
+}
+
+#[test]
+fn nodal_coefficients_reproduce_the_simulation_forces() {
+    let run = barge();
+    let coef = spread_coefficients(run);
+    let ctx = context(run, Some(&coef));
+    for index in [450, 650, 800] {
+        let (case, diag) = event_load_case(&ctx, &run.series, index, 1, "coef").unwrap();
+        let (fr, mr, _) = ratio(&case, run);
+        eprintln!(
+            "t = {:.1} s (history {:.0} s): |ΣF|/Σ|F| {fr:.2e}, moment {mr:.2e}",
+            diag.time_s, diag.radiation_window_s
+        );
+        assert!(fr < 1e-9 && mr < 1e-9);
+        for c in &diag.components {
+            let (df, dm) = c.relative();
+            eprintln!(
+                "  {:<14} force diff {df:.2e}, moment diff {dm:.2e}   nodal {:?}\n  {:<14} simulation {:?}",
+                c.name,
+                c.nodal.map(|v| v.round()),
+                "",
+                c.simulation.map(|v| v.round())
+            );
+            match c.name {
+                // the same coefficients, interpolation and phase as the simulation; the
+                // forces turn with the ship as the simulation's wrench does, but act at
+                // the nodes' positions: the moment differs at second order (pitch angle
+                // × force × lever arm)
+                "diffraction" => assert!(df < 1e-6 && dm < 0.1, "{df} {dm}"),
+                "hydrodynamic" => assert!(df < 1e-2 && dm < 0.05, "{df} {dm}"),
+                _ => {}
+            }
+        }
+        let a = diag.acceleration;
+        let b = diag.simulation_acceleration;
+        eprintln!("  acceleration solved {a:.4?}\n  simulation         {b:.4?}");
+        // heave and pitch acceleration: every force of the simulation is in the case; the
+        // radiation memory by the Fourier series of a 45–60 s window differs from the
+        // simulation's convolution by a few % of the radiation force (printed above),
+        // which moves the heave acceleration by up to ~20 %
+        for d in [2, 4] {
+            assert!(
+                (a[d] - b[d]).abs() < 0.25 * b[d].abs(),
+                "dof {d}: {} vs {}",
+                a[d],
+                b[d]
+            );
+        }
+    }
+}
