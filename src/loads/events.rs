@@ -197,8 +197,10 @@ pub struct EventOptions {
     /// Extremes are searched from this time on (s): skip the ramp and the start of the
     /// radiation memory.
     pub after_s: f64,
-    /// Sectional quantities are evaluated every `stride` samples (≥ 1), then refined
-    /// around the extreme.
+    /// Sectional quantities are evaluated every `stride` samples (≥ 1), then at every
+    /// sample around the best `4 × count` of those (an extreme narrower than the stride
+    /// between two coarse samples that both rank lower can be missed; 1 is exact).
+    /// Other quantities use every sample.
     pub stride: usize,
 }
 
@@ -387,12 +389,30 @@ pub fn select_events(
             // report before any expensive evaluation
             quantity_history(series, &quantity, &[], None)?;
         }
+        // only the sectional quantities are costly enough for a coarse search
+        let stride = if matches!(
+            quantity,
+            Quantity::VerticalBendingMoment { .. } | Quantity::VerticalShearForce { .. }
+        ) {
+            stride
+        } else {
+            1
+        };
+        let far_from = |i: usize, chosen: &[Event]| {
+            chosen
+                .iter()
+                .chain(time_events.as_slice())
+                .all(|e| (e.time_s - times[i]).abs() >= options.min_spacing_s)
+        };
         let coarse: Vec<usize> = (first..n).step_by(stride).collect();
         let mut values = quantity_history(series, &quantity, &coarse, ctx)?;
         let mut indices = coarse;
         if stride > 1 {
-            // refine: every sample within a stride of the best coarse candidates
-            let mut order: Vec<usize> = (0..indices.len()).collect();
+            // refine: every sample within a stride of the best coarse candidates that are
+            // far enough from the events already chosen
+            let mut order: Vec<usize> = (0..indices.len())
+                .filter(|&k| far_from(indices[k], &out))
+                .collect();
             order.sort_by(|&a, &b| (sign * values[b]).total_cmp(&(sign * values[a])));
             let mut extra: Vec<usize> = Vec::new();
             for &k in order.iter().take(4 * count) {
@@ -415,11 +435,7 @@ pub fn select_events(
                 break;
             }
             let i = indices[k];
-            let far = out
-                .iter()
-                .chain(time_events.as_slice())
-                .all(|e| (e.time_s - times[i]).abs() >= options.min_spacing_s);
-            if !far || !values[k].is_finite() {
+            if !far_from(i, &out) || !values[k].is_finite() {
                 continue;
             }
             out.push(Event {

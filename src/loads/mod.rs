@@ -284,6 +284,44 @@ pub fn balanced_case(
     Ok((case, motion))
 }
 
+/// The same case with its gravity applied as nodal forces `m g` on every mass of `mass`
+/// (point masses: the force at their own centre of gravity moved to the grid with its
+/// moment) and no GRAV. For solvers whose own mass differs from seaload's (MYSTRAN's
+/// projected warped quads, CalculiX's expanded curved shells: `formats/loads.md`), such
+/// a deck balances on seaload's mass alone.
+pub fn gravity_as_nodal_forces(
+    model: &Model,
+    mass: &MassModel,
+    case: &LoadCase,
+) -> Result<LoadCase, LoadsError> {
+    let g = case.gravity_model_m_s2;
+    let mut all = case.nodal.clone();
+    for it in &mass.nodal {
+        all.push(NodalLoad {
+            node: it.node,
+            force_model_n: it.mass * g,
+            moment_model_nm: Vector3::zeros(),
+        });
+    }
+    for it in &mass.attached {
+        let grid = model.position(it.node).ok_or(LoadsError::MissingNode {
+            case: case.id,
+            node: it.node,
+        })?;
+        let f = it.mass * g;
+        all.push(NodalLoad {
+            node: it.node,
+            force_model_n: f,
+            moment_model_nm: (it.position_model - grid).cross(&f),
+        });
+    }
+    Ok(LoadCase {
+        gravity_model_m_s2: Vector3::zeros(),
+        nodal: merge(all),
+        ..case.clone()
+    })
+}
+
 /// The same case with every nodal moment replaced by a statically equivalent set of
 /// forces: on the grid and two of its neighbours (grids that share an element with it,
 /// the farthest one and the one that makes the largest triangle with both), the forces

@@ -17,8 +17,7 @@ use seaload::hydrostatics::{BalanceOptions, FloatingPosition, Surface, TriSurfac
 use seaload::model::Model;
 use seaload::model::mass::{MassModel, mass_model};
 use seaload::timedomain::{
-    IntegrationSurface, LinearHydro, RadiationMethod, Ship, SimulationParams, TimeSeries,
-    simulate,
+    IntegrationSurface, LinearHydro, RadiationMethod, Ship, SimulationParams, TimeSeries, simulate,
 };
 use seaload::transfer::{C64, ModeForces, NodalCoefficients};
 use seaload::waves::{DiscretisationParams, Ramp, Spectrum, Water, WaveField, irregular};
@@ -109,9 +108,8 @@ pub fn head_sea_run(name: &str, duration_s: f64, panels: usize) -> Run {
         },
     )
     .unwrap();
-    let field = WaveField::new(train.components, Water::default()).with_ramp(Ramp {
-        duration_s: 10.0,
-    });
+    let field =
+        WaveField::new(train.components, Water::default()).with_ramp(Ramp { duration_s: 10.0 });
     let ship = Ship::from_mass(&props, &pose);
     let surface = IntegrationSurface::from_hull(&hull, &pose, &props.cg_model);
     let dt = 0.1;
