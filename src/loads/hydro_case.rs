@@ -328,7 +328,7 @@ pub fn event_load_case(
         } else {
             1.0
         };
-        if !(ctx.radiation_window_s > 0.0) {
+        if ctx.radiation_window_s.is_nan() || ctx.radiation_window_s <= 0.0 {
             return Err(LoadsError::Event(format!(
                 "radiation window {} s is not positive",
                 ctx.radiation_window_s

@@ -121,7 +121,7 @@ pub fn validate(c: &NodalCoefficients) -> Result<(), ReconstructError> {
         }
     }
     for w in c.omega_rad_s.windows(2) {
-        if !(w[1] > w[0]) {
+        if w[1].is_nan() || w[1] <= w[0] {
             return Err(ReconstructError::BadValue {
                 what: "frequencies (rad/s) must increase",
                 value: w[1],
