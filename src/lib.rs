@@ -38,6 +38,15 @@
 //! FEM outer shell's Gauss points (or any integration surface) and linear radiation and
 //! diffraction from [`timedomain::LinearHydro`], and writes the time series.
 //!
+//! From the time series to load cases: [`loads::events`] selects instants (extremes of
+//! the sectional vertical bending moment or shear force, heave force, pitch moment,
+//! relative motion, or given times, spaced); [`loads::hydro_case`] builds the balanced
+//! load case at an instant from nodal Froude–Krylov and hydrostatic forces on the hull's
+//! Gauss points, optional nodal diffraction, radiation and A∞ forces from
+//! [`transfer::NodalCoefficients`] ([`transfer::reconstruct`]), the d'Alembert loads of
+//! the solved rigid-body acceleration and gravity; [`loads::sections`] gives the shear
+//! forces and bending and torsional moments along the hull.
+//!
 //! ## Conventions (used everywhere in seaload)
 //!
 //! - **Units.** SI inside the library: m, kg, s, N, Pa, rad (angles in decks stay in

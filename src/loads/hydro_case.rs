@@ -179,10 +179,14 @@ fn pressure_loads(
     let w = ctx.field.water();
     let rg = w.rho_kg_m3 * w.g_m_s2;
     let earth: Vec<Point3<f64>> = pts.iter().map(|p| fr.cg_earth + fr.q * p.r_model).collect();
-    let pd = if ctx.field.components().is_empty() {
+    let pd: Vec<f64> = if ctx.field.components().is_empty() {
         vec![0.0; earth.len()]
     } else {
-        ctx.field.dynamic_pressure_at(&earth, t_s)
+        use rayon::prelude::*;
+        earth
+            .par_chunks(1024)
+            .flat_map_iter(|c| ctx.field.dynamic_pressure_at(c, t_s))
+            .collect()
     };
     let mut wet = 0;
     for (k, p) in pts.iter().enumerate() {
