@@ -12,6 +12,67 @@ use seaload::loads::{
 };
 use seaload::model::mass::mass_model;
 
+/// The check of `cases` on `model` with `support` (and where it came from), as the JSON
+/// of `seaload check` (DESIGN.md §4); `names` are (model, loads) as shown.
+pub(super) fn check_report(
+    model: &seaload::model::Model,
+    mass: &seaload::model::mass::MassModel,
+    cases_in: &[seaload::loads::LoadCase],
+    (support, source): (&Support, String),
+    tolerance: f64,
+    names: (&str, &str),
+    notes: Vec<String>,
+) -> Result<CheckJson, CliError> {
+    let length = model_length_m(model);
+    let mut cases = Vec::new();
+    for case in cases_in {
+        let c = check_case(model, mass, case, support, length)
+            .map_err(|e| CliError::input(format!("error: {}: {e}", names.1)))?;
+        let pass = c.imbalance_ratio <= tolerance && c.max_reaction_ratio <= tolerance;
+        cases.push(CaseJson {
+            id: c.id,
+            name: c.name.clone(),
+            applied_force: c.totals.force_model_n.into(),
+            applied_moment: c.totals.moment_cg_model_nm.into(),
+            load_magnitude: c.totals.load_magnitude_n,
+            force_imbalance_ratio: c.force_imbalance_ratio,
+            moment_imbalance_ratio: c.moment_imbalance_ratio,
+            imbalance_ratio: c.imbalance_ratio,
+            reactions: c
+                .reactions
+                .iter()
+                .map(|r| ReactionJson {
+                    node: r.node,
+                    dof: r.dof,
+                    value: r.value_n,
+                })
+                .collect(),
+            max_reaction_ratio: c.max_reaction_ratio,
+            pass,
+        });
+    }
+    let pass = cases.iter().all(|c| c.pass);
+    Ok(CheckJson {
+        model: names.0.to_string(),
+        loads: names.1.to_string(),
+        tolerance,
+        moment_reference: "centre of gravity of the mass model",
+        length,
+        support: SupportJson {
+            source,
+            constraints: support
+                .constraints
+                .iter()
+                .map(|c| (c.node, c.dof))
+                .collect(),
+            condition_number: support.condition_number,
+        },
+        load_cases: cases,
+        notes,
+        pass,
+    })
+}
+
 /// Arguments of `check`.
 #[derive(Debug, clap::Args)]
 pub struct CheckArgs {
@@ -34,45 +95,45 @@ pub struct CheckArgs {
 }
 
 #[derive(Serialize)]
-struct ReactionJson {
-    node: u32,
-    dof: u8,
-    value: f64,
+pub(super) struct ReactionJson {
+    pub(super) node: u32,
+    pub(super) dof: u8,
+    pub(super) value: f64,
 }
 
 #[derive(Serialize)]
-struct CaseJson {
-    id: u32,
-    name: String,
-    applied_force: [f64; 3],
-    applied_moment: [f64; 3],
-    load_magnitude: f64,
-    force_imbalance_ratio: f64,
-    moment_imbalance_ratio: f64,
-    imbalance_ratio: f64,
-    reactions: Vec<ReactionJson>,
-    max_reaction_ratio: f64,
-    pass: bool,
+pub(super) struct CaseJson {
+    pub(super) id: u32,
+    pub(super) name: String,
+    pub(super) applied_force: [f64; 3],
+    pub(super) applied_moment: [f64; 3],
+    pub(super) load_magnitude: f64,
+    pub(super) force_imbalance_ratio: f64,
+    pub(super) moment_imbalance_ratio: f64,
+    pub(super) imbalance_ratio: f64,
+    pub(super) reactions: Vec<ReactionJson>,
+    pub(super) max_reaction_ratio: f64,
+    pub(super) pass: bool,
 }
 
 #[derive(Serialize)]
-struct SupportJson {
-    source: String,
-    constraints: Vec<(u32, u8)>,
-    condition_number: f64,
+pub(super) struct SupportJson {
+    pub(super) source: String,
+    pub(super) constraints: Vec<(u32, u8)>,
+    pub(super) condition_number: f64,
 }
 
 #[derive(Serialize)]
-struct CheckJson {
-    model: String,
-    loads: String,
-    tolerance: f64,
-    moment_reference: &'static str,
-    length: f64,
-    support: SupportJson,
-    load_cases: Vec<CaseJson>,
-    notes: Vec<String>,
-    pass: bool,
+pub(super) struct CheckJson {
+    pub(super) model: String,
+    pub(super) loads: String,
+    pub(super) tolerance: f64,
+    pub(super) moment_reference: &'static str,
+    pub(super) length: f64,
+    pub(super) support: SupportJson,
+    pub(super) load_cases: Vec<CaseJson>,
+    pub(super) notes: Vec<String>,
+    pub(super) pass: bool,
 }
 
 fn parse_support(text: &str) -> Result<[u32; 3], CliError> {
@@ -142,54 +203,19 @@ pub fn run(args: &CheckArgs, cli: &Cli) -> Result<Exit, CliError> {
             args.loads.display()
         )));
     }
-    let length = model_length_m(&model);
-    let mut cases = Vec::new();
-    for case in &read.cases {
-        let c = check_case(&model, &mass, case, &support, length)
-            .map_err(|e| CliError::input(format!("error: {}: {e}", args.loads.display())))?;
-        let pass = c.imbalance_ratio <= args.tolerance && c.max_reaction_ratio <= args.tolerance;
-        cases.push(CaseJson {
-            id: c.id,
-            name: c.name.clone(),
-            applied_force: c.totals.force_model_n.into(),
-            applied_moment: c.totals.moment_cg_model_nm.into(),
-            load_magnitude: c.totals.load_magnitude_n,
-            force_imbalance_ratio: c.force_imbalance_ratio,
-            moment_imbalance_ratio: c.moment_imbalance_ratio,
-            imbalance_ratio: c.imbalance_ratio,
-            reactions: c
-                .reactions
-                .iter()
-                .map(|r| ReactionJson {
-                    node: r.node,
-                    dof: r.dof,
-                    value: r.value_n,
-                })
-                .collect(),
-            max_reaction_ratio: c.max_reaction_ratio,
-            pass,
-        });
-    }
-    let pass = cases.iter().all(|c| c.pass);
-    let report = CheckJson {
-        model: args.deck.model.display().to_string(),
-        loads: args.loads.display().to_string(),
-        tolerance: args.tolerance,
-        moment_reference: "centre of gravity of the mass model",
-        length,
-        support: SupportJson {
-            source,
-            constraints: support
-                .constraints
-                .iter()
-                .map(|c| (c.node, c.dof))
-                .collect(),
-            condition_number: support.condition_number,
-        },
-        load_cases: cases,
+    let report = check_report(
+        &model,
+        &mass,
+        &read.cases,
+        (&support, source),
+        args.tolerance,
+        (
+            &args.deck.model.display().to_string(),
+            &args.loads.display().to_string(),
+        ),
         notes,
-        pass,
-    };
+    )?;
+    let pass = report.pass;
     let exit = if pass { Exit::Ok } else { Exit::CheckFailed };
     let stdout = std::io::stdout();
     let mut out = stdout.lock();

@@ -252,7 +252,7 @@ pub fn run(args: &RunArgs, cli: &Cli) -> Result<Exit, CliError> {
         dir: dir.clone(),
         quiet: cli.quiet,
         bars: !cli.quiet && !cli.no_progress && interactive,
-        total: 6 + usize::from(config.output.plots),
+        total: 9 + usize::from(config.output.plots),
         done: 0,
         summary: serde_json::Map::new(),
         timings: serde_json::Map::new(),
@@ -297,12 +297,298 @@ fn pipeline(config: &RunConfig, dir: &Path, st: &mut Stages, cli: &Cli) -> Resul
     let mesh = stage_mesh(config, &floated, dir, st)?;
     let results = stage_hydro(config, &floated, &mesh, dir, st, cli)?;
     let td = stage_time_domain(config, &floated, &mesh, &results, dir, st)?;
+    let events = stage_events(config, &floated, &td, None, dir, st)?;
+    let decks = stage_decks(config, &floated, &events, dir, st)?;
     if config.output.plots {
-        stage_plots(&results, &td.runs, dir, st)?;
+        stage_plots(&results, &td.runs, &events, dir, st)?;
     }
-    st.begin("check", "stage figures")?;
-    let fig = json!({"stages_completed": st.done + 1});
-    st.end(fig, "all stages done")
+    stage_check(&floated, &decks, dir, st)
+}
+
+/// A load case at an event, with its sectional loads and how it compares with the
+/// simulation.
+struct EventCase {
+    event: seaload::loads::events::Event,
+    case: seaload::loads::LoadCase,
+    diagnostics: seaload::loads::hydro_case::EventDiagnostics,
+    sections: Vec<seaload::loads::sections::SectionLoads>,
+}
+
+/// Stations of the sectional loads: every 5 % of the hull's length.
+const STATION_FRACTIONS: [f64; 19] = [
+    0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8,
+    0.85, 0.9, 0.95,
+];
+
+fn stage_events(
+    config: &RunConfig,
+    f: &Floated,
+    td: &TimeDomain,
+    nodal: Option<&seaload::transfer::NodalCoefficients>,
+    dir: &Path,
+    st: &mut Stages,
+) -> Result<Vec<EventCase>, CliError> {
+    use seaload::loads::events::{EventOptions, EventSpec, select_events};
+    use seaload::loads::hydro_case::{EventContext, event_load_case};
+    use seaload::loads::sections::{sectional_loads, sections_json, stations_at, write_sections_csv};
+    st.begin("events", "extreme instants and their balanced load cases")?;
+    let bad = |e: seaload::loads::LoadsError| CliError::input(format!("error: events: {e}"));
+    // the events are taken from the main run on the FEM shell (its Gauss points are the
+    // ones the nodal loads are integrated on)
+    let run = td
+        .runs
+        .iter()
+        .find(|r| r.label.starts_with("struct") && r.label.ends_with(&config.simulation.froude_krylov))
+        .or_else(|| td.runs.iter().find(|r| r.label.starts_with("struct")))
+        .ok_or_else(|| CliError::input("error: events: no run on the FEM shell (simulation.surface)"))?;
+    let mut specs = Vec::new();
+    for text in &config.events.select {
+        specs.push(
+            EventSpec::parse(text)
+                .map_err(|e| CliError::input(format!("error: events.select: {e}")))?,
+        );
+    }
+    specs.extend(config.events.times.iter().map(|t| EventSpec::Time(*t)));
+    let duration = config.simulation.duration;
+    let window = 60.0f64.min(duration);
+    let ctx = EventContext {
+        model: &f.model,
+        mass: &f.masses,
+        hull: &f.hull,
+        pose: &f.balanced.position,
+        field: &td.field,
+        nodal,
+        radiation_window_s: window,
+    };
+    let options = EventOptions {
+        min_spacing_s: config.events.min_spacing,
+        // past the ramp and a little more, unless the run is too short for that
+        after_s: (config.sea.ramp + 10.0).min(0.5 * duration),
+        stride: 4,
+    };
+    let events = select_events(&run.series, &specs, &options, Some(&ctx)).map_err(bad)?;
+    if events.is_empty() {
+        return Err(CliError::input(
+            "error: events: no instant selected (events.select and events.times are empty, or \
+             nothing lies after the ramp)",
+        ));
+    }
+    let stations = stations_at(&f.hull, &STATION_FRACTIONS).map_err(bad)?;
+    let cg = f.mass.cg_model;
+    let mut out = Vec::new();
+    for (k, e) in events.into_iter().enumerate() {
+        let name = format!("{} at t = {:.2} s", e.label, e.time_s);
+        let (case, diagnostics) =
+            event_load_case(&ctx, &run.series, e.index, k as u32 + 1, &name).map_err(bad)?;
+        let sections =
+            sectional_loads(&f.model, &f.masses, &case, &stations, [cg.y, cg.z]).map_err(bad)?;
+        out.push(EventCase {
+            event: e,
+            case,
+            diagnostics,
+            sections,
+        });
+    }
+    let rows: Vec<(&seaload::loads::LoadCase, &[seaload::loads::sections::SectionLoads])> =
+        out.iter().map(|e| (&e.case, e.sections.as_slice())).collect();
+    write_atomically(&dir.join("sections.csv"), |w| write_sections_csv(&rows, w))?;
+    let sj = sections_json(&rows);
+    write_atomically(&dir.join("sections.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, &sj)?;
+        writeln!(w)
+    })?;
+    let figures: Vec<Value> = out
+        .iter()
+        .map(|e| {
+            let d = &e.diagnostics;
+            json!({
+                "case": e.case.id,
+                "label": e.event.label,
+                "time_s": e.event.time_s,
+                "value": e.event.value,
+                "wetted_points": d.wetted_points,
+                "nodal_against_simulation": d.components.iter().map(|c| {
+                    let (rf, rm) = c.relative();
+                    json!({"component": c.name, "force_rel": rf, "moment_rel": rm,
+                           "nodal": c.nodal, "simulation": c.simulation})
+                }).collect::<Vec<_>>(),
+                "acceleration": d.acceleration,
+                "simulation_acceleration": d.simulation_acceleration,
+                "midship_vbm_nm": e.sections[9].vertical_bending_nm,
+            })
+        })
+        .collect();
+    let line = format!(
+        "{} events from the {} run ({}) -> sections.csv, sections.json",
+        out.len(),
+        run.label,
+        out.iter()
+            .map(|e| format!("{} t = {:.1} s", e.event.label, e.event.time_s))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    st.end(
+        json!({"run": run.label, "with_nodal_coefficients": nodal.is_some(), "events": figures}),
+        &line,
+    )?;
+    Ok(out)
+}
+
+/// The load decks written.
+struct Decks {
+    support: seaload::loads::Support,
+    files: Vec<PathBuf>,
+}
+
+fn stage_decks(
+    config: &RunConfig,
+    f: &Floated,
+    events: &[EventCase],
+    dir: &Path,
+    st: &mut Stages,
+) -> Result<Decks, CliError> {
+    use seaload::loads::{
+        BdfDeckOptions, BulkData, InpDeckOptions, InpModelData, choose_support, write_bdf_deck,
+        write_inp_deck,
+    };
+    st.begin("loads", "load decks with a 3-2-1 support")?;
+    let support = choose_support(&f.model)
+        .map_err(|e| CliError::input(format!("error: support: {e}")))?;
+    let cases: Vec<seaload::loads::LoadCase> = events.iter().map(|e| e.case.clone()).collect();
+    let model_path = config
+        .model
+        .path
+        .as_ref()
+        .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()));
+    let format = model_path.as_deref().and_then(seaload::deck::format_of);
+    let mut files = Vec::new();
+    let io = |e: std::io::Error| CliError::input(format!("error: load deck: {e}"));
+    for kind in &config.output.decks {
+        if kind == "bdf" {
+            let include = match (&model_path, format) {
+                (Some(p), Some(seaload::model::DeckFormat::Bdf)) => Some(p.display().to_string()),
+                _ => None,
+            };
+            let opts = BdfDeckOptions {
+                bulk: match &include {
+                    Some(p) => BulkData::Include(p),
+                    None => BulkData::Copy,
+                },
+                inertia_relief: false,
+                title: "seaload event load cases",
+                moments_as_forces: true,
+            };
+            let path = dir.join("loads.bdf");
+            let mut err = None;
+            write_atomically(&path, |w| {
+                write_bdf_deck(&f.model, &cases, Some(&support), &opts, w)
+                    .map(|_| ())
+                    .inspect_err(|e| err = Some(e.to_string()))
+            })
+            .map_err(|e| match err.take() {
+                Some(m) => CliError::input(format!("error: loads.bdf: {m}")),
+                None => e,
+            })?;
+            files.push(path);
+        } else {
+            let include = match (&model_path, format) {
+                (Some(p), Some(seaload::model::DeckFormat::Inp)) => Some(p.display().to_string()),
+                _ => None,
+            };
+            let opts = InpDeckOptions {
+                model: match &include {
+                    Some(p) => InpModelData::Include(p),
+                    None => InpModelData::Whole(seaload::inp::InpOptions {
+                        nsm_as_density: true,
+                        calculix: true,
+                    }),
+                },
+                moments_as_forces: true,
+            };
+            let path = dir.join("loads.inp");
+            write_atomically(&path, |w| {
+                write_inp_deck(&f.model, &cases, &support, &opts, w).map(|_| ())
+            })
+            .map_err(|e| CliError::input(format!("error: loads.inp: {e}")))?;
+            files.push(path);
+        }
+    }
+    let _ = io;
+    let line = format!(
+        "{} load cases, support {} -> {}",
+        cases.len(),
+        support.describe(),
+        files
+            .iter()
+            .map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let fig = json!({
+        "cases": cases.len(),
+        "support": support.constraints.iter().map(|c| (c.node, c.dof)).collect::<Vec<_>>(),
+        "support_condition_number": support.condition_number,
+        "files": files.iter().map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned())).collect::<Vec<_>>(),
+    });
+    st.end(fig, &line)?;
+    Ok(Decks { support, files })
+}
+
+/// Reads the written decks back and checks every case (as `seaload check`).
+fn stage_check(f: &Floated, decks: &Decks, dir: &Path, st: &mut Stages) -> Result<(), CliError> {
+    st.begin("check", "equilibrium of the written load cases")?;
+    let tolerance = 1e-6;
+    let mut reports = Vec::new();
+    let mut lines = Vec::new();
+    let mut pass = true;
+    for path in &decks.files {
+        let opts = seaload::bdf::ReadOptions {
+            units: f.model.units,
+            symbols: std::env::vars().collect(),
+            ..Default::default()
+        };
+        let read = seaload::loads::read_load_cases(path, &f.model, &opts)
+            .map_err(|e| CliError::input(format!("error: {}: {e}", path.display())))?;
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let report = super::check::check_report(
+            &f.model,
+            &f.masses,
+            &read.cases,
+            (&decks.support, "automatic".into()),
+            tolerance,
+            (&f.name, &name),
+            read.notes.clone(),
+        )?;
+        let worst = report
+            .load_cases
+            .iter()
+            .map(|c| c.imbalance_ratio.max(c.max_reaction_ratio))
+            .fold(0.0f64, f64::max);
+        lines.push(format!(
+            "{name}: {} cases, worst ratio {worst:.2e} ({})",
+            report.load_cases.len(),
+            if report.pass { "pass" } else { "FAIL" }
+        ));
+        pass &= report.pass;
+        reports.push(report);
+    }
+    let value = json!({"tolerance": tolerance, "decks": reports, "pass": pass});
+    write_atomically(&dir.join("check.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, &value)?;
+        writeln!(w)
+    })?;
+    st.end(json!({"pass": pass, "file": "check.json"}), &lines.join("; "))?;
+    if pass {
+        Ok(())
+    } else {
+        Err(CliError::new(
+            "error: a load case does not balance to 1e-6 (check.json)",
+            Exit::CheckFailed,
+        ))
+    }
 }
 
 fn stage_model(config: &RunConfig, dir: &Path, st: &mut Stages) -> Result<Floated, CliError> {
@@ -827,6 +1113,7 @@ fn png(dir: &Path, name: &str, plot: &LinePlot) -> Result<String, CliError> {
 fn stage_plots(
     results: &HydroResults,
     runs: &[TdRun],
+    events: &[EventCase],
     dir: &Path,
     st: &mut Stages,
 ) -> Result<(), CliError> {
@@ -949,6 +1236,45 @@ fn stage_plots(
                 ],
             };
             written.push(png(dir, &format!("rao-heading-{b}.png"), &p)?);
+        }
+    }
+    if !events.is_empty() {
+        for (file, title, unit, pick) in [
+            (
+                "sections-vbm.png",
+                "Vertical bending moment along the hull (positive hogging)",
+                "VBM (N·m)",
+                0usize,
+            ),
+            ("sections-shear.png", "Vertical shear force along the hull", "Q_z (N)", 1),
+        ] {
+            let p = LinePlot {
+                title: title.into(),
+                x_label: "x (m, model frame)".into(),
+                y_label: unit.into(),
+                series: events
+                    .iter()
+                    .map(|e| {
+                        Series::new(
+                            format!("case {}: {}", e.case.id, e.case.name),
+                            e.sections
+                                .iter()
+                                .map(|s| {
+                                    (
+                                        s.x_m,
+                                        if pick == 0 {
+                                            s.vertical_bending_nm
+                                        } else {
+                                            s.shear_z_n
+                                        },
+                                    )
+                                })
+                                .collect(),
+                        )
+                    })
+                    .collect(),
+            };
+            written.push(png(dir, file, &p)?);
         }
     }
     let line = format!("{} PNG files in plots/", written.len());
