@@ -12,9 +12,22 @@
 //! normal points to (the fluid): the Rankine routine returns the principal value 0 on the
 //! panel itself and `n·∇∫1/r → −2π` from the fluid side, `−(1/4π)(−2π) = ½`. The image
 //! sign `s_i` is +1 with a free surface at finite frequency and at ω → 0, −1 at ω = ∞.
-//! Lid panels (on z = 0) get rows of the same form: their image panel coincides with them
-//! and the Rankine routine returns its principal value there, so the lid rows carry the
-//! `½` of the direct term only, as in Capytaine.
+//!
+//! **Lid rows** (irregular frequencies; Kleinman's extended boundary condition in the
+//! form Capytaine uses): lid panels on the interior waterplane z = 0 carry sources like
+//! the hull, and their rows impose `∂φ/∂n = 0` on the lid, seen from the only side there
+//! is, the interior fluid below it. [`Geometry::new`] turns lid normals down (−z), so that
+//! the limit is again taken on the side the normal points to. A source panel on z = 0
+//! coincides with its own `1/r₁` image: the image doubles the jump, and the diagonal term
+//! is `1` instead of `½` ([`jump_term`]; the principal values of both Rankine parts vanish
+//! on the flat panel, and the wave part's vertical gradient `≈ 2k/r` is integrable, no
+//! jump). With `1/r` and `1/r₁` summed, `∂φ/∂z(0⁻) = −σ + kφ` on the lid, so these rows
+//! make the interior problem the mixed Dirichlet–Neumann one, which has no eigenvalues:
+//! the irregular frequencies are gone. (The earlier `½` with the lid normal up imposed
+//! `∂φ/∂z = 3kφ` instead, an interior free surface with `3k`: it moved the irregular
+//! frequencies down by √3 rather than removing them: the frigate's B33 at 1 rad/s was 30 %
+//! off.) At ω = ∞ (`s_i = −1`) a source on z = 0 induces nothing; the diagonal `1` keeps
+//! those rows regular and the lid sources do not enter the hull's potential.
 //!
 //! - **Rankine parts** (`1/r`, `1/r₁`): exact over near panels, multipole far away
 //!   ([`crate::bem::green::rankine`]). They do not depend on ω: [`RankineCache`] holds
@@ -71,7 +84,15 @@ impl Geometry {
     /// Geometry of a mesh with the modes about `rotation_center` (earth frame, m).
     pub fn new(mesh: &BemMesh, rotation_center: Point3<f64>, rankine: RankineOptions) -> Self {
         let mut panels = mesh.hull.clone();
-        panels.extend(mesh.lid.iter().cloned());
+        // lid normals down, into the interior fluid below the lid, whichever way the
+        // mesh gives them (see the module docs: the lid rows are limits from below)
+        panels.extend(mesh.lid.iter().map(|p| {
+            if p.normal.z > 0.0 {
+                reversed(p)
+            } else {
+                p.clone()
+            }
+        }));
         let mirrors = if mesh.symmetry == Symmetry::PortStarboard {
             panels.iter().map(mirrored_y).collect()
         } else {
@@ -127,6 +148,26 @@ impl Geometry {
             vec![1.0]
         }
     }
+}
+
+/// The same panel with its vertices in reverse order (normal turned over).
+fn reversed(panel: &Panel) -> Panel {
+    let v: Vec<Point3<f64>> = panel.vertices().iter().rev().copied().collect();
+    Panel::new(&v).expect("a valid panel reversed is valid")
+}
+
+/// The jump term on the diagonal of `K` for collocation on panel `p`: `½` for a panel
+/// below the free surface (the limit from the side its normal points to), `1` for a
+/// panel lying on z = 0, whose `1/r₁` image coincides with it and doubles the jump
+/// (normal pointing down into the fluid; see the module docs).
+pub fn jump_term(p: &Panel) -> f64 {
+    if on_free_surface(p) { 1.0 } else { 0.5 }
+}
+
+/// Whether a panel lies in the plane z = 0 (within 10⁻⁹ of its radius).
+pub fn on_free_surface(p: &Panel) -> bool {
+    let tol = 1e-9 * p.radius;
+    p.centroid.z.abs() <= tol && p.normal.z.abs() >= 1.0 - 1e-9
 }
 
 /// `[n, (x − c) × n]`: the normal velocity on a point `x` with normal `n` of a unit motion
@@ -276,6 +317,7 @@ pub fn assemble(geo: &Geometry, surface: Surface<'_>, cache: Option<&RankineCach
         .collect();
     let inv4pi = 1.0 / (4.0 * PI);
     let zero = C64::new(0.0, 0.0);
+    let jump: Vec<f64> = geo.panels.iter().map(jump_term).collect();
 
     // the contribution of one ordered pair (collocation a, source b) for the direct
     // (mirror = false) or the mirrored source: (S, n_a·∇S) before the factor −1/4π, the
@@ -397,7 +439,7 @@ pub fn assemble(geo: &Geometry, surface: Surface<'_>, cache: Option<&RankineCach
                             }
                         }
                         for si in 0..ns {
-                            let diag = if a == b { 0.5 } else { 0.0 };
+                            let diag = if a == b { jump[a] } else { 0.0 };
                             let kab = C64::new(diag, 0.0) - k_ab[si] * inv4pi;
                             // SAFETY: every ordered pair (a, b) is written by exactly one
                             // task, inside the matrix bounds

@@ -3,10 +3,10 @@
 //!
 //! All coordinates are in the earth frame (m): z = 0 the calm water, z up, hull panels
 //! at or below z = 0 with normals out of the body into the water (lib.rs conventions).
-//! Lid panels lie on the interior waterplane, **on z = 0**, with normals pointing up
-//! (`+z`). (A lid a little below z = 0 makes its rows nearly degenerate: between a lid
-//! sheet and its free-surface image the Rankine fields cancel, and the results drift by
-//! several per cent; measured in tests/bem.rs.)
+//! Lid panels lie on the interior waterplane, **on z = 0**, inside the waterline; either
+//! orientation is accepted (the solver turns their normals down, into the interior fluid,
+//! see [`crate::bem::assembly`]). A lid below z = 0 gets the jump term `½` and its
+//! image close by; it is not validated: keep lids on z = 0.
 //!
 //! With [`Symmetry::PortStarboard`] the panels given are one half of the body, `y ≥ 0`;
 //! the other half is their mirror image about the plane y = 0 ([`mirrored_y`]).
@@ -29,8 +29,8 @@ pub enum Symmetry {
 pub struct BemMesh {
     /// Wetted hull panels (earth frame, m), normals into the water.
     pub hull: Vec<Panel>,
-    /// Lid panels on the interior waterplane (z = 0, normals +z) for the removal of
-    /// irregular frequencies; empty for none.
+    /// Lid panels on the interior waterplane (z = 0, either orientation) for the removal
+    /// of irregular frequencies; empty for none.
     pub lid: Vec<Panel>,
     /// Whether `hull` and `lid` are one half of a port/starboard symmetric body.
     pub symmetry: Symmetry,

@@ -13,13 +13,15 @@
 //!   `F_d = −iωρ ∫ φ_d n dS`; Froude–Krylov `F_FK = −∫ p₀ n dS`, `p₀ = iωρφ₀`.
 //! - **Lid** (irregular frequencies, the extended boundary condition as Capytaine applies
 //!   it): lid panels on z = 0 carry sources like the hull and their collocation rows
-//!   impose `∂φ/∂z = 0` with the `½` jump of the direct term, the image term (whose panel
-//!   coincides with the lid panel) taken as its principal value, and the wave term's
-//!   logarithm integrated over the panel; forces integrate the hull only. Measured on a
-//!   16 × 8 × 4 box barge: the spike at the first irregular frequency
-//!   (`ω² = gκ coth κT`, `κ = π√(1/L² + 1/B²)`) is gone, but lid on/off differ by up to
-//!   2.6 % at ω = 2 rad/s and up to 20 % (B11) at 3.5 rad/s, above the 0.5 % asked for:
-//!   the lid treatment is not finished.
+//!   impose `∂φ/∂n = 0` on the interior side of the lid: normal down, jump term `1` (the
+//!   source and its free-surface image coincide; [`crate::bem::assembly`]), the wave
+//!   term's logarithm integrated over the panel; the right-hand sides are 0 there and the
+//!   forces integrate the hull only. On a 16 × 8 × 4 box barge the spike at the first
+//!   irregular frequency (`ω² = gκ coth κT`, `κ = π√(1/L² + 1/B²)`) is gone and the
+//!   results with a lid match Capytaine's with the same lid to 8e-4; lid on and off differ
+//!   by the discretisation error of the two integral equations (first order in the panel
+//!   size, as much in Capytaine: B11 at 3.5 rad/s 4.2 % on that mesh, 2.4 % with the panels
+//!   halved; tests/bem.rs).
 //! - **Symmetry** (port/starboard, rotation centre on y = 0): surge, heave, pitch are
 //!   symmetric problems, sway, roll, yaw antisymmetric; the diffraction condition is split
 //!   into its symmetric and antisymmetric parts `u± = (u(x) ± u(x'))/2`, `σ = σ⁺ + σ⁻` on
