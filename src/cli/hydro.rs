@@ -68,10 +68,8 @@ pub struct HydroArgs {
     rotation_center: Option<String>,
     /// Lid on the interior waterplane against irregular frequencies: `auto` (a model's
     /// mesh gets one; a mesh file uses FILE_lid.EXT next to it, or its STL solid "lid",
-    /// when present) or `none`. Default `none`: with a lid, seaload's solver is still
-    /// wrong on ship meshes below the irregular frequencies (frigate B33 at 1 rad/s 30 %
-    /// low against Capytaine with the same lid); see formats/hydro.md.
-    #[arg(long, value_name = "MODE", default_value = "none")]
+    /// when present) or `none`.
+    #[arg(long, value_name = "MODE", default_value = "auto")]
     lid: String,
     /// Port/starboard symmetry: `auto` (used when the mesh is symmetric and the
     /// rotation centre lies on y = 0) or `none` (also `off`).
@@ -333,10 +331,9 @@ fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
     })
 }
 
-/// Hull panels (normals out of the body) and lid panels (normals turned from the hydro
-/// mesh's −z to the solver's +z, and put on z = 0: the solver's lid rows are those of
-/// panels on the waterplane; a lid a little below it makes them nearly degenerate, see
-/// `bem::mesh`).
+/// Hull panels (normals out of the body) and lid panels (put on z = 0, where the solver's
+/// lid rows are exact, see `bem::assembly`; their normals stay down, the solver's
+/// orientation).
 fn bem_panels(mesh: &HydroMesh, name: &str) -> Result<(Vec<Panel>, Vec<Panel>), CliError> {
     let panel = |corners: Vec<Point3<f64>>, k: usize, what: &str| {
         Panel::new(&corners)
@@ -354,7 +351,6 @@ fn bem_panels(mesh: &HydroMesh, name: &str) -> Result<(Vec<Panel>, Vec<Panel>), 
         .enumerate()
         .map(|(k, p)| {
             let mut c = mesh.corners(p);
-            c.reverse();
             c.iter_mut().for_each(|p| p.z = 0.0);
             panel(c, k, "lid")
         })
