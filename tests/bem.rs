@@ -753,3 +753,186 @@ fn lid_on_a_wigley_hull_agrees_with_no_lid_and_capytaine() {
     assert!(worst_ratio < 2e-3, "{worst_ratio}");
     assert!(e_without < 1e-2, "{e_without}");
 }
+
+/// Truncated vertical cylinder (radius `r`, draft `t`), whole body: `n_theta × n_z` side
+/// quads and `n_theta × n_r` bottom panels (triangles at the centre), the recipe of
+/// `scripts/capytaine_finite_depth_reference.py`.
+fn truncated_cylinder(
+    (r, t): (f64, f64),
+    (n_theta, n_z, n_r): (usize, usize, usize),
+) -> Vec<Panel> {
+    let th = |j: usize| 2.0 * PI * j as f64 / n_theta as f64;
+    let zs = |k: usize| -t + t * k as f64 / n_z as f64;
+    let rs = |i: usize| r * i as f64 / n_r as f64;
+    let mut panels = Vec::new();
+    for j in 0..n_theta {
+        let mid = 0.5 * (th(j) + th(j + 1));
+        for k in 0..n_z {
+            let q = [(j, k), (j + 1, k), (j + 1, k + 1), (j, k + 1)]
+                .map(|(a, c)| Point3::new(r * th(a).cos(), r * th(a).sin(), zs(c)));
+            panels.push(oriented_of(
+                q.to_vec(),
+                Vector3::new(mid.cos(), mid.sin(), 0.0),
+            ));
+        }
+        for i in 0..n_r {
+            let q = [(i, j), (i, j + 1), (i + 1, j + 1), (i + 1, j)]
+                .map(|(a, b)| Point3::new(rs(a) * th(b).cos(), rs(a) * th(b).sin(), -t));
+            let q = if i == 0 {
+                vec![q[0], q[2], q[3]]
+            } else {
+                q.to_vec()
+            };
+            panels.push(oriented_of(q, -Vector3::z()));
+        }
+    }
+    panels
+}
+
+/// Finite depth (issue: heave of a truncated cylinder against Capytaine's finite-depth
+/// result, down to kh = 0.1): radius 1 m, draft 0.5 m, depth 1.5 m, same mesh (192
+/// panels, symmetry), kh = 0.1 (Capytaine's FinGreen3D: its Delhommeau function stops at
+/// kh = 0.1), 0.3 and 1 (Delhommeau): heave A33, B33 and |X3| to 2.5 % (measured: 2.0 %,
+/// B33 at kh = 0.1; 1.45 %, A33 at kh = 0.3; the rest ≤ 1.2e-3). That is the reference's
+/// own uncertainty: Capytaine's two finite-depth functions differ by 1.2 % (A33) and
+/// 3.4 % (B33) at kh = 0.3 (`Heave_FinGreen3D`). At kh = 3 (printed, not asserted)
+/// seaload's B33 and |X3| are 4 % above Delhommeau's; there Capytaine's two functions
+/// differ by 5 % in A33, and seaload keeps the deep-water ratio of B33 to its
+/// far-field value from |X3| (1.064 at h = 1.5 and 3 m, 1.067 in deep water) where
+/// Capytaine's moves (1.018 and 0.924 at h = 1.5 m).
+#[test]
+fn finite_depth_cylinder_matches_capytaine() {
+    let refs = reference("finite_depth_capytaine.json");
+    let rows = refs["results"].as_array().unwrap();
+    let depth = refs["depth"].as_f64().unwrap();
+    let omegas: Vec<f64> = rows.iter().map(|r| r["omega"].as_f64().unwrap()).collect();
+    let mesh = BemMesh::new(truncated_cylinder((1.0, 0.5), (32, 3, 4))).detect_symmetry(1e-9);
+    assert_eq!(mesh.symmetry, Symmetry::PortStarboard);
+    let o = SolveOptions {
+        depth: Some(depth),
+        ..options(omegas)
+    };
+    let sol = run(&mesh, &o);
+    let r = &sol.results;
+    assert_eq!(r.depth, Some(depth));
+    let mut worst = [0.0f64; 3];
+    for (w, row) in rows.iter().enumerate() {
+        let kh = row["kh"].as_f64().unwrap();
+        assert!(
+            (r.wavenumber[w] * depth - kh).abs() < 1e-9 * kh,
+            "{}",
+            r.wavenumber[w]
+        );
+        for (name, i) in [("Heave", 2usize), ("Surge", 0)] {
+            let c = &row[name];
+            let e = [
+                rel(r.added_mass[w][i][i], c["added_mass"].as_f64().unwrap()),
+                rel(r.damping[w][i][i], c["damping"].as_f64().unwrap()),
+                rel(
+                    r.excitation.get(w, 0, i).norm(),
+                    c["excitation_abs"].as_f64().unwrap(),
+                ),
+            ];
+            eprintln!(
+                "kh {kh} {name}: A {:.4e} ({:.2e}) B {:.4e} ({:.2e}) |X| {:.4e} ({:.2e})",
+                r.added_mass[w][i][i],
+                e[0],
+                r.damping[w][i][i],
+                e[1],
+                r.excitation.get(w, 0, i).norm(),
+                e[2]
+            );
+            if name == "Heave" && kh < 2.0 {
+                for q in 0..3 {
+                    worst[q] = worst[q].max(e[q]);
+                }
+            }
+        }
+    }
+    eprintln!(
+        "finite depth heave against Capytaine, kh <= 1: A {:.2e} B {:.2e} |X| {:.2e}",
+        worst[0], worst[1], worst[2]
+    );
+    assert!(worst.iter().all(|&e| e < 0.025), "{worst:?}");
+}
+
+/// Deep limit of the finite-depth solve: the cylinder in 20 m of water (kh = 40 at
+/// ω = 4.42 rad/s) gives the deep-water A33, B33, |X3|, |X1| and A(∞) to 1e-3, and in 3 m
+/// its A(∞) (sea-bed images) lies above the deep one and below the one in 1.5 m.
+#[test]
+fn finite_depth_tends_to_deep_water() {
+    let mesh = BemMesh::new(truncated_cylinder((1.0, 0.5), (32, 3, 4))).detect_symmetry(1e-9);
+    let o = options(vec![4.418]);
+    let deep = run(&mesh, &o).results;
+    let at = |h: f64| {
+        run(
+            &mesh,
+            &SolveOptions {
+                depth: Some(h),
+                ..o.clone()
+            },
+        )
+        .results
+    };
+    let far = at(20.0);
+    let q = |r: &seaload::bem::results::HydroResults| {
+        [
+            r.added_mass[0][2][2],
+            r.damping[0][2][2],
+            r.excitation.get(0, 0, 2).norm(),
+            r.excitation.get(0, 0, 0).norm(),
+            r.added_mass_inf[2][2],
+            r.added_mass_inf[0][0],
+        ]
+    };
+    let (a, b) = (q(&deep), q(&far));
+    let worst = (0..6).map(|i| rel(b[i], a[i])).fold(0.0, f64::max);
+    let shallow = [at(3.0).added_mass_inf[2][2], at(1.5).added_mass_inf[2][2]];
+    eprintln!(
+        "depth 20 m against deep: {worst:.2e}; A33(inf) deep {:.4e}, 3 m {:.4e}, 1.5 m {:.4e}",
+        a[4], shallow[0], shallow[1]
+    );
+    assert!(worst < 1e-3, "{worst}");
+    assert!(a[4] < shallow[0] && shallow[0] < shallow[1]);
+}
+
+/// A depth that is not positive, a body through the sea bed and ω = 0 in finite depth are
+/// errors, not panics.
+#[test]
+fn finite_depth_input_errors() {
+    use seaload::bem::solve::SolveError;
+    let mesh = BemMesh::new(truncated_cylinder((1.0, 0.5), (8, 1, 1)));
+    let with = |depth: f64, omegas: Vec<f64>| {
+        solve(
+            &mesh,
+            &SolveOptions {
+                depth: Some(depth),
+                ..options(omegas)
+            },
+            None,
+            &|_, _| {},
+        )
+        .map(|_| ())
+    };
+    assert!(matches!(
+        with(-1.0, vec![1.0]),
+        Err(SolveError::InvalidDepth { .. })
+    ));
+    assert!(matches!(
+        with(f64::NAN, vec![1.0]),
+        Err(SolveError::InvalidDepth { .. })
+    ));
+    assert!(matches!(
+        with(0.4, vec![1.0]),
+        Err(SolveError::BelowSeaBed { .. })
+    ));
+    assert!(matches!(
+        with(2.0, vec![0.0, 1.0]),
+        Err(SolveError::FiniteDepth { .. })
+    ));
+    // k0 h below the finite-depth function's range
+    assert!(matches!(
+        with(2.0, vec![0.01]),
+        Err(SolveError::FiniteDepth { .. })
+    ));
+}

@@ -271,7 +271,8 @@ pub fn wave_point(x: Point3<f64>, src: &Panel) -> Point3<f64> {
 /// What lies at z = 0.
 #[derive(Clone, Copy)]
 pub enum Surface<'a> {
-    /// A free surface at finite frequency: image sign +1 and the wave term.
+    /// A wave term and the image sign it goes with ([`WaveGreen::image_sign`]: +1 at
+    /// finite frequency, −1 for the infinite-frequency sea-bed images).
     Wave(&'a dyn WaveGreen),
     /// A limit without wave term: image sign +1 for ω → 0, −1 for ω = ∞.
     Limit {
@@ -303,7 +304,7 @@ pub fn assemble(geo: &Geometry, surface: Surface<'_>, cache: Option<&RankineCach
     let signs = geo.signs();
     let ns = signs.len();
     let (image_sign, wave) = match surface {
-        Surface::Wave(w) => (1.0, Some(w)),
+        Surface::Wave(w) => (w.image_sign(), Some(w)),
         Surface::Limit { image_sign } => (image_sign, None),
     };
     let cache = if image_sign > 0.0 { cache } else { None };
@@ -395,7 +396,7 @@ pub fn assemble(geo: &Geometry, surface: Surface<'_>, cache: Option<&RankineCach
                                 };
                                 // source b (or b') seen from a; G symmetric: serves (b, a') too
                                 let cb = wave_point(pa.centroid, sb);
-                                let (g, dr, dz) = w.eval_radial(pa.centroid, cb);
+                                let (g, dr, dz, dzeta) = w.eval_radial(pa.centroid, cb);
                                 let dx = pa.centroid.x - cb.x;
                                 let dy = pa.centroid.y - cb.y;
                                 let rh = dx.hypot(dy);
@@ -424,7 +425,8 @@ pub fn assemble(geo: &Geometry, surface: Surface<'_>, cache: Option<&RankineCach
                                     };
                                     let nb = pb.normal;
                                     wsba = g * pa.area;
-                                    wkba = (dr * (nb.x * ex2 + nb.y * ey2) + dz * nb.z) * pa.area;
+                                    wkba =
+                                        (dr * (nb.x * ex2 + nb.y * ey2) + dzeta * nb.z) * pa.area;
                                     let (c1, c2) = log_correction(b, sa);
                                     sba += c1;
                                     kba += c2;

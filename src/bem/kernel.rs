@@ -35,6 +35,8 @@
 
 use nalgebra::{Complex, Point3, Vector3};
 
+use crate::bem::green::finite_depth::FiniteDepth;
+use crate::bem::green::finite_depth_limit::infinite_frequency_term;
 use crate::bem::green::wave_deep::wave_deep_at;
 use crate::bem::panel::Panel;
 
@@ -55,11 +57,12 @@ pub trait WaveGreen: Sync {
         None
     }
 
-    /// `(G_w, ∂G_w/∂r_h, ∂G_w/∂(z+ζ))` for a pair of points. `G_w` being symmetric, the
-    /// two derivatives serve both orders of the pair (the horizontal direction changes
-    /// sign), so the assembly evaluates each unordered pair once. The default derives them
-    /// from [`WaveGreen::eval`].
-    fn eval_radial(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, C64, C64) {
+    /// `(G_w, ∂G_w/∂r_h, ∂G_w/∂z, ∂G_w/∂ζ)` for a pair of points (`z` the field point's
+    /// height, `ζ` the source's). `G_w` being symmetric, these serve both orders of the
+    /// pair (the horizontal direction changes sign, `∂/∂ζ` becomes the field point's
+    /// derivative), so the assembly evaluates each unordered pair once. The default
+    /// derives them from [`WaveGreen::eval`] (twice).
+    fn eval_radial(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, C64, C64, C64) {
         let (g, grad) = self.eval(x, xi);
         let dx = x.x - xi.x;
         let dy = x.y - xi.y;
@@ -69,7 +72,14 @@ pub trait WaveGreen: Sync {
         } else {
             C64::new(0.0, 0.0)
         };
-        (g, dr, grad.z)
+        let (_, grad_back) = self.eval(xi, x);
+        (g, dr, grad.z, grad_back.z)
+    }
+
+    /// The sign `s_i` of the free-surface image `1/r₁` that goes with this wave term: +1
+    /// at finite frequency (the default), −1 for an infinite-frequency term.
+    fn image_sign(&self) -> f64 {
+        1.0
     }
 }
 
@@ -92,10 +102,73 @@ impl WaveGreen for DeepWater {
         self.surface_log.then_some((-2.0 * self.k, self.k))
     }
 
-    fn eval_radial(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, C64, C64) {
+    fn eval_radial(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, C64, C64, C64) {
         let rh = (x.x - xi.x).hypot(x.y - xi.y);
         let w = crate::bem::green::wave_deep::wave_deep(rh, x.z + xi.z, self.k);
-        (w.g, w.dg_dr, w.dg_dz)
+        (w.g, w.dg_dr, w.dg_dz, w.dg_dz)
+    }
+}
+
+/// Finite-depth wave term ([`crate::bem::green::finite_depth`]) for one frequency and
+/// depth. It contains the deep-water term of wavenumber `ν = ω²/g` and so its
+/// free-surface logarithm, `c = −2ν` (integrated over near panels like the deep one),
+/// and the sea-bed image `1/r₂`, taken with one point per panel (panels close to the sea
+/// bed compared with their size are not treated specially).
+#[derive(Debug, Clone)]
+pub struct FiniteDepthWater {
+    /// The tabulated wave term.
+    pub green: FiniteDepth,
+    /// Integrate the free-surface logarithm over near panels (as [`DeepWater`]).
+    pub surface_log: bool,
+}
+
+impl WaveGreen for FiniteDepthWater {
+    fn eval(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, Vector3<C64>) {
+        self.green.wave_term_at(x, xi)
+    }
+
+    fn surface_log(&self) -> Option<(f64, f64)> {
+        let nu = self.green.nu();
+        self.surface_log.then_some((-2.0 * nu, nu))
+    }
+
+    fn eval_radial(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, C64, C64, C64) {
+        let rh = (x.x - xi.x).hypot(x.y - xi.y);
+        let w = self.green.wave_term(rh, x.z, xi.z);
+        (w.g, w.dg_dr, w.dg_dz, w.dg_dzeta)
+    }
+}
+
+/// The infinite-frequency term of water of depth `depth_m` (m): the sea-bed images of
+/// [`crate::bem::green::finite_depth_limit`], with the free-surface image sign −1.
+#[derive(Debug, Clone, Copy)]
+pub struct FiniteDepthInfinite {
+    /// Depth (m), > 0.
+    pub depth_m: f64,
+}
+
+impl WaveGreen for FiniteDepthInfinite {
+    fn eval(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, Vector3<C64>) {
+        let dx = x.x - xi.x;
+        let dy = x.y - xi.y;
+        let rh = dx.hypot(dy);
+        let w = infinite_frequency_term(rh, x.z, xi.z, self.depth_m);
+        let (cx, cy) = if rh > 0.0 {
+            (w.dg_dr * (dx / rh), w.dg_dr * (dy / rh))
+        } else {
+            (C64::new(0.0, 0.0), C64::new(0.0, 0.0))
+        };
+        (w.g, Vector3::new(cx, cy, w.dg_dz))
+    }
+
+    fn eval_radial(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, C64, C64, C64) {
+        let rh = (x.x - xi.x).hypot(x.y - xi.y);
+        let w = infinite_frequency_term(rh, x.z, xi.z, self.depth_m);
+        (w.g, w.dg_dr, w.dg_dz, w.dg_dzeta)
+    }
+
+    fn image_sign(&self) -> f64 {
+        -1.0
     }
 }
 

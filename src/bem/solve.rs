@@ -27,7 +27,18 @@
 //!   into its symmetric and antisymmetric parts `u± = (u(x) ± u(x'))/2`, `σ = σ⁺ + σ⁻` on
 //!   the half `y ≥ 0` and `σ⁺ − σ⁻` on its image.
 //! - **Limits**: ω = 0 in the frequency list is the limit ω → 0 (`G = −(1/4π)(1/r + 1/r₁)`,
-//!   B = 0, diffraction 0); `A(∞)` is always solved with `G = −(1/4π)(1/r − 1/r₁)`.
+//!   B = 0, diffraction 0; deep water only); `A(∞)` is solved with
+//!   `G = −(1/4π)(1/r − 1/r₁)` in deep water, with the sea-bed images added in finite
+//!   depth ([`crate::bem::green::finite_depth_limit`]).
+//! - **Finite depth** ([`SolveOptions::depth`]): `k₀` from `ω² = g k₀ tanh k₀h`, the
+//!   Green function of [`crate::bem::green::finite_depth`] (its free-surface logarithm
+//!   integrated like the deep one, the sea-bed image by one point per panel), the incident
+//!   wave `φ₀ = −(ig/ω) cosh k₀(z+h)/cosh k₀h e^{ik₀(x cosβ + y sinβ)}` in the
+//!   Froude–Krylov force and the diffraction condition. Above `k₀h = 100`
+//!   ([`crate::bem::green::finite_depth::MAX_KH`]) the deep function is used; below
+//!   `k₀h = 0.01` the solve fails. The body must lie above the sea bed. Checked against
+//!   Capytaine on a truncated cylinder down to kh = 0.1 and against the deep solve
+//!   (tests/bem.rs).
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::factor::{lu_in_place, lu_in_place_scratch};
@@ -37,8 +48,9 @@ use nalgebra::{Matrix6, Point3, Vector6};
 
 use crate::bem::assembly::{Geometry, RankineCache, Surface, System, assemble, rankine_cache};
 use crate::bem::checks::{Warning, check};
+use crate::bem::green::finite_depth::{FiniteDepth, MAX_KH, wavenumber as wavenumber_of};
 use crate::bem::green::rankine::RankineOptions;
-use crate::bem::kernel::{C64, DeepWater};
+use crate::bem::kernel::{C64, DeepWater, FiniteDepthInfinite, FiniteDepthWater};
 use crate::bem::mesh::BemMesh;
 use crate::bem::panel::Panel;
 use crate::bem::results::{ComplexArray, HydroResults, Hydrostatics};
@@ -80,6 +92,8 @@ pub struct SolveOptions {
     pub rankine: RankineOptions,
     /// Precision of the LU (default [`Precision::Mixed`]).
     pub precision: Precision,
+    /// Water depth (m), finite and > 0; `None` (the default) for deep water.
+    pub depth: Option<f64>,
 }
 
 impl Default for SolveOptions {
@@ -96,6 +110,7 @@ impl Default for SolveOptions {
             memory_limit_bytes: 16 << 30,
             rankine: RankineOptions::default(),
             precision: Precision::Mixed,
+            depth: None,
         }
     }
 }
@@ -137,6 +152,31 @@ pub enum SolveError {
         /// The frequency (rad/s; infinite for the A(∞) problem).
         omega: f64,
     },
+    /// A water depth that is not positive and finite.
+    #[error("invalid water depth {depth} m (must be finite and > 0)")]
+    InvalidDepth {
+        /// The value given.
+        depth: f64,
+    },
+    /// The mesh reaches below the sea bed.
+    #[error("the mesh reaches z = {z} m, below the sea bed at z = -{depth} m")]
+    BelowSeaBed {
+        /// The lowest vertex height (m).
+        z: f64,
+        /// The depth (m).
+        depth: f64,
+    },
+    /// The finite-depth Green function cannot be set up at this frequency (k₀h outside
+    /// its range, or ω = 0, whose finite-depth limit is not implemented).
+    #[error("finite depth {depth} m at omega = {omega} rad/s: {reason}")]
+    FiniteDepth {
+        /// The frequency (rad/s).
+        omega: f64,
+        /// The depth (m).
+        depth: f64,
+        /// Why.
+        reason: String,
+    },
     /// The thread pool could not be built.
     #[error("thread pool: {0}")]
     Threads(String),
@@ -164,6 +204,11 @@ pub struct SourceStrengths {
     pub radiation_inf: [Vec<f64>; 6],
     /// Whether the free-surface logarithm is integrated over near panels.
     pub surface_log: bool,
+    /// Water depth (m) of the solve, `None` for deep water. With a depth, `wavenumber`
+    /// holds `k₀` of `ω² = g k₀ tanh k₀h`, and the sources belong to the finite-depth
+    /// Green function: [`crate::bem::field`] evaluates the deep-water one and is not yet
+    /// valid for them.
+    pub depth: Option<f64>,
 }
 
 /// Everything a solve returns.
@@ -198,6 +243,29 @@ pub fn solve(
     for &w in &options.omegas {
         if !w.is_finite() || w < 0.0 {
             return Err(SolveError::InvalidOmega { omega: w });
+        }
+    }
+    if let Some(h) = options.depth {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(SolveError::InvalidDepth { depth: h });
+        }
+        let lowest = mesh
+            .hull
+            .iter()
+            .flat_map(|p| p.vertices().iter().map(|v| v.z))
+            .fold(f64::INFINITY, f64::min);
+        if lowest < -h {
+            return Err(SolveError::BelowSeaBed {
+                z: lowest,
+                depth: h,
+            });
+        }
+        if let Some(&w) = options.omegas.iter().find(|&&w| w == 0.0) {
+            return Err(SolveError::FiniteDepth {
+                omega: w,
+                depth: h,
+                reason: "the omega -> 0 limit is not implemented in finite depth".into(),
+            });
         }
     }
     let geo = Geometry::new(mesh, options.rotation_center, options.rankine);
@@ -279,24 +347,46 @@ fn solve_all(
         Par::Seq
     };
 
+    let depth = options.depth;
     for (iw, &omega) in options.omegas.iter().enumerate() {
-        let k = omega * omega / g;
-        wavenumber.push(k);
-        let green = DeepWater {
-            k,
+        let nu = omega * omega / g;
+        let deep = DeepWater {
+            k: nu,
             surface_log: options.surface_log,
         };
-        let surface = if omega > 0.0 {
-            Surface::Wave(&green)
-        } else {
-            Surface::Limit { image_sign: 1.0 }
+        // finite depth: the tabulated function while k₀h ≤ MAX_KH, deep water beyond
+        // (k₀ = ν to e^{−2·MAX_KH} there)
+        let finite = match depth {
+            Some(h) if omega > 0.0 && wavenumber_of(nu, h) * h <= MAX_KH => Some(
+                FiniteDepth::new(omega, h, g)
+                    .map(|green| FiniteDepthWater {
+                        green,
+                        surface_log: options.surface_log,
+                    })
+                    .map_err(|e| SolveError::FiniteDepth {
+                        omega,
+                        depth: h,
+                        reason: e.to_string(),
+                    })?,
+            ),
+            _ => None,
+        };
+        let k = finite.as_ref().map_or(nu, |f| f.green.k0());
+        // the vertical profile of the incident wave: finite depth only with the finite
+        // Green function
+        let profile_depth = finite.as_ref().map(|f| f.green.depth());
+        wavenumber.push(k);
+        let surface = match (&finite, omega > 0.0) {
+            (Some(f), _) => Surface::Wave(f),
+            (None, true) => Surface::Wave(&deep),
+            (None, false) => Surface::Limit { image_sign: 1.0 },
         };
         let systems = assemble(geo, surface, cache);
         let out = solve_systems(
             geo,
             systems,
             omega,
-            k,
+            (k, profile_depth),
             g,
             &options.headings_deg,
             par,
@@ -313,7 +403,7 @@ fn solve_all(
         added_mass.push(am);
         damping.push(bd);
         for (ib, &beta) in options.headings_deg.iter().enumerate() {
-            let f = froude_krylov(geo, rho, g, k, beta.to_radians());
+            let f = froude_krylov(geo, rho, g, (k, profile_depth), beta.to_radians());
             for j in 0..6 {
                 let d = C64::new(0.0, -omega * rho) * out.diff_integrals[ib][j];
                 fk.set(iw, ib, j, f[j]);
@@ -326,13 +416,18 @@ fn solve_all(
         progress(iw + 1, total);
     }
 
-    // A(∞)
-    let systems = assemble(geo, Surface::Limit { image_sign: -1.0 }, None);
+    // A(∞): φ = 0 on z = 0, and with a sea bed its images
+    let bed = depth.map(|h| FiniteDepthInfinite { depth_m: h });
+    let surface = match &bed {
+        Some(b) => Surface::Wave(b),
+        None => Surface::Limit { image_sign: -1.0 },
+    };
+    let systems = assemble(geo, surface, None);
     let out = solve_systems(
         geo,
         systems,
         f64::INFINITY,
-        f64::INFINITY,
+        (f64::INFINITY, None),
         g,
         &[],
         par,
@@ -376,7 +471,7 @@ fn solve_all(
     let results = HydroResults {
         rho,
         g,
-        depth: None,
+        depth,
         rotation_center: [c.x, c.y, c.z],
         panels: mesh.hull_panel_count(),
         lid_panels: mesh.unknowns() - mesh.hull_panel_count(),
@@ -405,18 +500,40 @@ fn solve_all(
         diffraction: src_diff,
         radiation_inf,
         surface_log: options.surface_log,
+        depth,
     };
     Ok((results, sources))
 }
 
+/// The vertical profile of the incident wave and its z-derivative at height `z` (m):
+/// `e^{kz}` in deep water (`depth` None), `cosh k(z+h)/cosh kh` in water of depth `h`
+/// (written with `e^{−2k(z+h)}` so that nothing overflows).
+pub fn wave_profile(k: f64, z: f64, depth: Option<f64>) -> (f64, f64) {
+    let e = (k * z).exp();
+    match depth {
+        None => (e, k * e),
+        Some(h) => {
+            let zb = (-2.0 * k * (z + h)).exp();
+            let d = 1.0 + (-2.0 * k * h).exp();
+            (e * (1.0 + zb) / d, k * e * (1.0 - zb) / d)
+        }
+    }
+}
+
 /// Froude–Krylov force per unit amplitude: `−Σ p₀ n_j A` over the hull panels (both
-/// halves), `p₀ = ρ g e^{kz} e^{ik(x cosβ + y sinβ)}`.
-fn froude_krylov(geo: &Geometry, rho: f64, g: f64, k: f64, beta: f64) -> [C64; 6] {
+/// halves), `p₀ = ρ g f(z) e^{ik(x cosβ + y sinβ)}`, `f` of [`wave_profile`].
+fn froude_krylov(
+    geo: &Geometry,
+    rho: f64,
+    g: f64,
+    (k, depth): (f64, Option<f64>),
+    beta: f64,
+) -> [C64; 6] {
     let mut f = [C64::new(0.0, 0.0); 6];
     let mut add = |p: &Panel, modes: &[f64; 6]| {
         let c = p.centroid;
         let p0 = C64::from_polar(
-            rho * g * (k * c.z).exp(),
+            rho * g * wave_profile(k, c.z, depth).0,
             k * (c.x * beta.cos() + c.y * beta.sin()),
         );
         for j in 0..6 {
@@ -440,14 +557,15 @@ fn mirrored_modes(m: &[f64; 6]) -> [f64; 6] {
     [m[0], -m[1], m[2], -m[3], m[4], -m[5]]
 }
 
-/// `−∂φ₀/∂n` at a point with normal `n` (unit amplitude, heading β).
-fn diffraction_bc(p: &Panel, g: f64, omega: f64, k: f64, beta: f64) -> C64 {
+/// `−∂φ₀/∂n` at a point with normal `n` (unit amplitude, heading β), the incident
+/// potential `φ₀ = −(ig/ω) f(z) e^{ik(x cosβ + y sinβ)}` with `f` of [`wave_profile`].
+fn diffraction_bc(p: &Panel, g: f64, omega: f64, (k, depth): (f64, Option<f64>), beta: f64) -> C64 {
     let c = p.centroid;
     let (cb, sb) = (beta.cos(), beta.sin());
-    let phi0 =
-        C64::new(0.0, -g / omega) * C64::from_polar((k * c.z).exp(), k * (c.x * cb + c.y * sb));
-    let dn = C64::new(0.0, k * (cb * p.normal.x + sb * p.normal.y)) + k * p.normal.z;
-    -(phi0 * dn)
+    let (f, df) = wave_profile(k, c.z, depth);
+    let phase = C64::new(0.0, -g / omega) * C64::from_polar(1.0, k * (c.x * cb + c.y * sb));
+    let dn = C64::new(0.0, k * (cb * p.normal.x + sb * p.normal.y)) * f + df * p.normal.z;
+    -(phase * dn)
 }
 
 struct SystemOutput {
@@ -462,7 +580,7 @@ fn solve_systems(
     geo: &Geometry,
     systems: Vec<System>,
     omega: f64,
-    k: f64,
+    k: (f64, Option<f64>),
     g: f64,
     headings_deg: &[f64],
     par: Par,

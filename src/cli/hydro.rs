@@ -59,7 +59,8 @@ pub struct HydroArgs {
     /// Acceleration of gravity (m/s²).
     #[arg(long, value_name = "M_S2", default_value_t = 9.81)]
     g: f64,
-    /// Water depth (m) or `infinite` (the default). Finite depth is not available yet.
+    /// Water depth (m) or `infinite` (the default). The body must lie above the sea bed;
+    /// with a depth, --omega 0 is not available.
     #[arg(long, value_name = "M")]
     depth: Option<String>,
     /// Rotation centre `x,y,z` (m, earth frame) of the modes, moments and RAOs. Default:
@@ -111,6 +112,8 @@ struct Job {
     rho: f64,
     g: f64,
     rotation_center: Option<Point3<f64>>,
+    /// Water depth (m), `None` for deep water.
+    depth: Option<f64>,
     lid: bool,
     symmetry: bool,
     output: Option<PathBuf>,
@@ -217,22 +220,25 @@ fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         ));
     }
     let headings_deg = parse_list("--heading", &args.heading)?;
-    if let Some(d) = &args.depth
-        && !d.eq_ignore_ascii_case("infinite")
-    {
-        let h: f64 = d
-            .parse()
-            .map_err(|_| bad("--depth", d, "expected a depth in metres or `infinite`"))?;
-        if !(h.is_finite() && h > 0.0) {
-            return Err(bad("--depth", d, "must be a positive depth in metres"));
+    let depth = match &args.depth {
+        Some(d) if !d.eq_ignore_ascii_case("infinite") => {
+            let h: f64 = d
+                .parse()
+                .map_err(|_| bad("--depth", d, "expected a depth in metres or `infinite`"))?;
+            if !(h.is_finite() && h > 0.0) {
+                return Err(bad("--depth", d, "must be a positive depth in metres"));
+            }
+            if omegas.contains(&0.0) {
+                return Err(bad(
+                    "--depth",
+                    d,
+                    "the ω → 0 limit (--omega 0) is not available in finite depth",
+                ));
+            }
+            Some(h)
         }
-        return Err(bad(
-            "--depth",
-            d,
-            "finite depth not available yet (the finite-depth Green function is being written); \
-             leave --depth out for deep water",
-        ));
-    }
+        _ => None,
+    };
     let rotation_center = args
         .rotation_center
         .as_deref()
@@ -324,6 +330,7 @@ fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         rho: args.rho,
         g: args.g,
         rotation_center,
+        depth,
         lid,
         symmetry,
         output: args.output.clone(),
@@ -624,6 +631,7 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
         omegas: job.omegas.clone(),
         headings_deg: job.headings_deg.clone(),
         threads: cli.threads.unwrap_or(0),
+        depth: job.depth,
         ..SolveOptions::default()
     };
     let bar = progress_reporter(!cli.quiet && !cli.no_progress);

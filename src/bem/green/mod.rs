@@ -12,6 +12,7 @@
 //! `k = ω²/g`; `G_w` is documented in [`wave_deep`].
 
 pub mod finite_depth;
+pub mod finite_depth_limit;
 pub mod rankine;
 pub mod special;
 pub mod wave_deep;
