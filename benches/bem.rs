@@ -182,7 +182,7 @@ fn breakdown() {
                 let n = geo.len();
                 for a in 0..n {
                     for b in a..n {
-                        let (g, dr, dz) = green.eval_radial(geo.panels[a].centroid, geo.panels[b].centroid);
+                        let (g, dr, dz, _) = green.eval_radial(geo.panels[a].centroid, geo.panels[b].centroid);
                         acc += g + dr + dz;
                     }
                 }
