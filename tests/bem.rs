@@ -799,7 +799,10 @@ fn truncated_cylinder(
 /// seaload's B33 and |X3| are 4 % above Delhommeau's; there Capytaine's two functions
 /// differ by 5 % in A33, and seaload keeps the deep-water ratio of B33 to its
 /// far-field value from |X3| (1.064 at h = 1.5 and 3 m, 1.067 in deep water) where
-/// Capytaine's moves (1.018 and 0.924 at h = 1.5 m).
+/// Capytaine's moves (1.018 and 0.924 at h = 1.5 m). The analytic solution decides
+/// (`finite_depth_cylinder_converges_to_the_analytic_solution`): seaload converges to
+/// it; Capytaine's same-mesh A33 at kh = 0.3 equals it although this mesh's
+/// discretisation error is 1.4 %.
 #[test]
 fn finite_depth_cylinder_matches_capytaine() {
     let refs = reference("finite_depth_capytaine.json");
@@ -935,4 +938,54 @@ fn finite_depth_input_errors() {
         with(2.0, vec![0.01]),
         Err(SolveError::FiniteDepth { .. })
     ));
+}
+
+/// Finite depth against the analytic heave coefficients of the same cylinder (radius 1 m,
+/// draft 0.5 m, depth 1.5 m; Yeung's matched eigenfunctions,
+/// `scripts/truncated_cylinder_finite_depth.py`, converged to 1e-4) at kh = 0.1, 0.3, 1,
+/// 3. Constant panels converge to first order in the panel size: from the 192- and
+/// 768-panel meshes, the extrapolation `2·fine − coarse` must lie within 1 % of the
+/// analytic A33 and B33 for kh ≤ 1 (measured ≤ 0.7 %) and 2.5 % at kh = 3 (2.1 %, B33),
+/// and the finer mesh must be the closer one where the coarse one is off by more than
+/// 0.5 % (A33 at kh = 1 crosses the exact value: 1e-4 on the coarse mesh).
+#[test]
+fn finite_depth_cylinder_converges_to_the_analytic_solution() {
+    let refs = reference("truncated_cylinder_finite_depth.json");
+    let rows = refs["results"].as_array().unwrap();
+    let depth = refs["depth"].as_f64().unwrap();
+    let omegas: Vec<f64> = rows.iter().map(|r| r["omega"].as_f64().unwrap()).collect();
+    let solve_on = |n: (usize, usize, usize)| {
+        let mesh = BemMesh::new(truncated_cylinder((1.0, 0.5), n)).detect_symmetry(1e-9);
+        let o = SolveOptions {
+            depth: Some(depth),
+            ..options(omegas.clone())
+        };
+        run(&mesh, &o).results
+    };
+    let coarse = solve_on((32, 3, 4));
+    let fine = solve_on((64, 6, 8));
+    for (w, row) in rows.iter().enumerate() {
+        let kh = row["kh"].as_f64().unwrap();
+        let exact = [
+            row["added_mass"].as_f64().unwrap(),
+            row["damping"].as_f64().unwrap(),
+        ];
+        let c = [coarse.added_mass[w][2][2], coarse.damping[w][2][2]];
+        let f = [fine.added_mass[w][2][2], fine.damping[w][2][2]];
+        for q in 0..2 {
+            let extrapolated = 2.0 * f[q] - c[q];
+            let e = rel(extrapolated, exact[q]);
+            eprintln!(
+                "kh {kh} {}: exact {:.5e}, 192 panels {:.2e}, 768 {:.2e}, extrapolated {e:.2e}",
+                ["A33", "B33"][q],
+                exact[q],
+                rel(c[q], exact[q]),
+                rel(f[q], exact[q])
+            );
+            assert!(e < if kh < 2.0 { 0.01 } else { 0.025 }, "kh {kh} {q}: {e}");
+            if rel(c[q], exact[q]) > 5e-3 {
+                assert!(rel(f[q], exact[q]) < rel(c[q], exact[q]), "kh {kh} {q}");
+            }
+        }
+    }
 }
