@@ -567,4 +567,61 @@ mod tests {
         assert_eq!(first.len(), 4);
         assert_eq!(first[0].parse::<f64>().unwrap(), 0.0);
     }
+
+    /// WAMIT's limits (the `.pot` input: `PER = 0` infinite frequency, `PER < 0` infinite
+    /// period; the `.1` output and its readers, e.g. OpenFAST's HydroDyn: `PER = −1` the
+    /// zero-frequency limit, `PER = 0` the infinite-frequency one, both without a damping
+    /// column). A file written by hand in that form reads with ω = 0 for `PER = −1` and
+    /// `A(∞)` for `PER = 0`, and the writer puts A(∞) under `PER = 0` and the ω = 0
+    /// limit under `PER = −1`.
+    #[test]
+    fn limits_follow_wamit_period_convention() {
+        let dir = std::env::temp_dir().join(format!("seaload-wamit-per-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let prefix = dir.join("limits");
+        let [p1, _, _] = paths(&prefix);
+        std::fs::write(
+            &p1,
+            "  -1.000000E+00     3     3  8.000000E-01\n   0.000000E+00     3     3  5.000000E-01\n   6.283185E+00     3     3  6.000000E-01  1.000000E-01\n",
+        )
+        .unwrap();
+        let scale = WamitScale {
+            rho: 1000.0,
+            g: 9.81,
+            ulen: 1.0,
+        };
+        let d = read(&prefix, &scale).unwrap();
+        assert_eq!(d.omega.len(), 2);
+        assert_eq!(d.omega[0], 0.0);
+        assert!(close(d.omega[1], 1.0));
+        assert!(close(d.added_mass[0][2][2], 800.0));
+        assert_eq!(d.damping[0][2][2], 0.0);
+        assert!(close(d.added_mass[1][2][2], 600.0));
+        assert!(close(d.damping[1][2][2], 100.0));
+        assert!(close(d.added_mass_inf.unwrap()[2][2], 500.0));
+        std::fs::remove_dir_all(&dir).unwrap();
+
+        let mut r = sample();
+        r.rho = 1000.0;
+        r.omega = vec![0.0];
+        let mut a0 = [[0.0; 6]; 6];
+        a0[2][2] = 800.0;
+        r.added_mass = vec![a0];
+        r.damping = vec![[[0.0; 6]; 6]];
+        r.added_mass_inf = [[0.0; 6]; 6];
+        r.added_mass_inf[2][2] = 500.0;
+        let mut f1 = Vec::new();
+        write_1(&r, 1.0, &mut f1).unwrap();
+        let heave: Vec<Vec<f64>> = std::str::from_utf8(&f1)
+            .unwrap()
+            .lines()
+            .map(|l| l.split_whitespace().map(|f| f.parse().unwrap()).collect())
+            .filter(|v: &Vec<f64>| v[1] == 3.0 && v[2] == 3.0)
+            .collect();
+        assert_eq!(heave.len(), 2);
+        assert_eq!((heave[0][0], heave[0].len()), (0.0, 4));
+        assert!(close(heave[0][3], 0.5));
+        assert_eq!((heave[1][0], heave[1].len()), (-1.0, 4));
+        assert!(close(heave[1][3], 0.8));
+    }
 }
