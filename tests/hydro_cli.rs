@@ -254,6 +254,35 @@ fn model_gets_mass_matrix_and_raos_about_its_cg() {
     assert!(sway < 1e-6, "{sway}");
 }
 
+/// `--depth H`: the database says the depth, the wavenumber is `k₀` of
+/// `ω² = g k₀ tanh k₀h`, and a body through the sea bed exits 2.
+#[test]
+fn finite_depth_goes_into_the_results() {
+    let dir = temp_dir("depth");
+    let gdf = dir.join("h.gdf");
+    hemisphere_gdf(&gdf, 3, 8);
+    let g = gdf.to_str().unwrap();
+    let v = ok_json(&run(&[
+        "--no-progress",
+        "hydro",
+        "--mesh",
+        g,
+        "--omega",
+        "1",
+        "--depth",
+        "3",
+        "--json",
+    ]));
+    assert_eq!(v["depth"], 3.0);
+    let k = v["wavenumber"][0].as_f64().unwrap();
+    assert!((k * (k * 3.0).tanh() - 1.0 / 9.81).abs() < 1e-12, "{k}");
+    assert!(k > 1.0 / 9.81 * 1.001, "{k}");
+    let out = run(&["hydro", "--mesh", g, "--omega", "1", "--depth", "0.5"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("sea bed"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn bad_flags_exit_2_naming_flag_and_value() {
     let dir = temp_dir("flags");
@@ -266,10 +295,7 @@ fn bad_flags_exit_2_naming_flag_and_value() {
         (&["--omega", "1:0:0.1"], "--omega 1:0:0.1"),
         (&["--omega", "1", "--heading", "x"], "--heading x"),
         (&["--omega", "1", "--rho=-3"], "--rho -3"),
-        (
-            &["--omega", "1", "--depth", "50"],
-            "finite depth not available yet",
-        ),
+        (&["--omega", "0,1", "--depth", "50"], "--depth 50"),
         (&["--omega", "1", "--depth", "deep"], "--depth deep"),
         (
             &["--omega", "1", "--rotation-center", "1,2"],

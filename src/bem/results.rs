@@ -81,7 +81,8 @@ pub struct HydroResults {
     pub symmetry: bool,
     /// Angular frequencies (rad/s); 0 means the ω → 0 limit.
     pub omega: Vec<f64>,
-    /// Deep-water wavenumbers `k = ω²/g` (1/m), one per frequency.
+    /// Wavenumbers (1/m), one per frequency: `k = ω²/g` in deep water, the root `k₀` of
+    /// `ω² = g k₀ tanh k₀h` in water of depth `h`.
     pub wavenumber: Vec<f64>,
     /// Wave headings (degrees, from +x towards +y; 180 = head seas).
     pub heading_deg: Vec<f64>,
