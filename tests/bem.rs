@@ -989,3 +989,28 @@ fn finite_depth_cylinder_converges_to_the_analytic_solution() {
         }
     }
 }
+
+/// The λ/8 panel check uses the finite-depth wavenumber: the same panels pass in deep
+/// water and fail in shallow water, where the waves are shorter.
+#[test]
+fn panel_size_check_uses_the_finite_depth_wavelength() {
+    use seaload::bem::checks::{Warning, check};
+    let mesh = BemMesh::new(truncated_cylinder((1.0, 0.5), (16, 2, 2)));
+    let max_radius = mesh.hull.iter().map(|p| p.radius).fold(0.0, f64::max);
+    // deep water λ/8 = 1.05 max_radius: no warning
+    let omega = (PI * 9.81 / (4.0 * 1.05 * max_radius)).sqrt();
+    let deep = options(vec![omega]);
+    let too_large = |w: &[Warning]| {
+        w.iter()
+            .any(|w| matches!(w, Warning::PanelsTooLarge { .. }))
+    };
+    assert!(!too_large(&check(&mesh, &deep, 0)));
+    // in 0.55 m of water k₀ > 1.05 ν at this frequency: the check fires
+    let shallow = SolveOptions {
+        depth: Some(0.55),
+        ..deep.clone()
+    };
+    let nu = omega * omega / 9.81;
+    assert!(seaload::bem::green::finite_depth::wavenumber(nu, 0.55) > 1.05 * nu);
+    assert!(too_large(&check(&mesh, &shallow, 0)));
+}

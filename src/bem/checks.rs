@@ -15,7 +15,8 @@ pub enum Warning {
     PanelsTooLarge {
         /// Largest panel radius (centroid to farthest vertex, m).
         max_radius: f64,
-        /// `λ/8 = π g/(4ω²)` at the highest frequency (m).
+        /// `λ/8 = π/(4k)` at the highest frequency (m), `k = ω²/g` in deep water, `k₀` of
+        /// `ω² = g k₀ tanh k₀h` in finite depth.
         eighth_wavelength: f64,
         /// The highest frequency (rad/s).
         omega: f64,
@@ -92,7 +93,16 @@ pub fn check(mesh: &BemMesh, options: &SolveOptions, system_bytes: u64) -> Vec<W
     if let Some(omega) = options.omegas.iter().copied().reduce(f64::max)
         && omega > 0.0
     {
-        let eighth = std::f64::consts::PI * options.g / (4.0 * omega * omega);
+        // λ/8 = π/(4k): deep water k = ω²/g, finite depth the (larger) k₀ of
+        // ω² = g k₀ tanh k₀h
+        let nu = omega * omega / options.g;
+        let k = match options.depth {
+            Some(h) if h.is_finite() && h > 0.0 => {
+                crate::bem::green::finite_depth::wavenumber(nu, h).max(nu)
+            }
+            _ => nu,
+        };
+        let eighth = std::f64::consts::PI / (4.0 * k);
         if max_radius > eighth {
             out.push(Warning::PanelsTooLarge {
                 max_radius,
