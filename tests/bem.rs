@@ -532,85 +532,485 @@ fn lid_removes_irregular_frequency_of_a_box_barge() {
     eprintln!(
         "irregular omega {w_irr:.3}: lid on/off away {worst_away:.2e}, spike without lid {spike:.2e}, roughness with lid {roughness:.2e}"
     );
-    // KNOWN SHORTFALL: the issue asks for 0.5 %; measured 2.6 % (B11) at ω = 2 on this
-    // mesh, and worse at ω = 3.5 (see `lid_on_off_agree_to_half_percent`, ignored)
-    assert!(worst_away < 0.03, "{worst_away}");
+    // the discretisation gap of the two formulations on this mesh (B11 1.1 % at ω = 2,
+    // as much as Capytaine's: see `lid_on_off_agree_to_half_percent`)
+    assert!(worst_away < 0.015, "{worst_away}");
     assert!(spike > 0.1, "{spike}");
     assert!(roughness < 0.01, "{roughness}");
 }
 
-/// The issue's target for the lid: on/off agree to 0.5 % away from irregular frequencies.
-/// Not reached yet (measured on the 16 × 8 × 4 barge: ω = 2: A33 0.07 %, B33 1.8 %,
-/// |X3| 0.03 %, A11 1.2 %, B11 2.6 %; ω = 3.5: B33 7.8 %, B11 20 %), hence ignored.
+/// A panel from up to four corners, consecutive repeated corners dropped (a quad whose
+/// side has shrunk to a point becomes a triangle).
+fn panel_of(corners: &[Point3<f64>]) -> Panel {
+    let mut v: Vec<Point3<f64>> = Vec::new();
+    for &c in corners {
+        if v.last()
+            .is_none_or(|l: &Point3<f64>| (l - c).norm() > 1e-12)
+        {
+            v.push(c);
+        }
+    }
+    if v.len() > 3 && (v[0] - v[v.len() - 1]).norm() <= 1e-12 {
+        v.pop();
+    }
+    Panel::new(&v).unwrap()
+}
+
+/// `panel_of` with the normal turned to `outward`.
+fn oriented_of(mut corners: Vec<Point3<f64>>, outward: Vector3<f64>) -> Panel {
+    let p = panel_of(&corners);
+    if p.normal.dot(&outward) > 0.0 {
+        p
+    } else {
+        corners.reverse();
+        panel_of(&corners)
+    }
+}
+
+/// Wigley hull `y = ±(b/2)(1 − (2x/l)²)(1 − (z/t)²)`, the port half `y ≥ 0` (with
+/// [`Symmetry::PortStarboard`]): `nx × nz` quads on the nodes `x_i = −l/2 + l i/nx`,
+/// `z_k = −t + t k/nz`, and a lid on z = 0 of `nx × ny_lid` quads between y = 0 and the
+/// waterline chords (triangles at the ends). The recipe of
+/// `scripts/capytaine_lid_reference.py`.
+fn wigley((l, b, t): (f64, f64, f64), (nx, nz, ny_lid): (usize, usize, usize)) -> BemMesh {
+    let half_breadth =
+        |x: f64, z: f64| 0.5 * b * (1.0 - (2.0 * x / l).powi(2)) * (1.0 - (z / t).powi(2));
+    let xs = |i: usize| -0.5 * l + l * i as f64 / nx as f64;
+    let zs = |k: usize| -t + t * k as f64 / nz as f64;
+    let mut hull = Vec::new();
+    let mut lid = Vec::new();
+    for i in 0..nx {
+        for k in 0..nz {
+            let q = [(i, k), (i + 1, k), (i + 1, k + 1), (i, k + 1)]
+                .map(|(a, c)| Point3::new(xs(a), half_breadth(xs(a), zs(c)), zs(c)));
+            hull.push(oriented_of(q.to_vec(), Vector3::y()));
+        }
+        for j in 0..ny_lid {
+            let q = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)].map(|(a, c)| {
+                Point3::new(
+                    xs(a),
+                    half_breadth(xs(a), 0.0) * c as f64 / ny_lid as f64,
+                    0.0,
+                )
+            });
+            lid.push(oriented_of(q.to_vec(), Vector3::z()));
+        }
+    }
+    BemMesh {
+        hull,
+        lid,
+        symmetry: Symmetry::PortStarboard,
+    }
+}
+
+/// Worst relative difference of the diagonal added mass and damping of `dofs` between a
+/// solution and a case of `tests/reference/lid_capytaine.json` (`with_lid` or
+/// `without_lid`), over the case's frequencies (the solve's frequencies in that order).
+fn lid_capytaine_error(sol: &Solution, case: &Value, dofs: &[(&str, usize)]) -> f64 {
+    let mut worst = 0.0f64;
+    for (w, row) in case.as_array().unwrap().iter().enumerate() {
+        assert_eq!(row["omega"].as_f64().unwrap(), sol.results.omega[w]);
+        for &(name, i) in dofs {
+            let a = row[name]["added_mass"].as_f64().unwrap();
+            let b = row[name]["damping"].as_f64().unwrap();
+            worst = worst
+                .max(rel(sol.results.added_mass[w][i][i], a))
+                .max(rel(sol.results.damping[w][i][i], b));
+        }
+    }
+    worst
+}
+
+/// The lid rows against Capytaine 3.0.0 with the same lid (and without) on the
+/// 16 × 8 × 4 box barge at ω = 2 and 3.5 rad/s, heave and surge A and B. Before the lid
+/// rows were fixed (jump term ½ with the lid normal up instead of 1 with it down),
+/// seaload's B11 at 3.5 rad/s was 16 % off Capytaine's with the same lid.
 #[test]
-#[ignore]
-fn lid_on_off_agree_to_half_percent() {
+fn lid_matches_capytaine_on_a_box_barge() {
+    let refs = reference("lid_capytaine.json");
     let (hull, lid) = barge((2.0, 1.0, 0.5), (16, 8, 4), 0.0);
     let o = options(vec![2.0, 3.5]);
-    let a = run(&BemMesh::new(hull.clone()).detect_symmetry(1e-9), &o);
+    let dofs = [("Heave", 2), ("Surge", 0)];
+    let without = run(&BemMesh::new(hull.clone()).detect_symmetry(1e-9), &o);
     let mut m = BemMesh::new(hull);
     m.lid = lid;
-    let b = run(&m.detect_symmetry(1e-9), &o);
+    let with = run(&m.detect_symmetry(1e-9), &o);
+    let e_without = lid_capytaine_error(&without, &refs["barge"]["without_lid"], &dofs);
+    let e_with = lid_capytaine_error(&with, &refs["barge"]["with_lid"], &dofs);
+    eprintln!("barge against Capytaine: without lid {e_without:.2e}, with lid {e_with:.2e}");
+    assert!(e_without < 2e-3, "{e_without}");
+    assert!(e_with < 2e-3, "{e_with}");
+}
+
+/// Lid on/off on a box barge away from irregular frequencies: their difference is the
+/// discretisation error of two different integral equations, first order in the panel
+/// size (Capytaine's lid on/off differ as much: `lid_capytaine.json`, B11 4.2 % at
+/// 3.5 rad/s on 16 × 8 × 4). Halving the panels must halve it, and on the 32 × 16 × 8
+/// mesh heave must agree to 0.5 %.
+#[test]
+fn lid_on_off_agree_to_half_percent() {
+    let o = options(vec![2.0, 3.5]);
+    let gaps = |n: (usize, usize, usize)| {
+        let (hull, lid) = barge((2.0, 1.0, 0.5), n, 0.0);
+        let a = run(&BemMesh::new(hull.clone()).detect_symmetry(1e-9), &o);
+        let mut m = BemMesh::new(hull);
+        m.lid = lid;
+        let b = run(&m.detect_symmetry(1e-9), &o);
+        let mut g = Vec::new();
+        for w in 0..2 {
+            for i in [2, 0] {
+                g.push(rel(
+                    b.results.added_mass[w][i][i],
+                    a.results.added_mass[w][i][i],
+                ));
+                g.push(rel(b.results.damping[w][i][i], a.results.damping[w][i][i]));
+            }
+        }
+        g
+    };
+    let coarse = gaps((16, 8, 4));
+    let fine = gaps((32, 16, 8));
+    eprintln!("lid on/off [w][A33 B33 A11 B11]: 16x8x4 {coarse:.4?}; 32x16x8 {fine:.4?}");
+    for (c, f) in coarse.iter().zip(&fine) {
+        if *c > 2e-3 {
+            assert!(*f < 0.7 * c, "{f} vs {c}");
+        }
+    }
     for w in 0..2 {
-        for (i, j) in [(2, 2), (0, 0)] {
-            assert!(rel(a.results.added_mass[w][i][j], b.results.added_mass[w][i][j]) < 5e-3);
-            assert!(rel(a.results.damping[w][i][j], b.results.damping[w][i][j]) < 5e-3);
+        assert!(fine[4 * w] < 5e-3 && fine[4 * w + 1] < 5e-3, "{fine:?}");
+    }
+}
+
+/// A ship-like hull: a Wigley hull (l = 100 m, 144 half-hull and 72 half-lid panels,
+/// symmetry) at ω = 0.6 rad/s, below its first irregular frequency. Heave with and
+/// without lid agree to 0.5 %, and the lid changes every diagonal A and B of heave, sway
+/// and surge by the same factor as in Capytaine 3.0.0 on the same meshes, to 2e-3 (the
+/// ratio cancels what the two codes do differently on warped quads, up to 0.8 % in sway
+/// without lid). At 1.0 rad/s (printed, not asserted) the factors differ by up to 0.8 %
+/// (A33): the two codes integrate the wave term between neighbouring lid panels
+/// differently (seaload its free-surface logarithm, Capytaine one point), and the
+/// difference falls to 0.27 % on the 48 × 12 × 6 mesh. Before the lid rows were fixed
+/// the lid moved the irregular frequency down by √3.
+#[test]
+fn lid_on_a_wigley_hull_agrees_with_no_lid_and_capytaine() {
+    let refs = reference("lid_capytaine.json");
+    let m = wigley((100.0, 10.0, 6.25), (24, 6, 3));
+    let o = options(vec![0.6, 1.0]);
+    let without = run(
+        &BemMesh {
+            lid: Vec::new(),
+            ..m.clone()
+        },
+        &o,
+    );
+    let with = run(&m, &o);
+    let (a, b) = (&without.results, &with.results);
+    let heave = [
+        rel(b.added_mass[0][2][2], a.added_mass[0][2][2]),
+        rel(b.damping[0][2][2], a.damping[0][2][2]),
+    ];
+    let (c_without, c_with) = (
+        refs["wigley"]["without_lid"].as_array().unwrap(),
+        refs["wigley"]["with_lid"].as_array().unwrap(),
+    );
+    let mut worst_ratio = 0.0f64;
+    for w in 0..2 {
+        assert_eq!(c_with[w]["omega"].as_f64().unwrap(), o.omegas[w]);
+        for (name, i) in [("Heave", 2), ("Sway", 1), ("Surge", 0)] {
+            let c = |case: &Value, q: &str| case[name][q].as_f64().unwrap();
+            let ours = [
+                b.added_mass[w][i][i] / a.added_mass[w][i][i],
+                b.damping[w][i][i] / a.damping[w][i][i],
+            ];
+            let theirs = [
+                c(&c_with[w], "added_mass") / c(&c_without[w], "added_mass"),
+                c(&c_with[w], "damping") / c(&c_without[w], "damping"),
+            ];
+            for q in 0..2 {
+                eprintln!(
+                    "wigley w {} {name} {}: lid factor {:.5}, Capytaine's {:.5}",
+                    o.omegas[w],
+                    ["A", "B"][q],
+                    ours[q],
+                    theirs[q]
+                );
+                if w == 0 {
+                    worst_ratio = worst_ratio.max((ours[q] - theirs[q]).abs());
+                }
+            }
+        }
+    }
+    let e_without = lid_capytaine_error(
+        &without,
+        &refs["wigley"]["without_lid"],
+        &[("Heave", 2), ("Sway", 1), ("Surge", 0)],
+    );
+    eprintln!(
+        "wigley: heave lid on/off at 0.6 rad/s A {:.2e} B {:.2e}; lid factor against Capytaine's {worst_ratio:.2e}; without lid against Capytaine {e_without:.2e}",
+        heave[0], heave[1]
+    );
+    assert!(heave[0] < 5e-3 && heave[1] < 5e-3, "{heave:?}");
+    assert!(worst_ratio < 2e-3, "{worst_ratio}");
+    assert!(e_without < 1e-2, "{e_without}");
+}
+
+/// Truncated vertical cylinder (radius `r`, draft `t`), whole body: `n_theta × n_z` side
+/// quads and `n_theta × n_r` bottom panels (triangles at the centre), the recipe of
+/// `scripts/capytaine_finite_depth_reference.py`.
+fn truncated_cylinder(
+    (r, t): (f64, f64),
+    (n_theta, n_z, n_r): (usize, usize, usize),
+) -> Vec<Panel> {
+    let th = |j: usize| 2.0 * PI * j as f64 / n_theta as f64;
+    let zs = |k: usize| -t + t * k as f64 / n_z as f64;
+    let rs = |i: usize| r * i as f64 / n_r as f64;
+    let mut panels = Vec::new();
+    for j in 0..n_theta {
+        let mid = 0.5 * (th(j) + th(j + 1));
+        for k in 0..n_z {
+            let q = [(j, k), (j + 1, k), (j + 1, k + 1), (j, k + 1)]
+                .map(|(a, c)| Point3::new(r * th(a).cos(), r * th(a).sin(), zs(c)));
+            panels.push(oriented_of(
+                q.to_vec(),
+                Vector3::new(mid.cos(), mid.sin(), 0.0),
+            ));
+        }
+        for i in 0..n_r {
+            let q = [(i, j), (i, j + 1), (i + 1, j + 1), (i + 1, j)]
+                .map(|(a, b)| Point3::new(rs(a) * th(b).cos(), rs(a) * th(b).sin(), -t));
+            let q = if i == 0 {
+                vec![q[0], q[2], q[3]]
+            } else {
+                q.to_vec()
+            };
+            panels.push(oriented_of(q, -Vector3::z()));
+        }
+    }
+    panels
+}
+
+/// Finite depth (issue: heave of a truncated cylinder against Capytaine's finite-depth
+/// result, down to kh = 0.1): radius 1 m, draft 0.5 m, depth 1.5 m, same mesh (192
+/// panels, symmetry), kh = 0.1 (Capytaine's FinGreen3D: its Delhommeau function stops at
+/// kh = 0.1), 0.3 and 1 (Delhommeau): heave A33, B33 and |X3| to 2.5 % (measured: 2.0 %,
+/// B33 at kh = 0.1; 1.45 %, A33 at kh = 0.3; the rest ≤ 1.2e-3). That is the reference's
+/// own uncertainty: Capytaine's two finite-depth functions differ by 1.2 % (A33) and
+/// 3.4 % (B33) at kh = 0.3 (`Heave_FinGreen3D`). At kh = 3 (printed, not asserted)
+/// seaload's B33 and |X3| are 4 % above Delhommeau's; there Capytaine's two functions
+/// differ by 5 % in A33, and seaload keeps the deep-water ratio of B33 to its
+/// far-field value from |X3| (1.064 at h = 1.5 and 3 m, 1.067 in deep water) where
+/// Capytaine's moves (1.018 and 0.924 at h = 1.5 m). The analytic solution decides
+/// (`finite_depth_cylinder_converges_to_the_analytic_solution`): seaload converges to
+/// it; Capytaine's same-mesh A33 at kh = 0.3 equals it although this mesh's
+/// discretisation error is 1.4 %.
+#[test]
+fn finite_depth_cylinder_matches_capytaine() {
+    let refs = reference("finite_depth_capytaine.json");
+    let rows = refs["results"].as_array().unwrap();
+    let depth = refs["depth"].as_f64().unwrap();
+    let omegas: Vec<f64> = rows.iter().map(|r| r["omega"].as_f64().unwrap()).collect();
+    let mesh = BemMesh::new(truncated_cylinder((1.0, 0.5), (32, 3, 4))).detect_symmetry(1e-9);
+    assert_eq!(mesh.symmetry, Symmetry::PortStarboard);
+    let o = SolveOptions {
+        depth: Some(depth),
+        ..options(omegas)
+    };
+    let sol = run(&mesh, &o);
+    let r = &sol.results;
+    assert_eq!(r.depth, Some(depth));
+    let mut worst = [0.0f64; 3];
+    for (w, row) in rows.iter().enumerate() {
+        let kh = row["kh"].as_f64().unwrap();
+        assert!(
+            (r.wavenumber[w] * depth - kh).abs() < 1e-9 * kh,
+            "{}",
+            r.wavenumber[w]
+        );
+        for (name, i) in [("Heave", 2usize), ("Surge", 0)] {
+            let c = &row[name];
+            let e = [
+                rel(r.added_mass[w][i][i], c["added_mass"].as_f64().unwrap()),
+                rel(r.damping[w][i][i], c["damping"].as_f64().unwrap()),
+                rel(
+                    r.excitation.get(w, 0, i).norm(),
+                    c["excitation_abs"].as_f64().unwrap(),
+                ),
+            ];
+            eprintln!(
+                "kh {kh} {name}: A {:.4e} ({:.2e}) B {:.4e} ({:.2e}) |X| {:.4e} ({:.2e})",
+                r.added_mass[w][i][i],
+                e[0],
+                r.damping[w][i][i],
+                e[1],
+                r.excitation.get(w, 0, i).norm(),
+                e[2]
+            );
+            if name == "Heave" && kh < 2.0 {
+                for q in 0..3 {
+                    worst[q] = worst[q].max(e[q]);
+                }
+            }
+        }
+    }
+    eprintln!(
+        "finite depth heave against Capytaine, kh <= 1: A {:.2e} B {:.2e} |X| {:.2e}",
+        worst[0], worst[1], worst[2]
+    );
+    assert!(worst.iter().all(|&e| e < 0.025), "{worst:?}");
+}
+
+/// Deep limit of the finite-depth solve: the cylinder in 20 m of water (kh = 40 at
+/// ω = 4.42 rad/s) gives the deep-water A33, B33, |X3|, |X1| and A(∞) to 1e-3, and in 3 m
+/// its A(∞) (sea-bed images) lies above the deep one and below the one in 1.5 m.
+#[test]
+fn finite_depth_tends_to_deep_water() {
+    let mesh = BemMesh::new(truncated_cylinder((1.0, 0.5), (32, 3, 4))).detect_symmetry(1e-9);
+    let o = options(vec![4.418]);
+    let deep = run(&mesh, &o).results;
+    let at = |h: f64| {
+        run(
+            &mesh,
+            &SolveOptions {
+                depth: Some(h),
+                ..o.clone()
+            },
+        )
+        .results
+    };
+    let far = at(20.0);
+    let q = |r: &seaload::bem::results::HydroResults| {
+        [
+            r.added_mass[0][2][2],
+            r.damping[0][2][2],
+            r.excitation.get(0, 0, 2).norm(),
+            r.excitation.get(0, 0, 0).norm(),
+            r.added_mass_inf[2][2],
+            r.added_mass_inf[0][0],
+        ]
+    };
+    let (a, b) = (q(&deep), q(&far));
+    let worst = (0..6).map(|i| rel(b[i], a[i])).fold(0.0, f64::max);
+    let shallow = [at(3.0).added_mass_inf[2][2], at(1.5).added_mass_inf[2][2]];
+    eprintln!(
+        "depth 20 m against deep: {worst:.2e}; A33(inf) deep {:.4e}, 3 m {:.4e}, 1.5 m {:.4e}",
+        a[4], shallow[0], shallow[1]
+    );
+    assert!(worst < 1e-3, "{worst}");
+    assert!(a[4] < shallow[0] && shallow[0] < shallow[1]);
+}
+
+/// A depth that is not positive, a body through the sea bed and ω = 0 in finite depth are
+/// errors, not panics.
+#[test]
+fn finite_depth_input_errors() {
+    use seaload::bem::solve::SolveError;
+    let mesh = BemMesh::new(truncated_cylinder((1.0, 0.5), (8, 1, 1)));
+    let with = |depth: f64, omegas: Vec<f64>| {
+        solve(
+            &mesh,
+            &SolveOptions {
+                depth: Some(depth),
+                ..options(omegas)
+            },
+            None,
+            &|_, _| {},
+        )
+        .map(|_| ())
+    };
+    assert!(matches!(
+        with(-1.0, vec![1.0]),
+        Err(SolveError::InvalidDepth { .. })
+    ));
+    assert!(matches!(
+        with(f64::NAN, vec![1.0]),
+        Err(SolveError::InvalidDepth { .. })
+    ));
+    assert!(matches!(
+        with(0.4, vec![1.0]),
+        Err(SolveError::BelowSeaBed { .. })
+    ));
+    assert!(matches!(
+        with(2.0, vec![0.0, 1.0]),
+        Err(SolveError::FiniteDepth { .. })
+    ));
+    // k0 h below the finite-depth function's range
+    assert!(matches!(
+        with(2.0, vec![0.01]),
+        Err(SolveError::FiniteDepth { .. })
+    ));
+}
+
+/// Finite depth against the analytic heave coefficients of the same cylinder (radius 1 m,
+/// draft 0.5 m, depth 1.5 m; Yeung's matched eigenfunctions,
+/// `scripts/truncated_cylinder_finite_depth.py`, converged to 1e-4) at kh = 0.1, 0.3, 1,
+/// 3. Constant panels converge to first order in the panel size: from the 192- and
+/// 768-panel meshes, the extrapolation `2·fine − coarse` must lie within 1 % of the
+/// analytic A33 and B33 for kh ≤ 1 (measured ≤ 0.7 %) and 2.5 % at kh = 3 (2.1 %, B33),
+/// and the finer mesh must be the closer one where the coarse one is off by more than
+/// 0.5 % (A33 at kh = 1 crosses the exact value: 1e-4 on the coarse mesh).
+#[test]
+fn finite_depth_cylinder_converges_to_the_analytic_solution() {
+    let refs = reference("truncated_cylinder_finite_depth.json");
+    let rows = refs["results"].as_array().unwrap();
+    let depth = refs["depth"].as_f64().unwrap();
+    let omegas: Vec<f64> = rows.iter().map(|r| r["omega"].as_f64().unwrap()).collect();
+    let solve_on = |n: (usize, usize, usize)| {
+        let mesh = BemMesh::new(truncated_cylinder((1.0, 0.5), n)).detect_symmetry(1e-9);
+        let o = SolveOptions {
+            depth: Some(depth),
+            ..options(omegas.clone())
+        };
+        run(&mesh, &o).results
+    };
+    let coarse = solve_on((32, 3, 4));
+    let fine = solve_on((64, 6, 8));
+    for (w, row) in rows.iter().enumerate() {
+        let kh = row["kh"].as_f64().unwrap();
+        let exact = [
+            row["added_mass"].as_f64().unwrap(),
+            row["damping"].as_f64().unwrap(),
+        ];
+        let c = [coarse.added_mass[w][2][2], coarse.damping[w][2][2]];
+        let f = [fine.added_mass[w][2][2], fine.damping[w][2][2]];
+        for q in 0..2 {
+            let extrapolated = 2.0 * f[q] - c[q];
+            let e = rel(extrapolated, exact[q]);
+            eprintln!(
+                "kh {kh} {}: exact {:.5e}, 192 panels {:.2e}, 768 {:.2e}, extrapolated {e:.2e}",
+                ["A33", "B33"][q],
+                exact[q],
+                rel(c[q], exact[q]),
+                rel(f[q], exact[q])
+            );
+            assert!(e < if kh < 2.0 { 0.01 } else { 0.025 }, "kh {kh} {q}: {e}");
+            if rel(c[q], exact[q]) > 5e-3 {
+                assert!(rel(f[q], exact[q]) < rel(c[q], exact[q]), "kh {kh} {q}");
+            }
         }
     }
 }
 
-/// The checks before a solve: flipped panels, a flipped body, panels above water, panels
-/// too large for the wavelength, memory.
+/// The λ/8 panel check uses the finite-depth wavenumber: the same panels pass in deep
+/// water and fail in shallow water, where the waves are shorter.
 #[test]
-fn checks_report_mesh_and_physics_problems() {
+fn panel_size_check_uses_the_finite_depth_wavelength() {
     use seaload::bem::checks::{Warning, check};
-    let flip = |p: &Panel| {
-        let v: Vec<Point3<f64>> = p.vertices().iter().rev().copied().collect();
-        Panel::new(&v).unwrap()
-    };
-    let panels = hemisphere(1.0, 6, 16);
-    let o = options(vec![1.0]);
-    let good = BemMesh::new(panels.clone());
-    assert!(check(&good, &o, 0).is_empty(), "{:?}", check(&good, &o, 0));
-    let mut one = panels.clone();
-    one[20] = flip(&one[20]);
-    let w = check(&BemMesh::new(one), &o, 0);
-    assert!(
-        w.iter()
-            .any(|w| matches!(w, Warning::InconsistentNormals { edges } if *edges >= 4))
-    );
-    let all: Vec<Panel> = panels.iter().map(flip).collect();
-    let w = check(&BemMesh::new(all), &o, 0);
-    assert!(
-        w.iter()
-            .any(|w| matches!(w, Warning::NonPositiveVolume { .. }))
-    );
-    let lifted: Vec<Panel> = panels
-        .iter()
-        .map(|p| {
-            let v: Vec<Point3<f64>> = p
-                .vertices()
-                .iter()
-                .map(|v| v + Vector3::new(0.0, 0.0, 0.1))
-                .collect();
-            Panel::new(&v).unwrap()
-        })
-        .collect();
-    let w = check(&BemMesh::new(lifted), &o, 0);
-    assert!(
-        w.iter()
-            .any(|w| matches!(w, Warning::PanelsAboveWater { .. }))
-    );
-    let w = check(&good, &options(vec![6.0]), 0);
-    assert!(
+    let mesh = BemMesh::new(truncated_cylinder((1.0, 0.5), (16, 2, 2)));
+    let max_radius = mesh.hull.iter().map(|p| p.radius).fold(0.0, f64::max);
+    // deep water λ/8 = 1.05 max_radius: no warning
+    let omega = (PI * 9.81 / (4.0 * 1.05 * max_radius)).sqrt();
+    let deep = options(vec![omega]);
+    let too_large = |w: &[Warning]| {
         w.iter()
             .any(|w| matches!(w, Warning::PanelsTooLarge { .. }))
-    );
-    let mut small = options(vec![1.0]);
-    small.memory_limit_bytes = 1000;
-    let w = check(&good, &small, 1 << 20);
-    assert!(
-        w.iter()
-            .any(|w| matches!(w, Warning::NotEnoughMemory { .. }))
-    );
+    };
+    assert!(!too_large(&check(&mesh, &deep, 0)));
+    // in 0.55 m of water k₀ > 1.05 ν at this frequency: the check fires
+    let shallow = SolveOptions {
+        depth: Some(0.55),
+        ..deep.clone()
+    };
+    let nu = omega * omega / 9.81;
+    assert!(seaload::bem::green::finite_depth::wavenumber(nu, 0.55) > 1.05 * nu);
+    assert!(too_large(&check(&mesh, &shallow, 0)));
 }

@@ -59,7 +59,8 @@ pub struct HydroArgs {
     /// Acceleration of gravity (m/s²).
     #[arg(long, value_name = "M_S2", default_value_t = 9.81)]
     g: f64,
-    /// Water depth (m) or `infinite` (the default). Finite depth is not available yet.
+    /// Water depth (m) or `infinite` (the default). The body must lie above the sea bed;
+    /// with a depth, --omega 0 is not available.
     #[arg(long, value_name = "M")]
     depth: Option<String>,
     /// Rotation centre `x,y,z` (m, earth frame) of the modes, moments and RAOs. Default:
@@ -68,10 +69,8 @@ pub struct HydroArgs {
     rotation_center: Option<String>,
     /// Lid on the interior waterplane against irregular frequencies: `auto` (a model's
     /// mesh gets one; a mesh file uses FILE_lid.EXT next to it, or its STL solid "lid",
-    /// when present) or `none`. Default `none`: with a lid, seaload's solver is still
-    /// wrong on ship meshes below the irregular frequencies (frigate B33 at 1 rad/s 30 %
-    /// low against Capytaine with the same lid); see formats/hydro.md.
-    #[arg(long, value_name = "MODE", default_value = "none")]
+    /// when present) or `none`.
+    #[arg(long, value_name = "MODE", default_value = "auto")]
     lid: String,
     /// Port/starboard symmetry: `auto` (used when the mesh is symmetric and the
     /// rotation centre lies on y = 0) or `none` (also `off`).
@@ -113,6 +112,8 @@ struct Job {
     rho: f64,
     g: f64,
     rotation_center: Option<Point3<f64>>,
+    /// Water depth (m), `None` for deep water.
+    depth: Option<f64>,
     lid: bool,
     symmetry: bool,
     output: Option<PathBuf>,
@@ -219,22 +220,25 @@ fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         ));
     }
     let headings_deg = parse_list("--heading", &args.heading)?;
-    if let Some(d) = &args.depth
-        && !d.eq_ignore_ascii_case("infinite")
-    {
-        let h: f64 = d
-            .parse()
-            .map_err(|_| bad("--depth", d, "expected a depth in metres or `infinite`"))?;
-        if !(h.is_finite() && h > 0.0) {
-            return Err(bad("--depth", d, "must be a positive depth in metres"));
+    let depth = match &args.depth {
+        Some(d) if !d.eq_ignore_ascii_case("infinite") => {
+            let h: f64 = d
+                .parse()
+                .map_err(|_| bad("--depth", d, "expected a depth in metres or `infinite`"))?;
+            if !(h.is_finite() && h > 0.0) {
+                return Err(bad("--depth", d, "must be a positive depth in metres"));
+            }
+            if omegas.contains(&0.0) {
+                return Err(bad(
+                    "--depth",
+                    d,
+                    "the ω → 0 limit (--omega 0) is not available in finite depth",
+                ));
+            }
+            Some(h)
         }
-        return Err(bad(
-            "--depth",
-            d,
-            "finite depth not available yet (the finite-depth Green function is being written); \
-             leave --depth out for deep water",
-        ));
-    }
+        _ => None,
+    };
     let rotation_center = args
         .rotation_center
         .as_deref()
@@ -326,6 +330,7 @@ fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         rho: args.rho,
         g: args.g,
         rotation_center,
+        depth,
         lid,
         symmetry,
         output: args.output.clone(),
@@ -333,10 +338,9 @@ fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
     })
 }
 
-/// Hull panels (normals out of the body) and lid panels (normals turned from the hydro
-/// mesh's −z to the solver's +z, and put on z = 0: the solver's lid rows are those of
-/// panels on the waterplane; a lid a little below it makes them nearly degenerate, see
-/// `bem::mesh`).
+/// Hull panels (normals out of the body) and lid panels (put on z = 0, where the solver's
+/// lid rows are exact, see `bem::assembly`; their normals stay down, the solver's
+/// orientation).
 fn bem_panels(mesh: &HydroMesh, name: &str) -> Result<(Vec<Panel>, Vec<Panel>), CliError> {
     let panel = |corners: Vec<Point3<f64>>, k: usize, what: &str| {
         Panel::new(&corners)
@@ -354,7 +358,6 @@ fn bem_panels(mesh: &HydroMesh, name: &str) -> Result<(Vec<Panel>, Vec<Panel>), 
         .enumerate()
         .map(|(k, p)| {
             let mut c = mesh.corners(p);
-            c.reverse();
             c.iter_mut().for_each(|p| p.z = 0.0);
             panel(c, k, "lid")
         })
@@ -628,6 +631,7 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
         omegas: job.omegas.clone(),
         headings_deg: job.headings_deg.clone(),
         threads: cli.threads.unwrap_or(0),
+        depth: job.depth,
         ..SolveOptions::default()
     };
     let bar = progress_reporter(!cli.quiet && !cli.no_progress);
