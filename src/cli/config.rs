@@ -115,7 +115,7 @@ impl Default for HydroConfig {
             omega: OmegaRange::default(),
             headings_deg: vec![180.0],
             panels: 2000,
-            lid: false,
+            lid: true,
             cache: None,
         }
     }
@@ -275,6 +275,10 @@ pub struct OutputConfig {
     pub decks: Vec<String>,
     /// Draw the PNG plots.
     pub plots: bool,
+    /// Gravity in the decks: `grav` (GRAV / *DLOAD GRAV: the solver applies it to its own
+    /// mass) or `nodal` (seaload's nodal masses times g as FORCE / *CLOAD, so that the
+    /// case balances on seaload's mass exactly, whatever the solver's mass).
+    pub gravity: String,
 }
 
 impl Default for OutputConfig {
@@ -283,6 +287,7 @@ impl Default for OutputConfig {
             dir: PathBuf::from("seaload-out"),
             decks: vec!["bdf".into(), "inp".into()],
             plots: true,
+            gravity: "grav".into(),
         }
     }
 }
@@ -474,6 +479,7 @@ impl RunConfig {
         if let Some(x) = ev.times.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
             return Err(format!("events.times: {x} is not a time ≥ 0 (s)"));
         }
+        one_of("output.gravity", &self.output.gravity, &["grav", "nodal"])?;
         for d in &self.output.decks {
             one_of("output.decks", d, &["bdf", "inp"])?;
         }

@@ -454,7 +454,15 @@ fn stage_decks(
     st.begin("loads", "load decks with a 3-2-1 support")?;
     let support = choose_support(&f.model)
         .map_err(|e| CliError::input(format!("error: support: {e}")))?;
-    let cases: Vec<seaload::loads::LoadCase> = events.iter().map(|e| e.case.clone()).collect();
+    let cases: Vec<seaload::loads::LoadCase> = if config.output.gravity == "nodal" {
+        events
+            .iter()
+            .map(|e| seaload::loads::gravity_as_nodal_forces(&f.model, &f.masses, &e.case))
+            .collect::<Result<_, _>>()
+            .map_err(|e| CliError::input(format!("error: gravity as nodal forces: {e}")))?
+    } else {
+        events.iter().map(|e| e.case.clone()).collect()
+    };
     let model_path = config
         .model
         .path

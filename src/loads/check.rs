@@ -622,6 +622,20 @@ fn read_inp_cases(path: &Path, model: &Model) -> Result<DeckCases, LoadsError> {
                     .or_default()
                     .extend(ids);
             }
+            // nodes the deck itself defines into a set (seaload's ground nodes)
+            "NODE" => {
+                if let Some(name) = kw.value("NSET") {
+                    let mut ids = Vec::new();
+                    for d in &data {
+                        if let Some(x) = d.fields.iter().find(|x| !x.text.trim().is_empty()) {
+                            ids.push(field_int(x, "*NODE field 1 (node id)")? as Id);
+                        }
+                    }
+                    sets.entry(name.text.to_ascii_uppercase())
+                        .or_default()
+                        .extend(ids);
+                }
+            }
             "STEP" => {
                 in_step = true;
                 step += 1;
