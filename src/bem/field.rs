@@ -139,3 +139,88 @@ impl SourceStrengths {
 fn dot(a: &[C64], b: &[C64]) -> C64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
+
+/// Potentials at one point for every frequency of a solve and for ω = ∞
+/// ([`SourceStrengths::point_potentials`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointPotentials {
+    /// `radiation[w][mode]`: radiation potential per unit velocity of the mode (m²/s per
+    /// m/s or per rad/s).
+    pub radiation: Vec<[C64; 6]>,
+    /// `diffraction[w][heading]`: diffraction potential per unit wave amplitude (m²/s per
+    /// m).
+    pub diffraction: Vec<Vec<C64>>,
+    /// Radiation potential at ω = ∞ per unit velocity `[mode]` (real, m²/s per m/s).
+    pub radiation_inf: [f64; 6],
+}
+
+impl SourceStrengths {
+    /// Every potential of the solve at the point `x` (earth frame, m, at or below z = 0):
+    /// all frequencies, all modes and headings, and the ω = ∞ radiation potentials.
+    ///
+    /// The same Green function and integration as [`SourceStrengths::influence_row`]
+    /// (exact Rankine integrals near a panel, multipole far away; one-point wave term with
+    /// the free-surface logarithm integrated near the free surface when the solve did),
+    /// but the ω-independent Rankine integrals `∫ 1/r` and `∫ 1/r₁` are computed once
+    /// for all frequencies and for the ω = ∞ problem (`G = −(1/4π)(1/r − 1/r₁)`), which
+    /// makes this the routine for many points and many frequencies (the FEM Gauss points,
+    /// [`crate::transfer`]). Serial: callers parallelise over points.
+    pub fn point_potentials(&self, x: Point3<f64>) -> PointPotentials {
+        let n = self.panels.len();
+        let mut direct = Vec::with_capacity(n);
+        let mut image = Vec::with_capacity(n);
+        for p in &self.panels {
+            direct.push(rankine_panel(p, x).potential);
+            image.push(rankine_panel_image(p, x).potential);
+        }
+        let c = -1.0 / (4.0 * PI);
+        let mut radiation_inf = [0.0; 6];
+        for (m, v) in radiation_inf.iter_mut().enumerate() {
+            let s = &self.radiation_inf[m];
+            *v = c
+                * (0..n.min(s.len()))
+                    .map(|b| (direct[b] - image[b]) * s[b])
+                    .sum::<f64>();
+        }
+        let nw = self.omega.len();
+        let mut row = vec![C64::new(0.0, 0.0); n];
+        let mut radiation = Vec::with_capacity(nw);
+        let mut diffraction = Vec::with_capacity(nw);
+        for iw in 0..nw {
+            let k = self.wavenumber[iw];
+            let green = DeepWater {
+                k,
+                surface_log: self.surface_log,
+            };
+            let log = if k > 0.0 { green.surface_log() } else { None };
+            for (b, p) in self.panels.iter().enumerate() {
+                let mut s = C64::new(direct[b] + image[b], 0.0);
+                if k > 0.0 {
+                    let (g, _) = green.eval(x, p.centroid);
+                    s += g * p.area;
+                    if let Some((cl, kk)) = log {
+                        let img = Point3::new(p.centroid.x, p.centroid.y, -p.centroid.z);
+                        let lim = 7.0 * p.radius;
+                        if (x - img).norm_squared() < lim * lim {
+                            let (v, _) = surface_log_integral(p, x, cl, kk);
+                            s += v - surface_log_at(x, p.centroid, cl, kk).0 * p.area;
+                        }
+                    }
+                }
+                row[b] = s * c;
+            }
+            radiation.push(std::array::from_fn(|m| dot(&row, &self.radiation[iw][m])));
+            diffraction.push(
+                self.diffraction[iw]
+                    .iter()
+                    .map(|src| dot(&row, src))
+                    .collect(),
+            );
+        }
+        PointPotentials {
+            radiation,
+            diffraction,
+            radiation_inf,
+        }
+    }
+}

@@ -24,6 +24,42 @@
 //!   are complex, per unit wave amplitude, with the wave phase referred to the origin of
 //!   the earth frame (as [`crate::bem::results::HydroResults`]).
 
+//!
+//! ## Use
+//!
+//! [`transfer()`] takes the hull ([`crate::hull::extract_hull`]), the balanced floating
+//! position, the BEM mesh the solution was computed on and the [`crate::bem::solve::Solution`]
+//! (whose rotation centre, frequencies and headings it keeps) and returns a [`Transfer`]:
+//! the [`NodalCoefficients`], the rigid-body coefficients integrated over the FEM mesh
+//! ("struct") beside the solution's own ("hydro"), and the projection figures
+//! ([`points`]). [`storage`] writes and reads the coefficients as a binary file
+//! (`formats/transfer.md`); [`write_projection_vtu`] draws the projection for ParaView.
+//!
+//! ```no_run
+//! # fn f(hull: &seaload::hull::Hull, position: &seaload::hydrostatics::FloatingPosition,
+//! #      mesh: &seaload::bem::mesh::BemMesh, solution: &seaload::bem::solve::Solution)
+//! #      -> Result<(), Box<dyn std::error::Error>> {
+//! use seaload::transfer::{TransferOptions, storage, transfer};
+//! let t = transfer(hull, position, mesh, solution, &TransferOptions::default(), &|_, _| {})?;
+//! for row in t.comparison() {
+//!     println!("{} {:.2e}", row.name, row.rel);
+//! }
+//! let mut file = std::io::BufWriter::new(std::fs::File::create("ship.transfer.bin")?);
+//! storage::write(&t.nodal, storage::Precision::F32, &mut file)?;
+//! # Ok(()) }
+//! ```
+
+pub mod coefficients;
+pub mod points;
+pub mod storage;
+mod vtu;
+
+pub use coefficients::{
+    ComparisonRow, RigidCoefficients, Transfer, TransferError, TransferOptions, compare, transfer,
+};
+pub use points::{ProjectionStats, WetPoint};
+pub use vtu::write_projection_vtu;
+
 /// Complex amplitude type of the crate.
 pub use crate::bem::kernel::C64;
 
@@ -45,6 +81,9 @@ pub struct NodalCoefficients {
     pub heading_deg: Vec<f64>,
     /// Point about which the rotational modes act (m, model frame).
     pub reference_model: [f64; 3],
+    /// Node positions (m, model frame), in the order of `nodes` (added by the transfer:
+    /// the lever arms of [`NodalCoefficients::resultant_model`]).
+    pub positions_model: Vec<[f64; 3]>,
     /// Nodal added mass at infinite frequency `a_nj(∞)`: `[node][mode][xyz]` (N per m/s²
     /// or per rad/s²).
     pub added_mass_inf: Vec<ModeForces>,
@@ -57,4 +96,52 @@ pub struct NodalCoefficients {
     /// Nodal Froude–Krylov force per unit wave amplitude (linear incident pressure on
     /// the mean wetted surface): `[freq][heading][node][xyz]` (N/m).
     pub froude_krylov: Vec<Vec<Vec<[C64; 3]>>>,
+}
+
+impl NodalCoefficients {
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// True when there are no nodes.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// Bytes the coefficient arrays take in memory (f64 and complex f64):
+    /// `N·(8·6·3·(1 + 2·nw) + 16·3·2·nw·nb)` plus the ids and positions.
+    pub fn memory_bytes(&self) -> u64 {
+        let n = self.nodes.len() as u64;
+        let nw = self.omega_rad_s.len() as u64;
+        let nb = self.heading_deg.len() as u64;
+        n * (4 + 24 + 8 * 18 * (1 + 2 * nw) + 16 * 3 * 2 * nw * nb)
+    }
+
+    /// The resultant `[F, M]` (model axes, moments about
+    /// [`NodalCoefficients::reference_model`]) of nodal forces `force(node index)` (model
+    /// frame): `F = Σ f_a`, `M = Σ (x_a − c) × f_a`.
+    pub fn resultant_model<T, F>(&self, force: F) -> [T; 6]
+    where
+        T: Copy
+            + Default
+            + std::ops::Add<Output = T>
+            + std::ops::Mul<f64, Output = T>
+            + std::ops::Sub<Output = T>,
+        F: Fn(usize) -> [T; 3],
+    {
+        let mut out = [T::default(); 6];
+        let c = self.reference_model;
+        for (a, p) in self.positions_model.iter().enumerate() {
+            let f = force(a);
+            let r = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+            out[0] = out[0] + f[0];
+            out[1] = out[1] + f[1];
+            out[2] = out[2] + f[2];
+            out[3] = out[3] + (f[2] * r[1] - f[1] * r[2]);
+            out[4] = out[4] + (f[0] * r[2] - f[2] * r[0]);
+            out[5] = out[5] + (f[1] * r[0] - f[0] * r[1]);
+        }
+        out
+    }
 }

@@ -1,0 +1,591 @@
+//! The transfer itself: pressures of a BEM solution at the wetted FEM Gauss points,
+//! integrated with the shape functions into nodal force coefficients and with the
+//! generalised normals into the rigid-body coefficients of the FEM mesh ("struct").
+//!
+//! For a Gauss point with weight `w`, outward normal `n` and shape values `N_a`, the
+//! contribution to node `a` is, per unit velocity of mode `i` (radiation potential `φ_i`,
+//! pressure `iωρφ_i`), `f_a = −iωρ φ_i N_a w n`, stored in real form as
+//! `a_ai = −ρ Re(φ_i N_a w n)`, `b_ai = −ωρ Im(φ_i N_a w n)` (module docs of
+//! [`crate::transfer`]); per unit wave amplitude `f_a = −p N_a w n` with
+//! `p = iωρφ_d` (diffraction) or `p = p₀` (Froude–Krylov); and `a_ai(∞) = −ρ φ_i^∞ N_a w n`.
+//! The rigid-body coefficients use the generalised normal `[n, (x − c) × n]` at the FEM
+//! Gauss point `x` (earth frame) about the rotation centre `c`. Because the elements are
+//! isoparametric (`Σ_a N_a x_a = x`, `Σ_a N_a = 1`), the nodal forces and their moments
+//! `Σ_a (x_a − c) × f_a` sum to the rigid-body coefficients exactly (to round-off).
+
+use std::collections::HashMap;
+
+use nalgebra::{Point3, Vector3};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::bem::kernel::C64;
+use crate::bem::mesh::BemMesh;
+use crate::bem::results::{ComplexArray, HydroResults};
+use crate::bem::solve::Solution;
+use crate::hull::Hull;
+use crate::hydrostatics::FloatingPosition;
+use crate::model::Id;
+use crate::transfer::NodalCoefficients;
+use crate::transfer::points::{ProjectionStats, WetPoint, wetted_points};
+
+/// Parameters of [`transfer`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TransferOptions {
+    /// Worker threads (0: rayon's default).
+    pub threads: usize,
+    /// Faces evaluated per batch before their nodal forces are added up (bounds the
+    /// memory of the element results: about `nw·(6 + 2·nb)·48` bytes per node of a face);
+    /// ≥ 1, default 256.
+    pub faces_per_batch: usize,
+}
+
+impl Default for TransferOptions {
+    fn default() -> Self {
+        TransferOptions {
+            threads: 0,
+            faces_per_batch: 256,
+        }
+    }
+}
+
+/// What can stop a transfer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TransferError {
+    /// No Gauss point of the hull lies below the waterline.
+    #[error("no Gauss point of the hull lies below the waterline ({gauss_points} points)")]
+    NoWettedPoints {
+        /// Gauss points of the hull.
+        gauss_points: usize,
+    },
+    /// The hydro mesh has no hull panels.
+    #[error("the hydro mesh has no hull panels")]
+    EmptyMesh,
+    /// The solution's arrays do not fit together (a hand-made or truncated solution).
+    #[error("inconsistent BEM solution: {what}")]
+    Inconsistent {
+        /// What does not fit.
+        what: String,
+    },
+    /// The thread pool could not be built.
+    #[error("thread pool: {0}")]
+    Threads(String),
+}
+
+/// Rigid-body coefficients of one integration surface, with the layout and conventions of
+/// [`HydroResults`] (earth frame, about [`RigidCoefficients::rotation_center`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RigidCoefficients {
+    /// Rotation centre (m, earth frame).
+    pub rotation_center: [f64; 3],
+    /// Frequencies (rad/s).
+    pub omega: Vec<f64>,
+    /// Headings (deg).
+    pub heading_deg: Vec<f64>,
+    /// `A[w][i][j]` (kg, kg·m, kg·m²): force on `j` per unit acceleration of `i`.
+    pub added_mass: Vec<[[f64; 6]; 6]>,
+    /// `B[w][i][j]` (kg/s, …).
+    pub damping: Vec<[[f64; 6]; 6]>,
+    /// `A(∞)[i][j]`.
+    pub added_mass_inf: [[f64; 6]; 6],
+    /// Diffraction force per unit wave amplitude `[w][b][j]` (N/m, N·m/m).
+    pub diffraction: ComplexArray,
+    /// Froude–Krylov force per unit wave amplitude `[w][b][j]`.
+    pub froude_krylov: ComplexArray,
+}
+
+impl RigidCoefficients {
+    /// The hydro-mesh coefficients of a BEM database.
+    pub fn from_results(r: &HydroResults) -> Self {
+        RigidCoefficients {
+            rotation_center: r.rotation_center,
+            omega: r.omega.clone(),
+            heading_deg: r.heading_deg.clone(),
+            added_mass: r.added_mass.clone(),
+            damping: r.damping.clone(),
+            added_mass_inf: r.added_mass_inf,
+            diffraction: r.diffraction.clone(),
+            froude_krylov: r.froude_krylov.clone(),
+        }
+    }
+
+    /// Total excitation `[w][b][j]` = Froude–Krylov + diffraction.
+    pub fn excitation(&self, w: usize, b: usize, j: usize) -> C64 {
+        self.diffraction.get(w, b, j) + self.froude_krylov.get(w, b, j)
+    }
+}
+
+/// One line of the comparison of the FEM-mesh ("struct") and hydro-mesh coefficients.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComparisonRow {
+    /// `A33`, `B55`, `Ainf11`, `Fdiff3`, `Ffk1`, `Fexc5`, …
+    pub name: String,
+    /// Largest `|hydro|` over frequencies (and headings): the scale of the term.
+    pub scale: f64,
+    /// Largest `|struct − hydro|` over frequencies (and headings).
+    pub max_diff: f64,
+    /// `max_diff / scale` (0 when the scale is 0).
+    pub rel: f64,
+    /// False when the term is negligible: its scale is below 1e-3 of the largest term of
+    /// the same kind and units (e.g. sway excitation in head seas); its `rel` means little.
+    pub significant: bool,
+}
+
+/// The comparison table of every coefficient: diagonal terms of A, B and A(∞), and every
+/// component of the diffraction, Froude–Krylov and total excitation forces (over all
+/// headings).
+pub fn compare(s: &RigidCoefficients, h: &RigidCoefficients) -> Vec<ComparisonRow> {
+    let mut rows = Vec::new();
+    let nw = s.omega.len().min(h.omega.len());
+    let nb = s.heading_deg.len().min(h.heading_deg.len());
+    // per family, (scale, max_diff) of the six dofs
+    let mut families: Vec<(Vec<(f64, f64)>, String)> = Vec::new();
+    let mut push = |family: &str, values: Vec<(f64, f64)>| {
+        families.push((values, family.to_string()));
+    };
+    let diag = |f: &dyn Fn(usize, usize) -> (f64, f64)| -> Vec<(f64, f64)> {
+        (0..6)
+            .map(|i| {
+                let mut scale = 0.0f64;
+                let mut diff = 0.0f64;
+                for w in 0..nw {
+                    let (a, b) = f(w, i);
+                    scale = scale.max(b.abs());
+                    diff = diff.max((a - b).abs());
+                }
+                (scale, diff)
+            })
+            .collect()
+    };
+    push(
+        "A",
+        diag(&|w, i| (s.added_mass[w][i][i], h.added_mass[w][i][i])),
+    );
+    push("B", diag(&|w, i| (s.damping[w][i][i], h.damping[w][i][i])));
+    push(
+        "Ainf",
+        (0..6)
+            .map(|i| {
+                let b = h.added_mass_inf[i][i];
+                (b.abs(), (s.added_mass_inf[i][i] - b).abs())
+            })
+            .collect(),
+    );
+    let force = |f: &dyn Fn(usize, usize, usize) -> (C64, C64)| -> Vec<(f64, f64)> {
+        (0..6)
+            .map(|j| {
+                let mut scale = 0.0f64;
+                let mut diff = 0.0f64;
+                for w in 0..nw {
+                    for b in 0..nb {
+                        let (x, y) = f(w, b, j);
+                        scale = scale.max(y.norm());
+                        diff = diff.max((x - y).norm());
+                    }
+                }
+                (scale, diff)
+            })
+            .collect()
+    };
+    push(
+        "Fdiff",
+        force(&|w, b, j| (s.diffraction.get(w, b, j), h.diffraction.get(w, b, j))),
+    );
+    push(
+        "Ffk",
+        force(&|w, b, j| (s.froude_krylov.get(w, b, j), h.froude_krylov.get(w, b, j))),
+    );
+    push(
+        "Fexc",
+        force(&|w, b, j| (s.excitation(w, b, j), h.excitation(w, b, j))),
+    );
+    for (values, family) in families {
+        let diagonal = matches!(family.as_str(), "A" | "B" | "Ainf");
+        for (j, &(scale, diff)) in values.iter().enumerate() {
+            // the largest term of the same units: translations with translations
+            let group = if j < 3 { 0..3 } else { 3..6 };
+            let top = values[group].iter().map(|v| v.0).fold(0.0, f64::max);
+            let name = if diagonal {
+                format!("{family}{}{}", j + 1, j + 1)
+            } else {
+                format!("{family}{}", j + 1)
+            };
+            rows.push(ComparisonRow {
+                name,
+                scale,
+                max_diff: diff,
+                rel: if scale > 0.0 { diff / scale } else { 0.0 },
+                significant: scale > 1e-3 * top && scale > 0.0,
+            });
+        }
+    }
+    rows
+}
+
+/// Everything a transfer returns.
+#[derive(Debug, Clone)]
+pub struct Transfer {
+    /// The nodal force coefficients (model frame).
+    pub nodal: NodalCoefficients,
+    /// Rigid-body coefficients integrated over the FEM mesh.
+    pub struct_coefficients: RigidCoefficients,
+    /// The BEM solution's own (hydro-mesh) coefficients, for comparison.
+    pub hydro_coefficients: RigidCoefficients,
+    /// The wetted Gauss points with their evaluation points.
+    pub points: Vec<WetPoint>,
+    /// Figures of the projection out of the hydro mesh.
+    pub projection: ProjectionStats,
+    /// Number of faces with at least one wetted Gauss point.
+    pub wetted_faces: usize,
+}
+
+impl Transfer {
+    /// [`compare`] of the struct and hydro coefficients.
+    pub fn comparison(&self) -> Vec<ComparisonRow> {
+        compare(&self.struct_coefficients, &self.hydro_coefficients)
+    }
+}
+
+/// Results of one batch of faces: per face, its nodes and their contributions.
+struct FaceOut {
+    nodes: Vec<Id>,
+    positions_model: Vec<Point3<f64>>,
+    /// `[w][node][mode]` the vector `∫ φ_i N_a n dS` (model frame).
+    rad: Vec<[C64; 3]>,
+    /// `[w][b][node]` diffraction force.
+    diff: Vec<[C64; 3]>,
+    /// `[w][b][node]` Froude–Krylov force.
+    fk: Vec<[C64; 3]>,
+    /// `[node][mode]` `∫ φ_i^∞ N_a n dS`.
+    inf: Vec<[f64; 3]>,
+    /// `[w][i][j]` `∫ φ_i N_j dS` with the earth generalised normal.
+    rigid_rad: Vec<[[C64; 6]; 6]>,
+    /// `[w][b][j]` rigid-body diffraction and Froude–Krylov forces.
+    rigid_diff: Vec<[C64; 6]>,
+    rigid_fk: Vec<[C64; 6]>,
+    rigid_inf: [[f64; 6]; 6],
+}
+
+/// Pressures of `solution` at the wetted Gauss points of `hull` (floating at `position`,
+/// the position the hydro mesh `mesh` was built for), integrated into nodal force
+/// coefficients and into the FEM-mesh rigid-body coefficients.
+///
+/// The modes, the rotation centre, the frequencies and the headings are those of the
+/// solution (`solution.results.rotation_center`, earth frame); the nodal coefficients'
+/// [`NodalCoefficients::reference_model`] is that centre in the model frame. A Gauss
+/// point inside the hydro mesh is moved out of it ([`crate::transfer::points`]); points
+/// above the waterline (earth z ≥ 0) get no linear pressure. `progress(done, total)` is
+/// called after each batch of faces. Parallel over the faces of a batch.
+pub fn transfer(
+    hull: &Hull,
+    position: &FloatingPosition,
+    mesh: &BemMesh,
+    solution: &Solution,
+    options: &TransferOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Transfer, TransferError> {
+    let panels = mesh.full_hull();
+    if panels.is_empty() {
+        return Err(TransferError::EmptyMesh);
+    }
+    let r = &solution.results;
+    let src = &solution.sources;
+    let nw = r.omega.len();
+    let nb = r.heading_deg.len();
+    let np = src.panels.len();
+    let bad = |what: String| Err(TransferError::Inconsistent { what });
+    if src.omega.len() != nw || src.wavenumber.len() != nw {
+        return bad(format!(
+            "{} frequencies in the results, {} in the source strengths",
+            nw,
+            src.omega.len()
+        ));
+    }
+    if src.radiation.len() != nw
+        || src.diffraction.len() != nw
+        || src
+            .radiation
+            .iter()
+            .any(|m| m.iter().any(|v| v.len() != np))
+        || src
+            .diffraction
+            .iter()
+            .any(|d| d.len() != nb || d.iter().any(|v| v.len() != np))
+        || src.radiation_inf.iter().any(|v| v.len() != np)
+    {
+        return bad(format!(
+            "source strengths do not match {np} panels × {nw} frequencies × {nb} headings"
+        ));
+    }
+    if r.added_mass.len() != nw
+        || r.damping.len() != nw
+        || r.diffraction.re.len() != nw
+        || r.froude_krylov.re.len() != nw
+        || r.diffraction.re.iter().any(|v| v.len() != nb)
+        || r.froude_krylov.re.iter().any(|v| v.len() != nb)
+    {
+        return bad(format!(
+            "results arrays do not match {nw} frequencies × {nb} headings"
+        ));
+    }
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if options.threads > 0 {
+        pool = pool.num_threads(options.threads);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| TransferError::Threads(e.to_string()))?;
+    pool.install(|| run(hull, position, &panels, solution, options, progress))
+}
+
+fn run(
+    hull: &Hull,
+    position: &FloatingPosition,
+    panels: &[crate::bem::panel::Panel],
+    solution: &Solution,
+    options: &TransferOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Transfer, TransferError> {
+    let r = &solution.results;
+    let src = &solution.sources;
+    let (nw, nb) = (r.omega.len(), r.heading_deg.len());
+    let (rho, g) = (r.rho, r.g);
+    let center_earth = Point3::from(r.rotation_center);
+    let (points, projection) = wetted_points(hull, position, panels);
+    if points.is_empty() {
+        return Err(TransferError::NoWettedPoints {
+            gauss_points: projection.gauss_points,
+        });
+    }
+    // wetted faces, each with the range of its points (points are in face order)
+    let mut faces: Vec<(usize, std::ops::Range<usize>)> = Vec::new();
+    for (k, p) in points.iter().enumerate() {
+        match faces.last_mut() {
+            Some((f, range)) if *f == p.face => range.end = k + 1,
+            _ => faces.push((p.face, k..k + 1)),
+        }
+    }
+    let mut node_ids: Vec<Id> = faces
+        .iter()
+        .flat_map(|(f, _)| hull.faces[*f].nodes.iter().copied())
+        .collect();
+    node_ids.sort_unstable();
+    node_ids.dedup();
+    let slot: HashMap<Id, usize> = node_ids
+        .iter()
+        .enumerate()
+        .map(|(k, &id)| (id, k))
+        .collect();
+    let nn = node_ids.len();
+    let zero3 = [[0.0; 3]; 6];
+    let czero = C64::new(0.0, 0.0);
+    let mut nodal = NodalCoefficients {
+        nodes: node_ids.clone(),
+        omega_rad_s: r.omega.clone(),
+        heading_deg: r.heading_deg.clone(),
+        reference_model: position.to_model(&center_earth).coords.into(),
+        positions_model: vec![[0.0; 3]; nn],
+        added_mass_inf: vec![zero3; nn],
+        added_mass: vec![vec![zero3; nn]; nw],
+        damping: vec![vec![zero3; nn]; nw],
+        diffraction: vec![vec![vec![[czero; 3]; nn]; nb]; nw],
+        froude_krylov: vec![vec![vec![[czero; 3]; nn]; nb]; nw],
+    };
+    let mut rigid_rad = vec![[[czero; 6]; 6]; nw];
+    let mut rigid_diff = vec![[czero; 6]; nw * nb];
+    let mut rigid_fk = vec![[czero; 6]; nw * nb];
+    let mut rigid_inf = [[0.0; 6]; 6];
+    let headings: Vec<(f64, f64)> = r
+        .heading_deg
+        .iter()
+        .map(|b| (b.to_radians().cos(), b.to_radians().sin()))
+        .collect();
+
+    let batch = options.faces_per_batch.max(1);
+    let total = faces.len();
+    let mut done = 0;
+    for chunk in faces.chunks(batch) {
+        let outs: Vec<FaceOut> = chunk
+            .par_iter()
+            .map(|(fi, range)| {
+                let face = &hull.faces[*fi];
+                let na = face.nodes.len();
+                let mut o = FaceOut {
+                    nodes: face.nodes.clone(),
+                    positions_model: face.points_model.clone(),
+                    rad: vec![[czero; 3]; nw * na * 6],
+                    diff: vec![[czero; 3]; nw * nb * na],
+                    fk: vec![[czero; 3]; nw * nb * na],
+                    inf: vec![[0.0; 3]; na * 6],
+                    rigid_rad: vec![[[czero; 6]; 6]; nw],
+                    rigid_diff: vec![[czero; 6]; nw * nb],
+                    rigid_fk: vec![[czero; 6]; nw * nb],
+                    rigid_inf: [[0.0; 6]; 6],
+                };
+                for p in &points[range.clone()] {
+                    let gp = &face.gauss[p.gauss];
+                    let n_model = gp.normal_model.into_inner();
+                    let w = p.weight_m2;
+                    let nvec = p.normal_earth;
+                    let lever = p.position_earth - center_earth;
+                    let m = lever.cross(&nvec);
+                    let modes = [nvec.x, nvec.y, nvec.z, m.x, m.y, m.z];
+                    let pot = src.point_potentials(p.evaluation_earth);
+                    let x = p.evaluation_earth;
+                    // shape-weighted normals of the nodes (model frame)
+                    let wn: Vec<Vector3<f64>> =
+                        gp.shape.iter().map(|s| n_model * (s * w)).collect();
+                    for i in 0..6 {
+                        let phi = pot.radiation_inf[i];
+                        for a in 0..na {
+                            let v = wn[a] * phi;
+                            let e = &mut o.inf[a * 6 + i];
+                            e[0] += v.x;
+                            e[1] += v.y;
+                            e[2] += v.z;
+                        }
+                        for j in 0..6 {
+                            o.rigid_inf[i][j] += phi * modes[j] * w;
+                        }
+                    }
+                    for iw in 0..nw {
+                        let omega = r.omega[iw];
+                        let k = src.wavenumber[iw];
+                        for i in 0..6 {
+                            let phi = pot.radiation[iw][i];
+                            for a in 0..na {
+                                let e = &mut o.rad[(iw * na + a) * 6 + i];
+                                for c in 0..3 {
+                                    e[c] += phi * wn[a][c];
+                                }
+                            }
+                            for j in 0..6 {
+                                o.rigid_rad[iw][i][j] += phi * (modes[j] * w);
+                            }
+                        }
+                        let f = C64::new(0.0, omega * rho);
+                        for (ib, &(cb, sb)) in headings.iter().enumerate() {
+                            let pd = f * pot.diffraction[iw][ib];
+                            let p0 = C64::from_polar(
+                                rho * g * (k * x.z).exp(),
+                                k * (x.x * cb + x.y * sb),
+                            );
+                            for a in 0..na {
+                                let e = &mut o.diff[(iw * nb + ib) * na + a];
+                                let h = &mut o.fk[(iw * nb + ib) * na + a];
+                                for c in 0..3 {
+                                    e[c] -= pd * wn[a][c];
+                                    h[c] -= p0 * wn[a][c];
+                                }
+                            }
+                            for j in 0..6 {
+                                o.rigid_diff[iw * nb + ib][j] -= pd * (modes[j] * w);
+                                o.rigid_fk[iw * nb + ib][j] -= p0 * (modes[j] * w);
+                            }
+                        }
+                    }
+                }
+                o
+            })
+            .collect();
+        for o in outs {
+            let na = o.nodes.len();
+            for (a, id) in o.nodes.iter().enumerate() {
+                let s = slot[id];
+                nodal.positions_model[s] = o.positions_model[a].coords.into();
+                for i in 0..6 {
+                    for c in 0..3 {
+                        nodal.added_mass_inf[s][i][c] += -rho * o.inf[a * 6 + i][c];
+                    }
+                }
+                for iw in 0..nw {
+                    let omega = r.omega[iw];
+                    for i in 0..6 {
+                        let v = o.rad[(iw * na + a) * 6 + i];
+                        for c in 0..3 {
+                            nodal.added_mass[iw][s][i][c] += -rho * v[c].re;
+                            nodal.damping[iw][s][i][c] += -omega * rho * v[c].im;
+                        }
+                    }
+                    for ib in 0..nb {
+                        let d = o.diff[(iw * nb + ib) * na + a];
+                        let h = o.fk[(iw * nb + ib) * na + a];
+                        let td = &mut nodal.diffraction[iw][ib][s];
+                        for c in 0..3 {
+                            td[c] += d[c];
+                        }
+                        let th = &mut nodal.froude_krylov[iw][ib][s];
+                        for c in 0..3 {
+                            th[c] += h[c];
+                        }
+                    }
+                }
+            }
+            for iw in 0..nw {
+                for i in 0..6 {
+                    for j in 0..6 {
+                        rigid_rad[iw][i][j] += o.rigid_rad[iw][i][j];
+                    }
+                }
+            }
+            for k in 0..nw * nb {
+                for j in 0..6 {
+                    rigid_diff[k][j] += o.rigid_diff[k][j];
+                    rigid_fk[k][j] += o.rigid_fk[k][j];
+                }
+            }
+            for i in 0..6 {
+                for j in 0..6 {
+                    rigid_inf[i][j] += o.rigid_inf[i][j];
+                }
+            }
+        }
+        done += chunk.len();
+        progress(done, total);
+    }
+
+    let mut added_mass = vec![[[0.0; 6]; 6]; nw];
+    let mut damping = vec![[[0.0; 6]; 6]; nw];
+    for iw in 0..nw {
+        for i in 0..6 {
+            for j in 0..6 {
+                added_mass[iw][i][j] = -rho * rigid_rad[iw][i][j].re;
+                damping[iw][i][j] = -r.omega[iw] * rho * rigid_rad[iw][i][j].im;
+            }
+        }
+    }
+    let mut added_mass_inf = [[0.0; 6]; 6];
+    for i in 0..6 {
+        for j in 0..6 {
+            added_mass_inf[i][j] = -rho * rigid_inf[i][j];
+        }
+    }
+    let mut diffraction = ComplexArray::zeros(nw, nb);
+    let mut froude_krylov = ComplexArray::zeros(nw, nb);
+    for iw in 0..nw {
+        for ib in 0..nb {
+            for j in 0..6 {
+                diffraction.set(iw, ib, j, rigid_diff[iw * nb + ib][j]);
+                froude_krylov.set(iw, ib, j, rigid_fk[iw * nb + ib][j]);
+            }
+        }
+    }
+    let struct_coefficients = RigidCoefficients {
+        rotation_center: r.rotation_center,
+        omega: r.omega.clone(),
+        heading_deg: r.heading_deg.clone(),
+        added_mass,
+        damping,
+        added_mass_inf,
+        diffraction,
+        froude_krylov,
+    };
+    Ok(Transfer {
+        nodal,
+        struct_coefficients,
+        hydro_coefficients: RigidCoefficients::from_results(r),
+        points,
+        projection,
+        wetted_faces: faces.len(),
+    })
+}

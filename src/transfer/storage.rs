@@ -1,0 +1,355 @@
+//! The binary file of the nodal force coefficients (`formats/transfer.md`, field by
+//! field): a short JSON header (frequencies, headings, reference point, counts), then the
+//! arrays of [`NodalCoefficients`] as little-endian numbers in f32 (default: half the
+//! size, about 7 significant digits, enough for loads) or f64 (bit-exact round trip).
+//!
+//! Size, `N` nodes, `nw` frequencies, `nb` headings, `P` = 4 (f32) or 8 (f64) bytes:
+//! `28 + H + 28·N + P·N·(18·(1 + 2·nw) + 12·nw·nb)` bytes (`H` the header's length):
+//! 20,000 nodes × 40 frequencies × 8 headings is 424 MB in f32.
+
+use std::io::{self, Read, Write};
+
+use serde::{Deserialize, Serialize};
+
+use crate::bem::kernel::C64;
+use crate::transfer::NodalCoefficients;
+
+/// The file's first eight bytes.
+pub const MAGIC: &[u8; 8] = b"SLTRANSF";
+/// The format version this code writes and reads.
+pub const VERSION: u32 = 1;
+
+/// Precision of the stored coefficients.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Precision {
+    /// IEEE single (4 bytes a number).
+    F32,
+    /// IEEE double (8 bytes a number).
+    F64,
+}
+
+impl Precision {
+    /// Bytes of one number.
+    pub fn bytes(self) -> u64 {
+        match self {
+            Precision::F32 => 4,
+            Precision::F64 => 8,
+        }
+    }
+}
+
+/// The JSON header (formats/transfer.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    /// `"seaload transfer coefficients"`.
+    pub kind: String,
+    /// Number of nodes `N`.
+    pub nodes: usize,
+    /// Frequencies (rad/s).
+    pub omega_rad_s: Vec<f64>,
+    /// Headings (deg).
+    pub heading_deg: Vec<f64>,
+    /// Rotation centre (m, model frame).
+    pub reference_model: [f64; 3],
+    /// Precision of the coefficient arrays.
+    pub precision: Precision,
+    /// Frame of the force vectors: `"model"`.
+    pub frame: String,
+}
+
+/// What can go wrong reading or writing the file.
+#[derive(Debug, thiserror::Error)]
+pub enum StorageError {
+    /// Reading or writing failed (a short file is reported as truncated).
+    #[error("{0}")]
+    Io(#[from] io::Error),
+    /// Not a transfer file.
+    #[error("not a seaload transfer file (bad magic bytes)")]
+    BadMagic,
+    /// Another version of the format.
+    #[error("transfer file version {found}, this seaload reads version {VERSION}")]
+    Version {
+        /// The version in the file.
+        found: u32,
+    },
+    /// The header is not the expected JSON, or its precision code disagrees.
+    #[error("transfer file header: {0}")]
+    Header(String),
+    /// The file ends before the arrays the header announces.
+    #[error("transfer file truncated: {what}")]
+    Truncated {
+        /// Which array was being read.
+        what: &'static str,
+    },
+    /// The coefficients' arrays do not match their node, frequency and heading counts.
+    #[error("inconsistent coefficients: {0}")]
+    Inconsistent(String),
+}
+
+/// Size in bytes of the file [`write`] produces, header included.
+pub fn file_size(c: &NodalCoefficients, precision: Precision) -> u64 {
+    header_bytes(c, precision).len() as u64 + 28 + data_bytes(c, precision)
+}
+
+fn data_bytes(c: &NodalCoefficients, precision: Precision) -> u64 {
+    let n = c.nodes.len() as u64;
+    let nw = c.omega_rad_s.len() as u64;
+    let nb = c.heading_deg.len() as u64;
+    28 * n + precision.bytes() * n * (18 * (1 + 2 * nw) + 12 * nw * nb)
+}
+
+fn header_bytes(c: &NodalCoefficients, precision: Precision) -> Vec<u8> {
+    let h = Header {
+        kind: "seaload transfer coefficients".into(),
+        nodes: c.nodes.len(),
+        omega_rad_s: c.omega_rad_s.clone(),
+        heading_deg: c.heading_deg.clone(),
+        reference_model: c.reference_model,
+        precision,
+        frame: "model".into(),
+    };
+    serde_json::to_vec(&h).unwrap_or_default()
+}
+
+fn check(c: &NodalCoefficients) -> Result<(), StorageError> {
+    let (n, nw, nb) = (c.nodes.len(), c.omega_rad_s.len(), c.heading_deg.len());
+    let bad = |what: &str| {
+        Err(StorageError::Inconsistent(format!(
+            "{what} does not match {n} nodes × {nw} frequencies × {nb} headings"
+        )))
+    };
+    if c.positions_model.len() != n {
+        return bad("positions_model");
+    }
+    if c.added_mass_inf.len() != n {
+        return bad("added_mass_inf");
+    }
+    if c.added_mass.len() != nw || c.added_mass.iter().any(|v| v.len() != n) {
+        return bad("added_mass");
+    }
+    if c.damping.len() != nw || c.damping.iter().any(|v| v.len() != n) {
+        return bad("damping");
+    }
+    for (what, a) in [
+        ("diffraction", &c.diffraction),
+        ("froude_krylov", &c.froude_krylov),
+    ] {
+        if a.len() != nw
+            || a.iter()
+                .any(|w| w.len() != nb || w.iter().any(|v| v.len() != n))
+        {
+            return bad(what);
+        }
+    }
+    Ok(())
+}
+
+/// Write `c` (formats/transfer.md).
+pub fn write(
+    c: &NodalCoefficients,
+    precision: Precision,
+    out: &mut impl Write,
+) -> Result<(), StorageError> {
+    check(c)?;
+    let header = header_bytes(c, precision);
+    out.write_all(MAGIC)?;
+    out.write_all(&VERSION.to_le_bytes())?;
+    out.write_all(&(precision.bytes() as u32).to_le_bytes())?;
+    out.write_all(&(header.len() as u64).to_le_bytes())?;
+    out.write_all(&header)?;
+    // the header's length makes the arrays start anywhere: pad nothing, readers stream
+    out.write_all(&0u32.to_le_bytes())?;
+    for id in &c.nodes {
+        out.write_all(&id.to_le_bytes())?;
+    }
+    for p in &c.positions_model {
+        for v in p {
+            out.write_all(&v.to_le_bytes())?;
+        }
+    }
+    let real = |out: &mut dyn Write, v: f64| -> io::Result<()> {
+        match precision {
+            Precision::F32 => out.write_all(&(v as f32).to_le_bytes()),
+            Precision::F64 => out.write_all(&v.to_le_bytes()),
+        }
+    };
+    for m in &c.added_mass_inf {
+        for v in m.iter().flatten() {
+            real(out, *v)?;
+        }
+    }
+    for a in [&c.added_mass, &c.damping] {
+        for w in a {
+            for m in w {
+                for v in m.iter().flatten() {
+                    real(out, *v)?;
+                }
+            }
+        }
+    }
+    for a in [&c.diffraction, &c.froude_krylov] {
+        for w in a {
+            for b in w {
+                for f in b {
+                    for z in f {
+                        real(out, z.re)?;
+                        real(out, z.im)?;
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Reads the header of a transfer file (and checks magic and version).
+fn read_header(input: &mut impl Read) -> Result<Header, StorageError> {
+    let mut magic = [0u8; 8];
+    read_exact(input, &mut magic, "magic")?;
+    if &magic != MAGIC {
+        return Err(StorageError::BadMagic);
+    }
+    let version = u32::from_le_bytes(take::<4>(input, "version")?);
+    if version != VERSION {
+        return Err(StorageError::Version { found: version });
+    }
+    let bytes = u32::from_le_bytes(take::<4>(input, "precision")?);
+    let len = u64::from_le_bytes(take::<8>(input, "header length")?);
+    if len > 1 << 30 {
+        return Err(StorageError::Header(format!("header length {len} bytes")));
+    }
+    let mut text = Vec::new();
+    input
+        .take(len)
+        .read_to_end(&mut text)
+        .map_err(StorageError::Io)?;
+    if text.len() as u64 != len {
+        return Err(StorageError::Truncated { what: "header" });
+    }
+    let h: Header =
+        serde_json::from_slice(&text).map_err(|e| StorageError::Header(e.to_string()))?;
+    if h.precision.bytes() != bytes as u64 {
+        return Err(StorageError::Header(format!(
+            "precision code {bytes} disagrees with the header's {:?}",
+            h.precision
+        )));
+    }
+    let _pad = take::<4>(input, "padding")?;
+    Ok(h)
+}
+
+fn read_exact(
+    input: &mut impl Read,
+    buf: &mut [u8],
+    what: &'static str,
+) -> Result<(), StorageError> {
+    input.read_exact(buf).map_err(|e| {
+        if e.kind() == io::ErrorKind::UnexpectedEof {
+            StorageError::Truncated { what }
+        } else {
+            StorageError::Io(e)
+        }
+    })
+}
+
+fn take<const N: usize>(
+    input: &mut impl Read,
+    what: &'static str,
+) -> Result<[u8; N], StorageError> {
+    let mut b = [0u8; N];
+    read_exact(input, &mut b, what)?;
+    Ok(b)
+}
+
+/// Read a file written by [`write`]. Values stored in f32 come back as the nearest f64.
+pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
+    let h = read_header(input)?;
+    let n = h.nodes;
+    let nw = h.omega_rad_s.len();
+    let nb = h.heading_deg.len();
+    // refuse absurd counts before allocating (a corrupt header must not abort)
+    let values = (n as u128) * (18 * (1 + 2 * nw as u128) + 12 * (nw * nb) as u128);
+    if values > 1 << 36 {
+        return Err(StorageError::Header(format!(
+            "{n} nodes × {nw} frequencies × {nb} headings is too large"
+        )));
+    }
+    let precision = h.precision;
+    let mut nodes = Vec::with_capacity(n);
+    for _ in 0..n {
+        nodes.push(u32::from_le_bytes(take::<4>(input, "node ids")?));
+    }
+    let mut positions_model = Vec::with_capacity(n);
+    for _ in 0..n {
+        let mut p = [0.0; 3];
+        for v in &mut p {
+            *v = f64::from_le_bytes(take::<8>(input, "positions")?);
+        }
+        positions_model.push(p);
+    }
+    let mut real = |what: &'static str| -> Result<f64, StorageError> {
+        Ok(match precision {
+            Precision::F32 => f32::from_le_bytes(take::<4>(input, what)?) as f64,
+            Precision::F64 => f64::from_le_bytes(take::<8>(input, what)?),
+        })
+    };
+    let mut modes = |what: &'static str| -> Result<[[f64; 3]; 6], StorageError> {
+        let mut m = [[0.0; 3]; 6];
+        for v in m.iter_mut().flatten() {
+            *v = real(what)?;
+        }
+        Ok(m)
+    };
+    let added_mass_inf = (0..n)
+        .map(|_| modes("added_mass_inf"))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut per_freq = |what: &'static str| -> Result<Vec<Vec<[[f64; 3]; 6]>>, StorageError> {
+        (0..nw)
+            .map(|_| (0..n).map(|_| modes(what)).collect::<Result<Vec<_>, _>>())
+            .collect()
+    };
+    let added_mass = per_freq("added_mass")?;
+    let damping = per_freq("damping")?;
+    drop(per_freq);
+    let mut real = |what: &'static str| -> Result<f64, StorageError> {
+        Ok(match precision {
+            Precision::F32 => f32::from_le_bytes(take::<4>(input, what)?) as f64,
+            Precision::F64 => f64::from_le_bytes(take::<8>(input, what)?),
+        })
+    };
+    let mut forces = |what: &'static str| -> Result<Vec<Vec<Vec<[C64; 3]>>>, StorageError> {
+        let mut out = Vec::with_capacity(nw);
+        for _ in 0..nw {
+            let mut w = Vec::with_capacity(nb);
+            for _ in 0..nb {
+                let mut b = Vec::with_capacity(n);
+                for _ in 0..n {
+                    let mut f = [C64::new(0.0, 0.0); 3];
+                    for z in &mut f {
+                        let re = real(what)?;
+                        let im = real(what)?;
+                        *z = C64::new(re, im);
+                    }
+                    b.push(f);
+                }
+                w.push(b);
+            }
+            out.push(w);
+        }
+        Ok(out)
+    };
+    let diffraction = forces("diffraction")?;
+    let froude_krylov = forces("froude_krylov")?;
+    Ok(NodalCoefficients {
+        nodes,
+        omega_rad_s: h.omega_rad_s,
+        heading_deg: h.heading_deg,
+        reference_model: h.reference_model,
+        positions_model,
+        added_mass_inf,
+        added_mass,
+        damping,
+        diffraction,
+        froude_krylov,
+    })
+}
