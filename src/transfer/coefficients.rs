@@ -27,7 +27,7 @@ use crate::hull::Hull;
 use crate::hydrostatics::FloatingPosition;
 use crate::model::Id;
 use crate::transfer::NodalCoefficients;
-use crate::transfer::points::{ProjectionStats, WetPoint, wetted_points};
+use crate::transfer::points::{PointOptions, ProjectionStats, WetPoint, wetted_points};
 
 /// Parameters of [`transfer`].
 #[derive(Debug, Clone, PartialEq)]
@@ -38,6 +38,8 @@ pub struct TransferOptions {
     /// memory of the element results: about `nw·(6 + 2·nb)·48` bytes per node of a face);
     /// ≥ 1, default 256.
     pub faces_per_batch: usize,
+    /// The integration points (sub-cells of elements cut by the waterline).
+    pub points: PointOptions,
 }
 
 impl Default for TransferOptions {
@@ -45,6 +47,7 @@ impl Default for TransferOptions {
         TransferOptions {
             threads: 0,
             faces_per_batch: 256,
+            points: PointOptions::default(),
         }
     }
 }
@@ -351,7 +354,7 @@ fn run(
     let (nw, nb) = (r.omega.len(), r.heading_deg.len());
     let (rho, g) = (r.rho, r.g);
     let center_earth = Point3::from(r.rotation_center);
-    let (points, projection) = wetted_points(hull, position, panels);
+    let (points, projection) = wetted_points(hull, position, panels, &options.points);
     if points.is_empty() {
         return Err(TransferError::NoWettedPoints {
             gauss_points: projection.gauss_points,
@@ -423,8 +426,7 @@ fn run(
                     rigid_inf: [[0.0; 6]; 6],
                 };
                 for p in &points[range.clone()] {
-                    let gp = &face.gauss[p.gauss];
-                    let n_model = gp.normal_model.into_inner();
+                    let n_model = p.normal_model;
                     let w = p.weight_m2;
                     let nvec = p.normal_earth;
                     let lever = p.position_earth - center_earth;
@@ -434,7 +436,7 @@ fn run(
                     let x = p.evaluation_earth;
                     // shape-weighted normals of the nodes (model frame)
                     let wn: Vec<Vector3<f64>> =
-                        gp.shape.iter().map(|s| n_model * (s * w)).collect();
+                        p.shape.iter().map(|s| n_model * (s * w)).collect();
                     for i in 0..6 {
                         let phi = pot.radiation_inf[i];
                         for a in 0..na {

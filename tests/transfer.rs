@@ -1,0 +1,537 @@
+//! Pressure transfer to the FEM mesh (issue 8): the pressure from the source strengths
+//! against Capytaine 3.0.0's at the same points around the hemisphere; nodal forces that
+//! sum to the FEM-integrated rigid-body coefficients; FEM-integrated ("struct") against
+//! hydro-mesh ("hydro") coefficients on the barge, Wigley and frigate fixtures; Gauss-order
+//! convergence; the projection out of the hydro mesh; the binary file read back.
+//!
+//! The Capytaine values are in `tests/reference/hemisphere_pressure_capytaine.json`, made
+//! by `tests/reference/make_hemisphere_pressure.py` (the test never runs Python).
+
+#![allow(clippy::needless_range_loop)]
+
+use std::f64::consts::PI;
+
+use nalgebra::{Matrix3, Point3};
+use seaload::bem::kernel::C64;
+use seaload::bem::mesh::{BemMesh, Symmetry};
+use seaload::bem::panel::Panel;
+use seaload::bem::solve::{Solution, SolveOptions, solve};
+use seaload::fixture::{self, BargeParams, Fixture, FrigateParams, WigleyParams};
+use seaload::hull::{Hull, HullOptions, Selection, extract_hull};
+use seaload::hydromesh::{MeshOptions, PanelSize, build_mesh};
+use seaload::hydrostatics::{BalanceOptions, FloatingPosition, Surface, TriSurface, balance};
+use seaload::model::mass::mass_model;
+use seaload::transfer::points::nearest;
+use seaload::transfer::storage::{self, Precision, StorageError};
+use seaload::transfer::{ComparisonRow, Transfer, TransferOptions, transfer};
+use serde_json::Value;
+
+// ---------------------------------------------------------------------------------------
+// set-up: fixture → hull → balance → hydro mesh → solve → transfer
+
+struct Case {
+    hull: Hull,
+    position: FloatingPosition,
+    mesh: BemMesh,
+    solution: Solution,
+}
+
+fn setup(fx: &Fixture, quad_order: usize, panels: usize, omegas: &[f64], headings: &[f64]) -> Case {
+    let hull = extract_hull(
+        &fx.model,
+        &HullOptions {
+            selection: Selection::Pids(fx.design.outer_shell_pids.clone()),
+            quad_order,
+            ..HullOptions::default()
+        },
+    )
+    .unwrap();
+    let mass = mass_model(&fx.model).unwrap().properties();
+    let tri = TriSurface::new(&Surface::from_hull(&hull).unwrap()).unwrap();
+    let bal = balance(&tri, &mass, &BalanceOptions::default()).unwrap();
+    let position = bal.position;
+    let built = build_mesh(
+        &tri,
+        &position,
+        &MeshOptions {
+            size: PanelSize::Panels(panels),
+            ..MeshOptions::default()
+        },
+    )
+    .unwrap();
+    let m = &built.mesh;
+    let hull_panels: Vec<Panel> = m
+        .panels
+        .iter()
+        .map(|p| Panel::new(&m.corners(p)).unwrap())
+        .collect();
+    let mut cg = position.to_earth(&mass.cg_model);
+    if m.symmetric_y {
+        cg.y = 0.0;
+    }
+    let mesh = BemMesh {
+        hull: hull_panels,
+        lid: Vec::new(),
+        symmetry: if m.symmetric_y {
+            Symmetry::PortStarboard
+        } else {
+            Symmetry::None
+        },
+    };
+    let solution = solve(
+        &mesh,
+        &SolveOptions {
+            rotation_center: cg,
+            omegas: omegas.to_vec(),
+            headings_deg: headings.to_vec(),
+            threads: 2,
+            ..SolveOptions::default()
+        },
+        None,
+        &|_, _| {},
+    )
+    .unwrap();
+    Case {
+        hull,
+        position,
+        mesh,
+        solution,
+    }
+}
+
+fn run_transfer(c: &Case) -> Transfer {
+    transfer(
+        &c.hull,
+        &c.position,
+        &c.mesh,
+        &c.solution,
+        &TransferOptions {
+            threads: 2,
+            ..TransferOptions::default()
+        },
+        &|_, _| {},
+    )
+    .unwrap()
+}
+
+fn barge() -> Fixture {
+    fixture::barge(&BargeParams {
+        element_size_m: 1.5,
+        ..BargeParams::default()
+    })
+    .unwrap()
+}
+
+fn wigley() -> Fixture {
+    fixture::wigley(&WigleyParams {
+        element_size_m: 1.0,
+        ..WigleyParams::default()
+    })
+    .unwrap()
+}
+
+fn frigate() -> Fixture {
+    fixture::frigate(&FrigateParams::default()).unwrap()
+}
+
+fn print_rows(name: &str, rows: &[ComparisonRow]) {
+    eprintln!("{name}: struct vs hydro");
+    for r in rows {
+        eprintln!(
+            "  {:8} scale {:11.4e}  max diff {:10.3e}  rel {:9.2e}{}",
+            r.name,
+            r.scale,
+            r.max_diff,
+            r.rel,
+            if r.significant { "" } else { "  (negligible)" }
+        );
+    }
+}
+
+fn worst(rows: &[ComparisonRow], prefix: &str) -> f64 {
+    rows.iter()
+        .filter(|r| r.significant && r.name.starts_with(prefix))
+        .map(|r| r.rel)
+        .fold(0.0, f64::max)
+}
+
+// ---------------------------------------------------------------------------------------
+// pressure against Capytaine
+
+/// Hemisphere of radius 1 by the recipe of tests/reference/hemisphere_capytaine.json.
+fn hemisphere(n_theta: usize, n_phi: usize) -> Vec<Panel> {
+    let v = |i: usize, j: usize| {
+        let th = 0.5 * PI * i as f64 / n_theta as f64;
+        let ph = 2.0 * PI * (j % n_phi) as f64 / n_phi as f64;
+        Point3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), -th.cos())
+    };
+    let mut panels = Vec::new();
+    for i in 0..n_theta {
+        for j in 0..n_phi {
+            let p = if i == 0 {
+                Panel::triangle(Point3::new(0.0, 0.0, -1.0), v(1, j + 1), v(1, j))
+            } else {
+                Panel::quad(v(i, j), v(i, j + 1), v(i + 1, j + 1), v(i + 1, j))
+            };
+            panels.push(p.unwrap());
+        }
+    }
+    panels
+}
+
+fn reference(name: &str) -> Value {
+    let path = format!("{}/tests/reference/{name}", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn complex(v: &Value) -> C64 {
+    C64::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap())
+}
+
+/// Worst error over the problems and frequencies of the reference, each problem's error
+/// being `max_points |p − p_ref| / max_points |p_ref|`. Yaw of a body of revolution
+/// radiates nothing (Capytaine's pressures are 1e-14 Pa, round-off): a problem whose
+/// pressures are below 1e-9 of the heave problem's is skipped.
+fn capytaine_pressure_error(surface_log: bool) -> f64 {
+    let refs = reference("hemisphere_pressure_capytaine.json");
+    let (nt, np) = (
+        refs["n_theta"].as_u64().unwrap() as usize,
+        refs["n_phi"].as_u64().unwrap() as usize,
+    );
+    let points: Vec<Point3<f64>> = refs["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            Point3::new(
+                p[0].as_f64().unwrap(),
+                p[1].as_f64().unwrap(),
+                p[2].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    let cases = refs["cases"].as_array().unwrap();
+    let omegas: Vec<f64> = cases.iter().map(|c| c["omega"].as_f64().unwrap()).collect();
+    let rho = refs["rho"].as_f64().unwrap();
+    let mesh = BemMesh::new(hemisphere(nt, np)).detect_symmetry(1e-9);
+    let sol = solve(
+        &mesh,
+        &SolveOptions {
+            rho,
+            g: refs["g"].as_f64().unwrap(),
+            omegas: omegas.clone(),
+            headings_deg: vec![0.0],
+            threads: 2,
+            surface_log,
+            ..SolveOptions::default()
+        },
+        None,
+        &|_, _| {},
+    )
+    .unwrap();
+    let pots: Vec<_> = points
+        .iter()
+        .map(|&x| sol.sources.point_potentials(x))
+        .collect();
+    let dofs = ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"];
+    let mut worst = 0.0f64;
+    for (iw, case) in cases.iter().enumerate() {
+        let omega = omegas[iw];
+        let iwr = C64::new(0.0, omega * rho);
+        let heave_scale = case["radiation_per_unit_displacement"]["Heave"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| complex(v).norm() / omega)
+            .fold(0.0, f64::max);
+        let mut check = |name: &str, ours: Vec<C64>, theirs: Vec<C64>| {
+            let scale = theirs.iter().map(|z| z.norm()).fold(0.0, f64::max);
+            if scale < 1e-9 * heave_scale {
+                eprintln!("  omega {omega}: {name:12} scale {scale:10.3e} Pa  (no pressure: skipped)");
+                return;
+            }
+            let err = ours
+                .iter()
+                .zip(&theirs)
+                .map(|(a, b)| (a - b).norm())
+                .fold(0.0, f64::max)
+                / scale;
+            eprintln!("  omega {omega}: {name:12} scale {scale:10.3e} Pa  error {err:.2e}");
+            worst = worst.max(err);
+        };
+        for (m, d) in dofs.iter().enumerate() {
+            // Capytaine: per unit displacement; seaload: per unit velocity (−iω X)
+            let theirs: Vec<C64> = case["radiation_per_unit_displacement"][d]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| complex(v) / C64::new(0.0, -omega))
+                .collect();
+            let ours = pots.iter().map(|p| iwr * p.radiation[iw][m]).collect();
+            check(d, ours, theirs);
+        }
+        let theirs = case["diffraction"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(complex)
+            .collect();
+        let ours = pots.iter().map(|p| iwr * p.diffraction[iw][0]).collect();
+        check("diffraction", ours, theirs);
+    }
+    worst
+}
+
+/// Same mesh, same one-point wave term as Capytaine: 0.5 % at every point, problem and
+/// frequency. With seaload's default free-surface logarithm the figure is printed.
+#[test]
+fn hemisphere_pressure_matches_capytaine() {
+    eprintln!("one-point wave term (Capytaine's):");
+    let e = capytaine_pressure_error(false);
+    eprintln!("worst {e:.2e}");
+    assert!(e < 5e-3, "{e}");
+    eprintln!("free-surface logarithm integrated (seaload's default):");
+    let e = capytaine_pressure_error(true);
+    eprintln!("worst {e:.2e}");
+    assert!(e < 5e-3, "{e}");
+}
+
+// ---------------------------------------------------------------------------------------
+// nodal sums
+
+/// `diag(R, R) v`: a force and moment in model axes turned into earth axes.
+fn to_earth6<T: Copy + Default + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>>(
+    r: &Matrix3<f64>,
+    v: [T; 6],
+) -> [T; 6] {
+    let mut out = [T::default(); 6];
+    for blk in [0, 3] {
+        for i in 0..3 {
+            for j in 0..3 {
+                out[blk + i] = out[blk + i] + v[blk + j] * r[(i, j)];
+            }
+        }
+    }
+    out
+}
+
+/// Largest `|v[i][j]|` over all `i` and the forces (`j < 3`) or the moments (`j ≥ 3`).
+fn group_scales(v: impl Fn(usize, usize) -> f64) -> [f64; 2] {
+    let mut s = [0.0f64; 2];
+    for i in 0..6 {
+        for j in 0..6 {
+            s[j / 3] = s[j / 3].max(v(i, j));
+        }
+    }
+    s
+}
+
+/// Sum of the nodal forces and their moments about the CG = the FEM-integrated rigid-body
+/// coefficient, for every frequency, mode, heading and A(∞), to 1e-10 of the largest
+/// force (or moment) term of the same matrix.
+fn assert_nodal_sums(c: &Case, t: &Transfer) {
+    let n = &t.nodal;
+    let s = &t.struct_coefficients;
+    let r = c.position.rotation();
+    let r = r.matrix();
+    let mut worst = 0.0f64;
+    let sc = group_scales(|i, j| s.added_mass_inf[i][j].abs());
+    for i in 0..6 {
+        let sum = to_earth6(r, n.resultant_model(|a| n.added_mass_inf[a][i]));
+        for j in 0..6 {
+            worst = worst.max((sum[j] - s.added_mass_inf[i][j]).abs() / sc[j / 3]);
+        }
+    }
+    for iw in 0..n.omega_rad_s.len() {
+        let sa = group_scales(|i, j| s.added_mass[iw][i][j].abs());
+        let sb = group_scales(|i, j| s.damping[iw][i][j].abs());
+        for i in 0..6 {
+            let a = to_earth6(r, n.resultant_model(|k| n.added_mass[iw][k][i]));
+            let b = to_earth6(r, n.resultant_model(|k| n.damping[iw][k][i]));
+            for j in 0..6 {
+                worst = worst.max((a[j] - s.added_mass[iw][i][j]).abs() / sa[j / 3]);
+                worst = worst.max((b[j] - s.damping[iw][i][j]).abs() / sb[j / 3]);
+            }
+        }
+        for ib in 0..n.heading_deg.len() {
+            let d = to_earth6(r, n.resultant_model(|k| n.diffraction[iw][ib][k]));
+            let h = to_earth6(r, n.resultant_model(|k| n.froude_krylov[iw][ib][k]));
+            let sd = group_scales(|_, j| s.diffraction.get(iw, ib, j).norm());
+            let sh = group_scales(|_, j| s.froude_krylov.get(iw, ib, j).norm());
+            for j in 0..6 {
+                worst = worst.max((d[j] - s.diffraction.get(iw, ib, j)).norm() / sd[j / 3]);
+                worst = worst.max((h[j] - s.froude_krylov.get(iw, ib, j)).norm() / sh[j / 3]);
+            }
+        }
+    }
+    eprintln!("nodal sums vs FEM-integrated coefficients: worst {worst:.2e}");
+    assert!(worst < 1e-10, "{worst}");
+}
+
+// ---------------------------------------------------------------------------------------
+// the fixtures
+
+/// Barge: the FEM plates and the hydro panels are the same planes. Nodal sums; struct =
+/// hydro to 2 % for every significant coefficient, diffraction best.
+#[test]
+fn barge_struct_matches_hydro_and_nodal_sums() {
+    let c = setup(&barge(), 2, 2400, &[0.5, 0.9], &[180.0, 135.0]);
+    let t = run_transfer(&c);
+    let rows = t.comparison();
+    print_rows("barge", &rows);
+    eprintln!("projection: {:?}", t.projection);
+    assert_nodal_sums(&c, &t);
+    for family in ["A", "B", "Ainf", "Fdiff", "Ffk", "Fexc"] {
+        let w = worst(&rows, family);
+        assert!(w < 0.02, "{family}: {w}");
+    }
+    // a box's FEM points lie on the hydro panels: nothing moves further than the offset
+    assert!(t.projection.max_m < 1e-5, "{:?}", t.projection);
+}
+
+/// Wigley hull (curved: many Gauss points inside the hydro mesh): every moved point ends
+/// outside its nearest panel, no further from it than the panels' sagitta allows; struct
+/// = hydro to 2 %; nodal sums.
+#[test]
+fn wigley_projection_and_struct_matches_hydro() {
+    let c = setup(&wigley(), 2, 2400, &[0.5, 0.8], &[180.0]);
+    let t = run_transfer(&c);
+    let p = &t.projection;
+    eprintln!("projection: {p:?}");
+    assert!(p.moved > p.wetted / 10, "{p:?}");
+    let panels = c.mesh.full_hull();
+    let size = panels.iter().map(|q| q.radius).fold(0.0, f64::max);
+    for w in &t.points {
+        let (q, panel) = nearest(&panels, w.evaluation_earth).unwrap();
+        let side = (w.evaluation_earth - q).dot(&panel.normal);
+        assert!(side >= 0.0, "a point stays inside: {side}");
+    }
+    // the FEM and hydro surfaces differ by the sagitta of facets of size ≤ 2·radius on a
+    // hull of beam 10 m: (2·radius)²/(8·R) with R the smallest waterline radius of
+    // curvature of the Wigley section, L²/(8·B/2)... bounded here by 0.1 · panel size
+    assert!(p.max_m < 0.1 * size, "{} vs panel radius {size}", p.max_m);
+    let rows = t.comparison();
+    print_rows("wigley", &rows);
+    assert_nodal_sums(&c, &t);
+    for family in ["A", "B", "Ainf", "Fdiff", "Ffk", "Fexc"] {
+        let w = worst(&rows, family);
+        assert!(w < 0.02, "{family}: {w}");
+    }
+}
+
+/// Frigate: struct = hydro to 2 % (the sum over the heaviest coefficients).
+#[test]
+fn frigate_struct_matches_hydro() {
+    let c = setup(&frigate(), 2, 2400, &[0.6], &[180.0]);
+    let t = run_transfer(&c);
+    eprintln!("projection: {:?}", t.projection);
+    let rows = t.comparison();
+    print_rows("frigate", &rows);
+    assert_nodal_sums(&c, &t);
+    for family in ["A", "B", "Ainf", "Fdiff", "Ffk", "Fexc"] {
+        let w = worst(&rows, family);
+        assert!(w < 0.02, "{family}: {w}");
+    }
+}
+
+/// 1, 2 and 3 Gauss points per direction give the same coefficients (Wigley).
+#[test]
+fn gauss_order_convergence() {
+    let fx = wigley();
+    let mut results = Vec::new();
+    for order in [1, 2, 3] {
+        let c = setup(&fx, order, 600, &[0.6], &[180.0]);
+        results.push(run_transfer(&c).struct_coefficients);
+    }
+    let diag = |k: usize| {
+        let r = &results[k];
+        [
+            r.added_mass[0][2][2],
+            r.damping[0][2][2],
+            r.added_mass[0][4][4],
+            r.damping[0][4][4],
+            r.added_mass_inf[2][2],
+            r.diffraction.get(0, 0, 2).norm(),
+            r.froude_krylov.get(0, 0, 2).norm(),
+            r.diffraction.get(0, 0, 4).norm(),
+        ]
+    };
+    let (d1, d2, d3) = (diag(0), diag(1), diag(2));
+    let mut e12 = 0.0f64;
+    let mut e23 = 0.0f64;
+    for k in 0..d1.len() {
+        e12 = e12.max((d1[k] - d3[k]).abs() / d3[k].abs());
+        e23 = e23.max((d2[k] - d3[k]).abs() / d3[k].abs());
+    }
+    eprintln!("order 1 vs 3: {e12:.2e}; order 2 vs 3: {e23:.2e}");
+    assert!(e23 < 2e-3, "{e23}");
+    assert!(e12 < 1e-2, "{e12}");
+}
+
+// ---------------------------------------------------------------------------------------
+// the file
+
+#[test]
+fn coefficients_file_round_trip() {
+    let c = setup(&barge(), 1, 300, &[0.7], &[180.0, 90.0]);
+    let t = run_transfer(&c);
+    let n = &t.nodal;
+    let mut buf = Vec::new();
+    storage::write(n, Precision::F64, &mut buf).unwrap();
+    assert_eq!(buf.len() as u64, storage::file_size(n, Precision::F64));
+    let back = storage::read(&mut buf.as_slice()).unwrap();
+    assert_eq!(&back, n);
+
+    let mut buf32 = Vec::new();
+    storage::write(n, Precision::F32, &mut buf32).unwrap();
+    assert_eq!(buf32.len() as u64, storage::file_size(n, Precision::F32));
+    let back = storage::read(&mut buf32.as_slice()).unwrap();
+    assert_eq!(back.nodes, n.nodes);
+    let big = n
+        .added_mass
+        .iter()
+        .flatten()
+        .flatten()
+        .flatten()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    for (a, b) in back
+        .added_mass
+        .iter()
+        .flatten()
+        .flatten()
+        .flatten()
+        .zip(n.added_mass.iter().flatten().flatten().flatten())
+    {
+        assert!((a - b).abs() <= 1e-7 * big.max(b.abs() * 10.0));
+    }
+    for (a, b) in back
+        .diffraction
+        .iter()
+        .flatten()
+        .flatten()
+        .flatten()
+        .zip(n.diffraction.iter().flatten().flatten().flatten())
+    {
+        assert!((a - b).norm() <= 1e-6 * b.norm() + 1e-30);
+    }
+
+    // damaged files are errors, not panics
+    let short = &buf[..buf.len() - 5];
+    assert!(matches!(
+        storage::read(&mut &short[..]),
+        Err(StorageError::Truncated { .. })
+    ));
+    let mut bad = buf.clone();
+    bad[0] = b'X';
+    assert!(matches!(
+        storage::read(&mut bad.as_slice()),
+        Err(StorageError::BadMagic)
+    ));
+    let mut bad = buf.clone();
+    bad[8] = 9;
+    assert!(matches!(
+        storage::read(&mut bad.as_slice()),
+        Err(StorageError::Version { found: 9 })
+    ));
+    assert!(storage::read(&mut &buf[..30]).is_err());
+}
