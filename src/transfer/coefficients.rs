@@ -153,8 +153,8 @@ pub fn compare(s: &RigidCoefficients, h: &RigidCoefficients) -> Vec<ComparisonRo
                 let mut diff = 0.0f64;
                 for w in 0..nw {
                     let (a, b) = f(w, i);
-                    scale = scale.max(b.abs());
-                    diff = diff.max((a - b).abs());
+                    scale = nan_max(scale, b.abs());
+                    diff = nan_max(diff, (a - b).abs());
                 }
                 (scale, diff)
             })
@@ -170,7 +170,7 @@ pub fn compare(s: &RigidCoefficients, h: &RigidCoefficients) -> Vec<ComparisonRo
         (0..6)
             .map(|i| {
                 let b = h.added_mass_inf[i][i];
-                (b.abs(), (s.added_mass_inf[i][i] - b).abs())
+                (b.abs(), nan_max(0.0, (s.added_mass_inf[i][i] - b).abs()))
             })
             .collect(),
     );
@@ -182,8 +182,8 @@ pub fn compare(s: &RigidCoefficients, h: &RigidCoefficients) -> Vec<ComparisonRo
                 for w in 0..nw {
                     for b in 0..nb {
                         let (x, y) = f(w, b, j);
-                        scale = scale.max(y.norm());
-                        diff = diff.max((x - y).norm());
+                        scale = nan_max(scale, y.norm());
+                        diff = nan_max(diff, (x - y).norm());
                     }
                 }
                 (scale, diff)
@@ -217,12 +217,25 @@ pub fn compare(s: &RigidCoefficients, h: &RigidCoefficients) -> Vec<ComparisonRo
                 name,
                 scale,
                 max_diff: diff,
-                rel: if scale > 0.0 { diff / scale } else { 0.0 },
+                rel: if scale > 0.0 || scale.is_nan() {
+                    diff / scale
+                } else {
+                    diff
+                },
                 significant: scale > 1e-3 * top && scale > 0.0,
             });
         }
     }
     rows
+}
+
+/// The larger of two numbers, NaN if either is (a NaN must show in the comparison).
+fn nan_max(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
 }
 
 /// Everything a transfer returns.
@@ -435,8 +448,7 @@ fn run(
                     let pot = src.point_potentials(p.evaluation_earth);
                     let x = p.evaluation_earth;
                     // shape-weighted normals of the nodes (model frame)
-                    let wn: Vec<Vector3<f64>> =
-                        p.shape.iter().map(|s| n_model * (s * w)).collect();
+                    let wn: Vec<Vector3<f64>> = p.shape.iter().map(|s| n_model * (s * w)).collect();
                     for i in 0..6 {
                         let phi = pot.radiation_inf[i];
                         for a in 0..na {

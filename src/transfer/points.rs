@@ -6,7 +6,10 @@
 //! panels inside the body the hydro mesh closes, where the potential of the source
 //! distribution has no meaning as the flow's. Such a point is moved to the nearest point
 //! of the nearest hydro panel, a hair outside it (along that panel's normal by
-//! [`OUTSIDE_OFFSET`] times its radius). "Inside" is decided by the nearest panel: the
+//! [`OUTSIDE_OFFSET`] times its radius). So is a point that lies on the hydro surface or
+//! closer to it than that offset (the FEM and hydro surfaces coincide on flat plates):
+//! the flat-panel integrals of the Rankine term are singular in the plane of a panel on
+//! the lines of its edges, where FEM Gauss points of a structured mesh often fall. "Inside" is decided by the nearest panel: the
 //! point lies behind it (`(x − q)·n < 0`, `q` its nearest point on that panel, `n` the
 //! panel's outward normal).
 //!
@@ -121,7 +124,11 @@ pub fn wetted_points(
     let mut count = 0;
     for (fi, f) in hull.faces.iter().enumerate() {
         count += f.gauss.len();
-        let z: Vec<f64> = f.points_model.iter().map(|p| position.to_earth(p).z).collect();
+        let z: Vec<f64> = f
+            .points_model
+            .iter()
+            .map(|p| position.to_earth(p).z)
+            .collect();
         let cut = z.iter().any(|&z| z < 0.0) && z.iter().any(|&z| z > 0.0);
         let refined = if cut && options.waterline_subdivisions > 1 {
             subdivided_rule(f, options.waterline_subdivisions)
@@ -152,7 +159,7 @@ pub fn wetted_points(
         .into_par_iter()
         .map(|(face, q, x)| {
             let evaluation_earth = match nearest(panels, x) {
-                Some((q, p)) if (x - q).dot(&p.normal) < 0.0 => {
+                Some((q, p)) if (x - q).dot(&p.normal) < OUTSIDE_OFFSET * p.radius => {
                     q + p.normal * (OUTSIDE_OFFSET * p.radius)
                 }
                 _ => x,
@@ -207,7 +214,11 @@ fn subdivided_rule(f: &HullFace, s: usize) -> Option<Vec<RulePoint>> {
     let geometry = if f.nodes.len() == full.nodes() {
         full
     } else if f.nodes.len() == k {
-        if k == 3 { Geometry::Tri3 } else { Geometry::Quad4 }
+        if k == 3 {
+            Geometry::Tri3
+        } else {
+            Geometry::Quad4
+        }
     } else {
         return None;
     };
