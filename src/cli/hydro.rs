@@ -17,11 +17,14 @@ use seaload::bem::panel::Panel;
 use seaload::bem::results::{HydroResults, Hydrostatics as BemHydrostatics};
 use seaload::bem::solve::{BodyDynamics, SolveOptions, solve};
 use seaload::bem::{database, wamit};
-use seaload::hull::{HullOptions, Selection, extract_hull};
+use seaload::hull::{Hull, HullOptions, Selection, extract_hull};
 use seaload::hydromesh::{
     HydroMesh, MeshOptions, PanelSize, Symmetry as MeshSymmetry, build_mesh, read_mesh,
 };
-use seaload::hydrostatics::{BalanceError, BalanceOptions, Surface, TriSurface, balance};
+use seaload::hydrostatics::{
+    BalanceError, BalanceOptions, FloatingPosition, Surface, TriSurface, balance,
+};
+use seaload::transfer::{Transfer, TransferOptions, storage, transfer, write_projection_vtu};
 use seaload::model::mass::mass_model;
 
 /// Arguments of `hydro`.
@@ -103,6 +106,26 @@ pub struct HydroArgs {
     /// Print the whole database as JSON (SI units) on stdout.
     #[arg(long)]
     json: bool,
+    /// Model only: also transfer the pressures to the FEM mesh (issue 8): nodal force
+    /// coefficients at the wetted nodes and the rigid-body coefficients integrated over
+    /// the FEM mesh, compared with the hydro mesh's in the summary.
+    #[arg(long, conflicts_with = "mesh")]
+    transfer: bool,
+    /// The nodal coefficients file (binary, formats/transfer.md). Default with --output
+    /// OUT: OUT with the extension `.transfer.bin`.
+    #[arg(long, value_name = "FILE", requires = "transfer")]
+    transfer_output: Option<PathBuf>,
+    /// Store the nodal coefficients in f64 (bit-exact) instead of f32 (half the size).
+    #[arg(long, requires = "transfer")]
+    transfer_f64: bool,
+    /// Write the wetted Gauss points and their projection out of the hydro mesh (`moved`
+    /// vectors) as a ParaView file.
+    #[arg(long, value_name = "FILE.vtu", requires = "transfer")]
+    transfer_vtu: Option<PathBuf>,
+    /// Model only: Gauss points per direction on quadrilaterals (1 to 5; triangles get
+    /// 1, 3, 6, 7, 7 points) for the transfer.
+    #[arg(long, value_name = "N", default_value_t = 2)]
+    gauss: usize,
 }
 
 /// What to solve, every flag checked.
@@ -117,6 +140,15 @@ struct Job {
     symmetry: bool,
     output: Option<PathBuf>,
     wamit: Option<(PathBuf, f64)>,
+    transfer: Option<TransferJob>,
+    gauss: usize,
+}
+
+/// What to do with the transfer.
+struct TransferJob {
+    output: Option<PathBuf>,
+    precision: storage::Precision,
+    vtu: Option<PathBuf>,
 }
 
 enum Source {
@@ -307,7 +339,26 @@ fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         Source::Mesh(p) => p.clone(),
     };
     let wamit = args.wamit.clone().map(|p| (p, args.wamit_ulen));
+    if !(1..=5).contains(&args.gauss) {
+        return Err(bad("--gauss", &args.gauss.to_string(), "use 1 to 5"));
+    }
+    let transfer = args.transfer.then(|| TransferJob {
+        output: args
+            .transfer_output
+            .clone()
+            .or_else(|| args.output.as_ref().map(|o| o.with_extension("transfer.bin"))),
+        precision: if args.transfer_f64 {
+            storage::Precision::F64
+        } else {
+            storage::Precision::F32
+        },
+        vtu: args.transfer_vtu.clone(),
+    });
     let mut outputs: Vec<PathBuf> = args.output.iter().cloned().collect();
+    if let Some(t) = &transfer {
+        outputs.extend(t.output.iter().cloned());
+        outputs.extend(t.vtu.iter().cloned());
+    }
     if let Some((prefix, _)) = &wamit {
         outputs.extend(wamit::paths(prefix));
     }
@@ -330,6 +381,8 @@ fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         symmetry,
         output: args.output.clone(),
         wamit,
+        transfer,
+        gauss: args.gauss,
     })
 }
 
@@ -417,6 +470,8 @@ fn to_array(m: &Matrix6<f64>) -> [[f64; 6]; 6] {
 
 struct Prepared {
     mesh: BemMesh,
+    /// A model's hull and balanced position (for the transfer).
+    fem: Option<(Hull, FloatingPosition)>,
     center: Point3<f64>,
     dynamics: Option<BodyDynamics>,
     name: String,
@@ -436,7 +491,8 @@ fn prepare_model(
         &model,
         &HullOptions {
             selection,
-            ..HullOptions::default()
+            quad_order: job.gauss,
+            tri_points: [1, 3, 6, 7, 7][job.gauss.clamp(1, 5) - 1],
         },
     )
     .map_err(|e| CliError::input(format!("error: {file}: {e}")))?;
@@ -525,6 +581,7 @@ fn prepare_model(
     let mesh = bem_mesh(&built.mesh, &file, job.symmetry, &center)?;
     Ok(Prepared {
         mesh,
+        fem: Some((hull, position)),
         center,
         dynamics: Some(BodyDynamics {
             mass_matrix: to_array(&mass_earth),
@@ -580,6 +637,7 @@ fn prepare_mesh(path: &Path, job: &Job) -> Result<Prepared, CliError> {
     let bem = bem_mesh(&mesh, &name, job.symmetry, &center)?;
     Ok(Prepared {
         mesh: bem,
+        fem: None,
         center,
         dynamics: None,
         name,
@@ -655,6 +713,48 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
             writeln!(err, "warning: hydro: {w}")?;
         }
     }
+    drop(err);
+    let transferred = match (&job.transfer, &prepared.fem) {
+        (Some(tj), Some((hull, position))) => {
+            let bar = progress_reporter(!cli.quiet && !cli.no_progress);
+            if let Some(b) = &bar {
+                b.set_message("transfer: faces");
+            }
+            let report = |done: usize, total: usize| {
+                if let Some(b) = &bar {
+                    b.set_length(total as u64);
+                    b.set_position(done as u64);
+                }
+            };
+            let started = std::time::Instant::now();
+            let t = transfer(
+                hull,
+                position,
+                &prepared.mesh,
+                &solution,
+                &TransferOptions {
+                    threads: cli.threads.unwrap_or(0),
+                    ..TransferOptions::default()
+                },
+                &report,
+            )
+            .map_err(|e| CliError::input(format!("error: {}: transfer: {e}", prepared.name)))?;
+            if let Some(b) = &bar {
+                b.finish_and_clear();
+            }
+            let seconds = started.elapsed().as_secs_f64();
+            if let Some(path) = &tj.output {
+                write_atomically(path, |w| {
+                    storage::write(&t.nodal, tj.precision, w).map_err(std::io::Error::other)
+                })?;
+            }
+            if let Some(path) = &tj.vtu {
+                write_atomically(path, |w| write_projection_vtu(&t.points, w))?;
+            }
+            Some((t, seconds))
+        }
+        _ => None,
+    };
     let results = &solution.results;
     if let Some(path) = &job.output {
         write_atomically(path, |w| database::write(results, w))?;
@@ -673,8 +773,60 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
         write_json(&mut out, results)?;
     } else if !cli.quiet {
         summary(&mut out, &prepared.name, results, &job, elapsed)?;
+        if let (Some((t, seconds)), Some(tj)) = (&transferred, &job.transfer) {
+            transfer_summary(&mut out, t, tj, *seconds)?;
+        }
     }
     Ok(Exit::Ok)
+}
+
+fn transfer_summary(
+    out: &mut impl Write,
+    t: &Transfer,
+    tj: &TransferJob,
+    seconds: f64,
+) -> Result<(), CliError> {
+    let p = &t.projection;
+    writeln!(
+        out,
+        "transfer: {} wetted of {} Gauss points on {} elements, {} nodes, {seconds:.1} s",
+        p.wetted, p.gauss_points, t.wetted_faces, t.nodal.nodes.len()
+    )?;
+    writeln!(
+        out,
+        "projection out of the hydro mesh: {} points moved, max {:.3e} m, mean {:.3e} m (over moved), {:.3e} m (over wetted)",
+        p.moved, p.max_m, p.mean_moved_m, p.mean_wetted_m
+    )?;
+    writeln!(
+        out,
+        "nodal coefficients: {:.1} MB in memory, {:.1} MB on file ({:?})",
+        t.nodal.memory_bytes() as f64 / 1e6,
+        storage::file_size(&t.nodal, tj.precision) as f64 / 1e6,
+        tj.precision
+    )?;
+    writeln!(
+        out,
+        "{:>8} {:>12} {:>12} {:>10}   struct (FEM mesh) vs hydro (panel mesh), over all ω and headings",
+        "coef", "|hydro| max", "|diff| max", "rel"
+    )?;
+    for r in t.comparison() {
+        writeln!(
+            out,
+            "{:>8} {:>12.4e} {:>12.4e} {:>10.2e}{}",
+            r.name,
+            r.scale,
+            r.max_diff,
+            r.rel,
+            if r.significant { "" } else { "   (negligible term)" }
+        )?;
+    }
+    if let Some(path) = &tj.output {
+        writeln!(out, "nodal coefficients -> {}", path.display())?;
+    }
+    if let Some(path) = &tj.vtu {
+        writeln!(out, "projection -> {}", path.display())?;
+    }
+    Ok(())
 }
 
 fn summary(
