@@ -17,6 +17,7 @@ use rayon::prelude::*;
 use std::f64::consts::PI;
 
 use crate::bem::green::rankine::{rankine_panel, rankine_panel_image};
+use crate::bem::green::wave_deep::wave_deep;
 use crate::bem::kernel::{C64, DeepWater, WaveGreen, surface_log_at, surface_log_integral};
 use crate::bem::solve::SourceStrengths;
 
@@ -169,9 +170,22 @@ impl SourceStrengths {
         let n = self.panels.len();
         let mut direct = Vec::with_capacity(n);
         let mut image = Vec::with_capacity(n);
-        for p in &self.panels {
+        // the free-surface logarithm `c ln(k d)` with `c = −2k`: its integral over a near
+        // panel minus its one-point value is `c (∫ ln d dS − A ln d_c)` (the `ln k` parts
+        // cancel, the quadrature's weights summing to the area), so the bracket is
+        // computed once for all frequencies: (panel, bracket) for the near panels
+        let mut near_log: Vec<(usize, f64)> = Vec::new();
+        for (b, p) in self.panels.iter().enumerate() {
             direct.push(rankine_panel(p, x).potential);
             image.push(rankine_panel_image(p, x).potential);
+            if self.surface_log {
+                let img = Point3::new(p.centroid.x, p.centroid.y, -p.centroid.z);
+                let lim = 7.0 * p.radius;
+                if (x - img).norm_squared() < lim * lim {
+                    let (v, _) = surface_log_integral(p, x, 1.0, 1.0);
+                    near_log.push((b, v - surface_log_at(x, p.centroid, 1.0, 1.0).0 * p.area));
+                }
+            }
         }
         let c = -1.0 / (4.0 * PI);
         let mut radiation_inf = [0.0; 6];
@@ -192,22 +206,20 @@ impl SourceStrengths {
                 k,
                 surface_log: self.surface_log,
             };
-            let log = if k > 0.0 { green.surface_log() } else { None };
             for (b, p) in self.panels.iter().enumerate() {
                 let mut s = C64::new(direct[b] + image[b], 0.0);
                 if k > 0.0 {
-                    let (g, _) = green.eval(x, p.centroid);
-                    s += g * p.area;
-                    if let Some((cl, kk)) = log {
-                        let img = Point3::new(p.centroid.x, p.centroid.y, -p.centroid.z);
-                        let lim = 7.0 * p.radius;
-                        if (x - img).norm_squared() < lim * lim {
-                            let (v, _) = surface_log_integral(p, x, cl, kk);
-                            s += v - surface_log_at(x, p.centroid, cl, kk).0 * p.area;
-                        }
-                    }
+                    let rh = (x.x - p.centroid.x).hypot(x.y - p.centroid.y);
+                    s += wave_deep(rh, x.z + p.centroid.z, k).g * p.area;
                 }
                 row[b] = s * c;
+            }
+            if k > 0.0
+                && let Some((cl, _)) = green.surface_log()
+            {
+                for &(b, bracket) in &near_log {
+                    row[b] += C64::new(c * cl * bracket, 0.0);
+                }
             }
             radiation.push(std::array::from_fn(|m| dot(&row, &self.radiation[iw][m])));
             diffraction.push(

@@ -24,8 +24,8 @@ use seaload::hydromesh::{
 use seaload::hydrostatics::{
     BalanceError, BalanceOptions, FloatingPosition, Surface, TriSurface, balance,
 };
-use seaload::transfer::{Transfer, TransferOptions, storage, transfer, write_projection_vtu};
 use seaload::model::mass::mass_model;
+use seaload::transfer::{Transfer, TransferOptions, storage, transfer, write_projection_vtu};
 
 /// Arguments of `hydro`.
 #[derive(Debug, clap::Args)]
@@ -343,10 +343,11 @@ fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         return Err(bad("--gauss", &args.gauss.to_string(), "use 1 to 5"));
     }
     let transfer = args.transfer.then(|| TransferJob {
-        output: args
-            .transfer_output
-            .clone()
-            .or_else(|| args.output.as_ref().map(|o| o.with_extension("transfer.bin"))),
+        output: args.transfer_output.clone().or_else(|| {
+            args.output
+                .as_ref()
+                .map(|o| o.with_extension("transfer.bin"))
+        }),
         precision: if args.transfer_f64 {
             storage::Precision::F64
         } else {
@@ -790,7 +791,10 @@ fn transfer_summary(
     writeln!(
         out,
         "transfer: {} wetted of {} Gauss points on {} elements, {} nodes, {seconds:.1} s",
-        p.wetted, p.gauss_points, t.wetted_faces, t.nodal.nodes.len()
+        p.wetted,
+        p.gauss_points,
+        t.wetted_faces,
+        t.nodal.nodes.len()
     )?;
     writeln!(
         out,
@@ -817,7 +821,11 @@ fn transfer_summary(
             r.scale,
             r.max_diff,
             r.rel,
-            if r.significant { "" } else { "   (negligible term)" }
+            if r.significant {
+                ""
+            } else {
+                "   (negligible term)"
+            }
         )?;
     }
     if let Some(path) = &tj.output {

@@ -15,10 +15,10 @@
 //!
 //! An element cut by the waterline would be integrated badly by its own Gauss rule with
 //! the dry points dropped (the integrand jumps to zero inside the element): such an
-//! element gets the same rule on each of `s × s` sub-cells of its reference domain
-//! ([`PointOptions::waterline_subdivisions`]), its dry sub-points dropped, so that the
-//! error of the cut falls as `1/s` and the wet part is integrated to the order of the
-//! rule. Elements wholly below (or above) the waterline keep the hull's Gauss points.
+//! element gets the same rule on the cells of a quadtree of its reference domain refined
+//! towards the waterline ([`PointOptions::waterline_levels`]), so that the wet part is
+//! integrated to the order of the rule except in a band of cells of size `2^−levels`
+//! along the waterline. Elements wholly below (or above) the waterline keep the hull's Gauss points.
 //!
 //! Only the evaluation point moves. The lever arm of the moments, the normal and the
 //! weight stay those of the FEM Gauss point, so that nodal forces and the rigid-body
@@ -40,15 +40,16 @@ pub const OUTSIDE_OFFSET: f64 = 1e-6;
 /// Options of [`wetted_points`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PointOptions {
-    /// Sub-cells per direction of the reference domain for elements cut by the waterline
-    /// (1: the hull's Gauss points with the dry ones dropped; default 8).
-    pub waterline_subdivisions: usize,
+    /// Levels of the quadtree refinement of elements cut by the waterline (0: the hull's
+    /// Gauss points with the dry ones dropped; default 3: cells down to 1/8 of the
+    /// element along the waterline, some 10× the points of an uncut element).
+    pub waterline_levels: usize,
 }
 
 impl Default for PointOptions {
     fn default() -> Self {
         PointOptions {
-            waterline_subdivisions: 8,
+            waterline_levels: 3,
         }
     }
 }
@@ -130,8 +131,8 @@ pub fn wetted_points(
             .map(|p| position.to_earth(p).z)
             .collect();
         let cut = z.iter().any(|&z| z < 0.0) && z.iter().any(|&z| z > 0.0);
-        let refined = if cut && options.waterline_subdivisions > 1 {
-            subdivided_rule(f, options.waterline_subdivisions)
+        let refined = if cut && options.waterline_levels > 0 {
+            subdivided_rule(f, options.waterline_levels, &|p| position.to_earth(p).z)
         } else {
             None
         };
@@ -199,10 +200,91 @@ pub fn wetted_points(
     (points, stats)
 }
 
-/// The face's own rule repeated on `s × s` sub-cells of its reference domain, or `None`
-/// when the face's geometry cannot be rebuilt (a quadratic element with only some of its
-/// mid-side nodes, a rule the hull does not use).
-fn subdivided_rule(f: &HullFace, s: usize) -> Option<Vec<RulePoint>> {
+/// A cell of the reference domain: a square `[c ± h]²` of the quadrilateral's
+/// `[−1, 1]²`, or a triangle of the reference triangle (three vertices).
+#[derive(Clone, Copy)]
+enum Cell {
+    Quad { c: [f64; 2], h: f64 },
+    Tri { v: [[f64; 2]; 3] },
+}
+
+impl Cell {
+    fn corners(&self) -> Vec<[f64; 2]> {
+        match *self {
+            Cell::Quad { c, h } => vec![
+                [c[0] - h, c[1] - h],
+                [c[0] + h, c[1] - h],
+                [c[0] + h, c[1] + h],
+                [c[0] - h, c[1] + h],
+            ],
+            Cell::Tri { v } => v.to_vec(),
+        }
+    }
+
+    fn children(&self) -> [Cell; 4] {
+        match *self {
+            Cell::Quad { c, h } => {
+                let g = 0.5 * h;
+                [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].map(|(sx, sy)| Cell::Quad {
+                    c: [c[0] + sx * g, c[1] + sy * g],
+                    h: g,
+                })
+            }
+            Cell::Tri { v } => {
+                let m = |a: [f64; 2], b: [f64; 2]| [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+                let (m01, m12, m20) = (m(v[0], v[1]), m(v[1], v[2]), m(v[2], v[0]));
+                [
+                    Cell::Tri {
+                        v: [v[0], m01, m20],
+                    },
+                    Cell::Tri {
+                        v: [m01, v[1], m12],
+                    },
+                    Cell::Tri {
+                        v: [m20, m12, v[2]],
+                    },
+                    Cell::Tri { v: [m12, m20, m01] },
+                ]
+            }
+        }
+    }
+
+    /// The base rule mapped onto the cell.
+    fn rule(&self, base: &[QuadPoint], out: &mut Vec<QuadPoint>) {
+        match *self {
+            Cell::Quad { c, h } => out.extend(base.iter().map(|q| QuadPoint {
+                xi: [c[0] + h * q.xi[0], c[1] + h * q.xi[1], 0.0],
+                w: q.w * h * h,
+            })),
+            Cell::Tri { v } => {
+                let (e1, e2) = (
+                    [v[1][0] - v[0][0], v[1][1] - v[0][1]],
+                    [v[2][0] - v[0][0], v[2][1] - v[0][1]],
+                );
+                let det = (e1[0] * e2[1] - e1[1] * e2[0]).abs();
+                out.extend(base.iter().map(|q| QuadPoint {
+                    xi: [
+                        v[0][0] + q.xi[0] * e1[0] + q.xi[1] * e2[0],
+                        v[0][1] + q.xi[0] * e1[1] + q.xi[1] * e2[1],
+                        0.0,
+                    ],
+                    w: q.w * det,
+                }))
+            }
+        }
+    }
+}
+
+/// The face's own rule on the cells of a quadtree of its reference domain refined
+/// `levels` times towards the waterline: a cell whose corners are all wet keeps the rule,
+/// all dry is dropped, cut is split in four (at the last level its dry points are dropped
+/// later). `None` when the face's geometry cannot be rebuilt (a quadratic element with
+/// only some of its mid-side nodes, a rule the hull does not use).
+fn subdivided_rule(
+    f: &HullFace,
+    levels: usize,
+    z_earth: &dyn Fn(&Point3<f64>) -> f64,
+) -> Option<Vec<RulePoint>> {
     let k = f.corners();
     let full = match f.kind {
         ElementKind::Shear => Geometry::Quad4,
@@ -223,54 +305,52 @@ fn subdivided_rule(f: &HullFace, s: usize) -> Option<Vec<RulePoint>> {
         return None;
     };
     let n_gauss = f.gauss.len();
-    let sub: Vec<QuadPoint> = if k == 3 {
-        let base = triangle_rule(n_gauss)?;
-        let h = 1.0 / s as f64;
-        let mut v = Vec::with_capacity(base.len() * s * s);
-        for i in 0..s {
-            for j in 0..s - i {
-                let (x0, y0) = (i as f64 * h, j as f64 * h);
-                // lower triangle (x0, y0), (x0 + h, y0), (x0, y0 + h)
-                for q in &base {
-                    v.push(QuadPoint {
-                        xi: [x0 + h * q.xi[0], y0 + h * q.xi[1], 0.0],
-                        w: q.w * h * h,
-                    });
-                }
-                // upper triangle (x0 + h, y0), (x0 + h, y0 + h), (x0, y0 + h)
-                if i + j + 1 < s {
-                    for q in &base {
-                        v.push(QuadPoint {
-                            xi: [x0 + h - h * q.xi[1], y0 + h * q.xi[0] + h * q.xi[1], 0.0],
-                            w: q.w * h * h,
-                        });
-                    }
-                }
-            }
-        }
-        v
+    let (base, root) = if k == 3 {
+        (
+            triangle_rule(n_gauss)?,
+            Cell::Tri {
+                v: [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
+            },
+        )
     } else {
         let order = (1..=5).find(|o| o * o == n_gauss)?;
-        let base = quad_rule(order)?;
-        let h = 2.0 / s as f64;
-        let mut v = Vec::with_capacity(base.len() * s * s);
-        for i in 0..s {
-            for j in 0..s {
-                let (cx, cy) = (-1.0 + h * (i as f64 + 0.5), -1.0 + h * (j as f64 + 0.5));
-                for q in &base {
-                    v.push(QuadPoint {
-                        xi: [cx + 0.5 * h * q.xi[0], cy + 0.5 * h * q.xi[1], 0.0],
-                        w: q.w * 0.25 * h * h,
-                    });
-                }
-            }
-        }
-        v
+        (
+            quad_rule(order)?,
+            Cell::Quad {
+                c: [0.0, 0.0],
+                h: 1.0,
+            },
+        )
     };
-    let sign = if f.flipped { -1.0 } else { 1.0 };
     let total = geometry.nodes();
     let mut n = [0.0; 10];
     let mut d = [[0.0; 10]; 3];
+    let map = |xi: [f64; 3], n: &mut [f64; 10], d: &mut [[f64; 10]; 3]| {
+        geometry.eval(xi, n, d);
+        let mut x = Vector3::zeros();
+        for i in 0..total {
+            x += n[i] * f.points_model[i].coords;
+        }
+        Point3::from(x)
+    };
+    let mut sub = Vec::new();
+    let mut stack = vec![(root, 0usize)];
+    while let Some((cell, level)) = stack.pop() {
+        let wet: Vec<bool> = cell
+            .corners()
+            .iter()
+            .map(|c| z_earth(&map([c[0], c[1], 0.0], &mut n, &mut d)) < 0.0)
+            .collect();
+        if wet.iter().all(|&w| !w) && level > 0 {
+            continue;
+        }
+        if wet.iter().all(|&w| w) || level == levels {
+            cell.rule(&base, &mut sub);
+        } else {
+            stack.extend(cell.children().map(|c| (c, level + 1)));
+        }
+    }
+    let sign = if f.flipped { -1.0 } else { 1.0 };
     let mut out = Vec::with_capacity(sub.len());
     for q in sub {
         geometry.eval(q.xi, &mut n, &mut d);
@@ -373,5 +453,88 @@ mod tests {
         assert!((q - Point3::new(1.0, 0.4, 0.0)).norm() < 1e-15);
         let q = closest_on_panel(&p, Point3::new(-1.0, -2.0, 0.5));
         assert!((q - Point3::new(0.0, 0.0, 0.0)).norm() < 1e-15);
+    }
+}
+
+#[cfg(test)]
+mod cut_tests {
+    use super::*;
+    use crate::hull::GaussPoint;
+    use nalgebra::Unit;
+
+    /// A vertical 2 m × 2 m plate (x from 0 to 2, z from −1.3 to 0.7) as a CQUAD4 face
+    /// with the hull's 2 × 2 rule, normal +y.
+    fn plate() -> HullFace {
+        let pts = [
+            Point3::new(0.0, 0.0, -1.3),
+            Point3::new(2.0, 0.0, -1.3),
+            Point3::new(2.0, 0.0, 0.7),
+            Point3::new(0.0, 0.0, 0.7),
+        ];
+        let rule = quad_rule(2).unwrap();
+        let mut n = [0.0; 10];
+        let mut d = [[0.0; 10]; 3];
+        let gauss = rule
+            .iter()
+            .map(|q| {
+                Geometry::Quad4.eval(q.xi, &mut n, &mut d);
+                let x = (0..4).map(|i| pts[i].coords * n[i]).sum::<Vector3<f64>>();
+                GaussPoint {
+                    position_model: Point3::from(x),
+                    normal_model: Unit::new_normalize(Vector3::new(0.0, -1.0, 0.0)),
+                    weight_m2: q.w,
+                    shape: n[..4].to_vec(),
+                }
+            })
+            .collect();
+        HullFace {
+            element: 1,
+            pid: 1,
+            kind: ElementKind::Quad4,
+            nodes: vec![1, 2, 3, 4],
+            points_model: pts.to_vec(),
+            flipped: false,
+            gauss,
+        }
+    }
+
+    /// The wet area (2 × 1.3 = 2.6 m²) and its first moment about z = 0 (∫ z dA =
+    /// −2 · 1.3²/2 = −1.69 m³) of a plate cut by the waterline: the refined rule converges
+    /// to them with the levels, the hull's own points (dry ones dropped) are far off.
+    #[test]
+    fn cut_element_integrates_the_wet_part() {
+        let f = plate();
+        let sums = |levels: usize| {
+            let rule = subdivided_rule(&f, levels, &|p| p.z).unwrap();
+            let wet: Vec<&RulePoint> = rule.iter().filter(|q| q.position_model.z < 0.0).collect();
+            let area: f64 = wet.iter().map(|q| q.weight_m2).sum();
+            let moment: f64 = wet.iter().map(|q| q.weight_m2 * q.position_model.z).sum();
+            let shapes: f64 = wet
+                .iter()
+                .map(|q| q.weight_m2 * q.shape.iter().sum::<f64>())
+                .sum();
+            assert!((shapes - area).abs() < 1e-12);
+            (area, moment)
+        };
+        let (a0, _) = sums(0);
+        let (a4, m4) = sums(4);
+        let (a6, m6) = sums(6);
+        assert!((a0 - 2.6).abs() > 0.3, "{a0}");
+        assert!(
+            (a4 - 2.6).abs() < 0.05 && (m4 + 1.69).abs() < 0.02,
+            "{a4} {m4}"
+        );
+        assert!(
+            (a6 - 2.6).abs() < (a4 - 2.6).abs() && (a6 - 2.6).abs() < 0.01,
+            "{a6}"
+        );
+        assert!((m6 + 1.69).abs() < 0.01, "{m6}");
+        // the full element (every point, wet or dry) keeps the element's area
+        let all: f64 = subdivided_rule(&f, 3, &|p| p.z - 10.0)
+            .unwrap()
+            .iter()
+            .map(|q| q.weight_m2)
+            .sum();
+        assert!((all - 4.0).abs() < 1e-12, "{all}");
     }
 }
