@@ -22,11 +22,14 @@
 //! balance; [`hydromesh`] builds the hydrodynamic panel mesh from transverse sections of
 //! the hull at its floating position (earth frame) and reads and writes mesh files (GDF,
 //! Nemoh, STL); [`bem`] solves the linear radiation/diffraction problem on a panel mesh
-//! (added mass, damping, excitation, RAOs, field pressures); [`loads`] builds balanced
+//! (added mass, damping, excitation, RAOs, field pressures); [`transfer`] evaluates the
+//! solution's pressures at the wetted FEM Gauss points and integrates them into nodal
+//! force coefficients per mode, frequency and heading (and the rigid-body coefficients of
+//! the FEM mesh, to compare with the hydro mesh's); [`loads`] builds balanced
 //! load cases, chooses a determinate support, writes load decks and checks any deck's
 //! equilibrium; [`report`] writes files for viewing (`hull.vtu`, `mesh.vtu`). Modules
 //! depend one way: [`units`], [`source`] → [`model`] → ([`bdf`], [`inp`]) → [`hull`] →
-//! [`hydrostatics`] → [`hydromesh`] → [`bem`] → [`timedomain`] → [`loads`] → [`report`]
+//! [`hydrostatics`] → [`hydromesh`] → [`bem`] → [`transfer`] → [`timedomain`] → [`loads`] → [`report`]
 //! → `cli` (in the
 //! binary). Nothing in the library prints.
 //!

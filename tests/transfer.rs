@@ -588,3 +588,69 @@ fn coefficients_file_round_trip() {
     ));
     assert!(storage::read(&mut &buf[..30]).is_err());
 }
+
+// ---------------------------------------------------------------------------------------
+// the command line
+
+/// `seaload hydro fixtures/barge.bdf --transfer`: the summary's comparison table (every
+/// coefficient, with the struct-vs-hydro difference under 10 % on a 300-panel mesh for the
+/// heave and pitch terms), the coefficients file read back with the nodal sums equal to
+/// the database's heave added mass within the table's difference, the projection file;
+/// `--transfer` with `--mesh` is a usage error.
+#[test]
+fn cli_hydro_transfer() {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("seaload-transfer-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let db = dir.join("barge.hydro.json");
+    let vtu = dir.join("proj.vtu");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_seaload"))
+        .current_dir(&root)
+        .args(["--no-progress", "hydro", "fixtures/barge.bdf", "--omega", "0.6"])
+        .args(["--heading", "180,135", "--panels", "300", "--transfer", "-o"])
+        .arg(&db)
+        .arg("--transfer-vtu")
+        .arg(&vtu)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("struct (FEM mesh) vs hydro"), "{text}");
+    for name in ["A33", "B55", "Ainf33", "Fdiff3", "Ffk5", "Fexc1"] {
+        let line = text
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(name))
+            .unwrap_or_else(|| panic!("no row {name}: {text}"));
+        if ["A33", "B55", "Ainf33", "Fdiff3", "Ffk5"].contains(&name) {
+            let rel: f64 = line.split_whitespace().nth(3).unwrap().parse().unwrap();
+            assert!(rel < 0.1, "{line}");
+        }
+    }
+    let results = seaload::bem::database::read(&db).unwrap();
+    let bin = dir.join("barge.hydro.transfer.bin");
+    let nodal = storage::read(&mut std::io::BufReader::new(std::fs::File::open(&bin).unwrap()))
+        .unwrap();
+    assert_eq!(nodal.omega_rad_s, results.omega);
+    assert_eq!(nodal.heading_deg, results.heading_deg);
+    assert!(!nodal.nodes.is_empty());
+    // heave added mass: nodal sum (level barge: model z = earth z) against the database
+    let a33: f64 = (0..nodal.len()).map(|k| nodal.added_mass[0][k][2][2]).sum();
+    let h33 = results.added_mass[0][2][2];
+    assert!((a33 - h33).abs() < 0.1 * h33, "{a33} vs {h33}");
+    let v = std::fs::read_to_string(&vtu).unwrap();
+    assert!(v.contains(r#"Name="moved""#));
+
+    let gdf = dir.join("none.gdf");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_seaload"))
+        .args(["hydro", "--mesh"])
+        .arg(&gdf)
+        .args(["--omega", "1", "--transfer"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
