@@ -238,6 +238,19 @@ fn capytaine_pressure_error(surface_log: bool) -> f64 {
         .iter()
         .map(|&x| sol.sources.point_potentials(x))
         .collect();
+    // the all-frequency routine (Rankine parts and the logarithm's bracket once per
+    // point) gives the per-frequency routine's values (influence rows) to round-off
+    for iw in 0..omegas.len() {
+        let f = sol.sources.field_potentials(iw, &points);
+        for (k, p) in pots.iter().enumerate() {
+            for m in 0..6 {
+                let (a, b) = (p.radiation[iw][m], f.radiation[m][k]);
+                assert!((a - b).norm() <= 1e-11 * b.norm().max(1e-3), "{a} {b}");
+            }
+            let (a, b) = (p.diffraction[iw][0], f.diffraction[0][k]);
+            assert!((a - b).norm() <= 1e-11 * b.norm(), "{a} {b}");
+        }
+    }
     let dofs = ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"];
     let mut worst = 0.0f64;
     for (iw, case) in cases.iter().enumerate() {
@@ -606,8 +619,21 @@ fn cli_hydro_transfer() {
     let vtu = dir.join("proj.vtu");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_seaload"))
         .current_dir(&root)
-        .args(["--no-progress", "hydro", "fixtures/barge.bdf", "--omega", "0.6"])
-        .args(["--heading", "180,135", "--panels", "300", "--transfer", "-o"])
+        .args([
+            "--no-progress",
+            "hydro",
+            "fixtures/barge.bdf",
+            "--omega",
+            "0.6",
+        ])
+        .args([
+            "--heading",
+            "180,135",
+            "--panels",
+            "300",
+            "--transfer",
+            "-o",
+        ])
         .arg(&db)
         .arg("--transfer-vtu")
         .arg(&vtu)
@@ -632,8 +658,10 @@ fn cli_hydro_transfer() {
     }
     let results = seaload::bem::database::read(&db).unwrap();
     let bin = dir.join("barge.hydro.transfer.bin");
-    let nodal = storage::read(&mut std::io::BufReader::new(std::fs::File::open(&bin).unwrap()))
-        .unwrap();
+    let nodal = storage::read(&mut std::io::BufReader::new(
+        std::fs::File::open(&bin).unwrap(),
+    ))
+    .unwrap();
     assert_eq!(nodal.omega_rad_s, results.omega);
     assert_eq!(nodal.heading_deg, results.heading_deg);
     assert!(!nodal.nodes.is_empty());

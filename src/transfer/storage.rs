@@ -287,59 +287,14 @@ pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
         }
         positions_model.push(p);
     }
-    let mut real = |what: &'static str| -> Result<f64, StorageError> {
-        Ok(match precision {
-            Precision::F32 => f32::from_le_bytes(take::<4>(input, what)?) as f64,
-            Precision::F64 => f64::from_le_bytes(take::<8>(input, what)?),
-        })
-    };
-    let mut modes = |what: &'static str| -> Result<[[f64; 3]; 6], StorageError> {
-        let mut m = [[0.0; 3]; 6];
-        for v in m.iter_mut().flatten() {
-            *v = real(what)?;
-        }
-        Ok(m)
-    };
+    let mut r = Numbers { input, precision };
     let added_mass_inf = (0..n)
-        .map(|_| modes("added_mass_inf"))
+        .map(|_| r.modes("added_mass_inf"))
         .collect::<Result<Vec<_>, _>>()?;
-    let mut per_freq = |what: &'static str| -> Result<Vec<Vec<[[f64; 3]; 6]>>, StorageError> {
-        (0..nw)
-            .map(|_| (0..n).map(|_| modes(what)).collect::<Result<Vec<_>, _>>())
-            .collect()
-    };
-    let added_mass = per_freq("added_mass")?;
-    let damping = per_freq("damping")?;
-    drop(per_freq);
-    let mut real = |what: &'static str| -> Result<f64, StorageError> {
-        Ok(match precision {
-            Precision::F32 => f32::from_le_bytes(take::<4>(input, what)?) as f64,
-            Precision::F64 => f64::from_le_bytes(take::<8>(input, what)?),
-        })
-    };
-    let mut forces = |what: &'static str| -> Result<Vec<Vec<Vec<[C64; 3]>>>, StorageError> {
-        let mut out = Vec::with_capacity(nw);
-        for _ in 0..nw {
-            let mut w = Vec::with_capacity(nb);
-            for _ in 0..nb {
-                let mut b = Vec::with_capacity(n);
-                for _ in 0..n {
-                    let mut f = [C64::new(0.0, 0.0); 3];
-                    for z in &mut f {
-                        let re = real(what)?;
-                        let im = real(what)?;
-                        *z = C64::new(re, im);
-                    }
-                    b.push(f);
-                }
-                w.push(b);
-            }
-            out.push(w);
-        }
-        Ok(out)
-    };
-    let diffraction = forces("diffraction")?;
-    let froude_krylov = forces("froude_krylov")?;
+    let added_mass = r.per_frequency(nw, n, "added_mass")?;
+    let damping = r.per_frequency(nw, n, "damping")?;
+    let diffraction = r.forces(nw, nb, n, "diffraction")?;
+    let froude_krylov = r.forces(nw, nb, n, "froude_krylov")?;
     Ok(NodalCoefficients {
         nodes,
         omega_rad_s: h.omega_rad_s,
@@ -352,4 +307,66 @@ pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
         diffraction,
         froude_krylov,
     })
+}
+
+/// The coefficient numbers of a file, in its precision.
+struct Numbers<'a, R: Read> {
+    input: &'a mut R,
+    precision: Precision,
+}
+
+impl<R: Read> Numbers<'_, R> {
+    fn real(&mut self, what: &'static str) -> Result<f64, StorageError> {
+        Ok(match self.precision {
+            Precision::F32 => f32::from_le_bytes(take::<4>(self.input, what)?) as f64,
+            Precision::F64 => f64::from_le_bytes(take::<8>(self.input, what)?),
+        })
+    }
+
+    fn modes(&mut self, what: &'static str) -> Result<[[f64; 3]; 6], StorageError> {
+        let mut m = [[0.0; 3]; 6];
+        for v in m.iter_mut().flatten() {
+            *v = self.real(what)?;
+        }
+        Ok(m)
+    }
+
+    fn per_frequency(
+        &mut self,
+        nw: usize,
+        n: usize,
+        what: &'static str,
+    ) -> Result<Vec<Vec<[[f64; 3]; 6]>>, StorageError> {
+        (0..nw)
+            .map(|_| (0..n).map(|_| self.modes(what)).collect())
+            .collect()
+    }
+
+    fn forces(
+        &mut self,
+        nw: usize,
+        nb: usize,
+        n: usize,
+        what: &'static str,
+    ) -> Result<Vec<Vec<Vec<[C64; 3]>>>, StorageError> {
+        let mut out = Vec::with_capacity(nw);
+        for _ in 0..nw {
+            let mut w = Vec::with_capacity(nb);
+            for _ in 0..nb {
+                let mut b = Vec::with_capacity(n);
+                for _ in 0..n {
+                    let mut f = [C64::new(0.0, 0.0); 3];
+                    for z in &mut f {
+                        let re = self.real(what)?;
+                        let im = self.real(what)?;
+                        *z = C64::new(re, im);
+                    }
+                    b.push(f);
+                }
+                w.push(b);
+            }
+            out.push(w);
+        }
+        Ok(out)
+    }
 }
