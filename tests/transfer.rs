@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Point3};
 use seaload::bem::kernel::C64;
-use seaload::bem::mesh::{BemMesh, Symmetry};
+use seaload::bem::mesh::BemMesh;
 use seaload::bem::panel::Panel;
 use seaload::bem::solve::{Solution, SolveOptions, solve};
 use seaload::fixture::{self, BargeParams, Fixture, FrigateParams, WigleyParams};
@@ -23,7 +23,7 @@ use seaload::hydrostatics::{BalanceOptions, FloatingPosition, Surface, TriSurfac
 use seaload::model::mass::mass_model;
 use seaload::transfer::points::nearest;
 use seaload::transfer::storage::{self, Precision, StorageError};
-use seaload::transfer::{ComparisonRow, Transfer, TransferOptions, transfer};
+use seaload::transfer::{ComparisonRow, Transfer, TransferOptions, bem_mesh_without_lid, transfer};
 use serde_json::Value;
 
 // ---------------------------------------------------------------------------------------
@@ -59,25 +59,11 @@ fn setup(fx: &Fixture, quad_order: usize, panels: usize, omegas: &[f64], heading
         },
     )
     .unwrap();
-    let m = &built.mesh;
-    let hull_panels: Vec<Panel> = m
-        .panels
-        .iter()
-        .map(|p| Panel::new(&m.corners(p)).unwrap())
-        .collect();
+    let mesh = bem_mesh_without_lid(&built.mesh).unwrap();
     let mut cg = position.to_earth(&mass.cg_model);
-    if m.symmetric_y {
+    if built.mesh.symmetric_y {
         cg.y = 0.0;
     }
-    let mesh = BemMesh {
-        hull: hull_panels,
-        lid: Vec::new(),
-        symmetry: if m.symmetric_y {
-            Symmetry::PortStarboard
-        } else {
-            Symmetry::None
-        },
-    };
     let solution = solve(
         &mesh,
         &SolveOptions {

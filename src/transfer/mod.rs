@@ -63,6 +63,33 @@ pub use vtu::write_projection_vtu;
 /// Complex amplitude type of the crate.
 pub use crate::bem::kernel::C64;
 
+use crate::bem::mesh::{BemMesh, Symmetry};
+use crate::bem::panel::{Panel, PanelError};
+use crate::hydromesh::HydroMesh;
+
+/// The solver's mesh of a hydro mesh's wetted hull panels, without lid (the default of
+/// `seaload hydro`), a stored half kept as a half with port/starboard symmetry: the mesh
+/// to give [`crate::bem::solve::solve`] and then [`transfer()`] (which projects the
+/// Gauss points onto its whole-body hull, [`BemMesh::full_hull`]). Fails on a degenerate
+/// panel, with its index.
+pub fn bem_mesh_without_lid(mesh: &HydroMesh) -> Result<BemMesh, (usize, PanelError)> {
+    let hull = mesh
+        .panels
+        .iter()
+        .enumerate()
+        .map(|(k, p)| Panel::new(&mesh.corners(p)).map_err(|e| (k, e)))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(BemMesh {
+        hull,
+        lid: Vec::new(),
+        symmetry: if mesh.symmetric_y {
+            Symmetry::PortStarboard
+        } else {
+            Symmetry::None
+        },
+    })
+}
+
 use crate::model::Id;
 
 /// Forces on one node for the six rigid-body modes: `[mode][xyz]` (model frame).
