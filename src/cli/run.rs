@@ -295,9 +295,11 @@ fn same_dir(file: &Path, dir: &Path) -> bool {
 fn pipeline(config: &RunConfig, dir: &Path, st: &mut Stages, cli: &Cli) -> Result<(), CliError> {
     let floated = stage_model(config, dir, st)?;
     let mesh = stage_mesh(config, &floated, dir, st)?;
-    let results = stage_hydro(config, &floated, &mesh, dir, st, cli)?;
+    let hydro = stage_hydro(config, &floated, &mesh, dir, st, cli)?;
+    let results = hydro.results.clone();
+    let nodal = stage_transfer(config, &floated, hydro, dir, st, cli)?;
     let td = stage_time_domain(config, &floated, &mesh, &results, dir, st)?;
-    let events = stage_events(config, &floated, &td, None, dir, st)?;
+    let events = stage_events(config, &floated, &td, Some(&nodal), dir, st)?;
     let decks = stage_decks(config, &floated, &events, dir, st)?;
     if config.output.plots {
         stage_plots(&results, &td.runs, &events, dir, st)?;
@@ -316,8 +318,8 @@ struct EventCase {
 
 /// Stations of the sectional loads: every 5 % of the hull's length.
 const STATION_FRACTIONS: [f64; 19] = [
-    0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8,
-    0.85, 0.9, 0.95,
+    0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85,
+    0.9, 0.95,
 ];
 
 fn stage_events(
@@ -330,7 +332,9 @@ fn stage_events(
 ) -> Result<Vec<EventCase>, CliError> {
     use seaload::loads::events::{EventOptions, EventSpec, select_events};
     use seaload::loads::hydro_case::{EventContext, event_load_case};
-    use seaload::loads::sections::{sectional_loads, sections_json, stations_at, write_sections_csv};
+    use seaload::loads::sections::{
+        sectional_loads, sections_json, stations_at, write_sections_csv,
+    };
     st.begin("events", "extreme instants and their balanced load cases")?;
     let bad = |e: seaload::loads::LoadsError| CliError::input(format!("error: events: {e}"));
     // the events are taken from the main run on the FEM shell (its Gauss points are the
@@ -338,9 +342,13 @@ fn stage_events(
     let run = td
         .runs
         .iter()
-        .find(|r| r.label.starts_with("struct") && r.label.ends_with(&config.simulation.froude_krylov))
+        .find(|r| {
+            r.label.starts_with("struct") && r.label.ends_with(&config.simulation.froude_krylov)
+        })
         .or_else(|| td.runs.iter().find(|r| r.label.starts_with("struct")))
-        .ok_or_else(|| CliError::input("error: events: no run on the FEM shell (simulation.surface)"))?;
+        .ok_or_else(|| {
+            CliError::input("error: events: no run on the FEM shell (simulation.surface)")
+        })?;
     let mut specs = Vec::new();
     for text in &config.events.select {
         specs.push(
@@ -389,8 +397,13 @@ fn stage_events(
             sections,
         });
     }
-    let rows: Vec<(&seaload::loads::LoadCase, &[seaload::loads::sections::SectionLoads])> =
-        out.iter().map(|e| (&e.case, e.sections.as_slice())).collect();
+    let rows: Vec<(
+        &seaload::loads::LoadCase,
+        &[seaload::loads::sections::SectionLoads],
+    )> = out
+        .iter()
+        .map(|e| (&e.case, e.sections.as_slice()))
+        .collect();
     write_atomically(&dir.join("sections.csv"), |w| write_sections_csv(&rows, w))?;
     let sj = sections_json(&rows);
     write_atomically(&dir.join("sections.json"), |w| {
@@ -452,8 +465,8 @@ fn stage_decks(
         write_inp_deck,
     };
     st.begin("loads", "load decks with a 3-2-1 support")?;
-    let support = choose_support(&f.model)
-        .map_err(|e| CliError::input(format!("error: support: {e}")))?;
+    let support =
+        choose_support(&f.model).map_err(|e| CliError::input(format!("error: support: {e}")))?;
     let cases: Vec<seaload::loads::LoadCase> = if config.output.gravity == "nodal" {
         events
             .iter()
@@ -528,7 +541,10 @@ fn stage_decks(
         support.describe(),
         files
             .iter()
-            .map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default())
+            .map(|p| p
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default())
             .collect::<Vec<_>>()
             .join(", ")
     );
@@ -588,7 +604,10 @@ fn stage_check(f: &Floated, decks: &Decks, dir: &Path, st: &mut Stages) -> Resul
         serde_json::to_writer_pretty(&mut *w, &value)?;
         writeln!(w)
     })?;
-    st.end(json!({"pass": pass, "file": "check.json"}), &lines.join("; "))?;
+    st.end(
+        json!({"pass": pass, "file": "check.json"}),
+        &lines.join("; "),
+    )?;
     if pass {
         Ok(())
     } else {
@@ -758,7 +777,7 @@ fn stage_hydro(
     dir: &Path,
     st: &mut Stages,
     cli: &Cli,
-) -> Result<HydroResults, CliError> {
+) -> Result<Hydro, CliError> {
     st.begin("hydro", "radiation and diffraction (BEM)")?;
     if config.depth_m().is_some() {
         return Err(CliError::input(
@@ -824,14 +843,34 @@ fn stage_hydro(
         hash.f64(x);
     }
     let key = format!("hydro-{:016x}.json", hash.0);
-    let cache = cache_dir(config).map(|d| d.join(&key));
-    let cached = cache
+    // the transfer's key: the solve's inputs and the hull's Gauss points
+    for face in &f.hull.faces {
+        hash.bytes(&face.element.to_le_bytes());
+        for g in &face.gauss {
+            hash.f64(g.position_model.x);
+            hash.f64(g.position_model.y);
+            hash.f64(g.position_model.z);
+            hash.f64(g.weight_m2);
+        }
+    }
+    let transfer_key = format!("transfer-{:016x}.bin", hash.0);
+    let cache = cache_dir(config);
+    let hydro_path = cache.as_ref().map(|d| d.join(&key));
+    let transfer_path = cache.as_ref().map(|d| d.join(&transfer_key));
+    let cached = hydro_path
         .as_ref()
         .filter(|p| p.is_file())
         .and_then(|p| database::read(p).ok());
-    let (results, from_cache, warnings) = match cached {
-        Some(r) => (r, true, Vec::new()),
-        None => {
+    // the source strengths are not cached: a cached database without its transfer is
+    // solved again
+    let nodal_cached = transfer_path
+        .as_ref()
+        .filter(|p| p.is_file())
+        .and_then(|p| std::fs::File::open(p).ok())
+        .and_then(|file| seaload::transfer::storage::read(&mut std::io::BufReader::new(file)).ok());
+    let (results, solution, warnings) = match (cached, nodal_cached) {
+        (Some(r), Some(n)) => (r, Err(n), Vec::new()),
+        _ => {
             let bar = if st.bars {
                 super::hydro::progress_reporter(true)
             } else {
@@ -848,16 +887,17 @@ fn stage_hydro(
             if let Some(b) = &bar {
                 b.finish_and_clear();
             }
-            if let Some(p) = &cache {
+            if let Some(p) = &hydro_path {
                 // a cache that cannot be written is not an error of the run
                 if std::fs::create_dir_all(p.parent().unwrap_or(Path::new("."))).is_ok() {
                     let _ = write_atomically(p, |w| database::write(&sol.results, w));
                 }
             }
             let w: Vec<String> = sol.warnings.iter().map(|w| w.to_string()).collect();
-            (sol.results, false, w)
+            (sol.results.clone(), Ok(sol), w)
         }
     };
+    let from_cache = solution.is_err();
     write_atomically(&dir.join("hydro.json"), |w| database::write(&results, w))?;
     let prefix = dir.join("hydro");
     let [p1, p3, p4] = wamit::paths(&prefix);
@@ -884,7 +924,140 @@ fn stage_hydro(
         if from_cache { " (from the cache)" } else { "" }
     );
     st.end(fig, &line)?;
-    Ok(results)
+    Ok(Hydro {
+        results,
+        solution,
+        bem,
+        transfer_cache: transfer_path,
+    })
+}
+
+/// The hydro stage's results: the database, and either the solution (with its source
+/// strengths, for the transfer) or the cached nodal coefficients.
+struct Hydro {
+    results: HydroResults,
+    solution: Result<seaload::bem::solve::Solution, seaload::transfer::NodalCoefficients>,
+    bem: seaload::bem::mesh::BemMesh,
+    transfer_cache: Option<PathBuf>,
+}
+
+fn stage_transfer(
+    config: &RunConfig,
+    f: &Floated,
+    hydro: Hydro,
+    dir: &Path,
+    st: &mut Stages,
+    cli: &Cli,
+) -> Result<seaload::transfer::NodalCoefficients, CliError> {
+    use seaload::transfer::storage::{self, Precision};
+    use seaload::transfer::{TransferOptions, transfer};
+    st.begin(
+        "transfer",
+        "pressures at the FEM Gauss points, nodal force coefficients",
+    )?;
+    let _ = config;
+    let (nodal, fig, line) = match hydro.solution {
+        Err(nodal) => {
+            let line = format!(
+                "{} wetted nodes (from the cache) -> transfer.bin",
+                nodal.nodes.len()
+            );
+            (nodal, json!({"cache_hit": true}), line)
+        }
+        Ok(solution) => {
+            let bar = st.bars.then(|| {
+                let b = indicatif::ProgressBar::new(0);
+                b.set_style(
+                    indicatif::ProgressStyle::with_template(
+                        "{msg} [{bar:30}] {pos}/{len} faces, {elapsed} (eta {eta})",
+                    )
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+                    .progress_chars("=> "),
+                );
+                b.set_message("transfer");
+                b
+            });
+            let report = |done: usize, total: usize| {
+                if let Some(b) = &bar {
+                    b.set_length(total as u64);
+                    b.set_position(done as u64);
+                }
+            };
+            let t = transfer(
+                &f.hull,
+                &f.balanced.position,
+                &hydro.bem,
+                &solution,
+                &TransferOptions {
+                    threads: cli.threads.unwrap_or(0),
+                    ..TransferOptions::default()
+                },
+                &report,
+            )
+            .map_err(|e| CliError::input(format!("error: {}: {e}", f.name)))?;
+            if let Some(b) = &bar {
+                b.finish_and_clear();
+            }
+            if let Some(p) = &hydro.transfer_cache
+                && std::fs::create_dir_all(p.parent().unwrap_or(Path::new("."))).is_ok()
+            {
+                let _ = write_atomically(p, |w| {
+                    storage::write(&t.nodal, Precision::F64, w).map_err(std::io::Error::other)
+                });
+            }
+            write_atomically(&dir.join("transfer-projection.vtu"), |w| {
+                seaload::transfer::write_projection_vtu(&t.points, w)
+            })?;
+            let rows: Vec<Value> = t
+                .comparison()
+                .iter()
+                .map(|r| {
+                    json!({"coefficient": r.name, "scale": r.scale, "max_diff": r.max_diff,
+                           "rel": r.rel, "significant": r.significant})
+                })
+                .collect();
+            let worst = t
+                .comparison()
+                .iter()
+                .filter(|r| r.significant)
+                .map(|r| r.rel)
+                .fold(0.0f64, f64::max);
+            let p = &t.projection;
+            let fig = json!({
+                "cache_hit": false,
+                "wetted_points": p.wetted,
+                "gauss_points": p.gauss_points,
+                "wetted_faces": t.wetted_faces,
+                "projection": {"moved": p.moved, "max_m": p.max_m, "mean_moved_m": p.mean_moved_m},
+                "struct_vs_hydro": rows,
+                "worst_significant_rel": worst,
+            });
+            let line = format!(
+                "{} wetted points on {} elements ({} moved out of the hydro mesh, at most {:.1} mm), {} nodes; struct vs hydro coefficients within {:.2} % -> transfer.bin, transfer-projection.vtu",
+                p.wetted,
+                t.wetted_faces,
+                p.moved,
+                1e3 * p.max_m,
+                t.nodal.nodes.len(),
+                100.0 * worst
+            );
+            (t.nodal, fig, line)
+        }
+    };
+    write_atomically(&dir.join("transfer.bin"), |w| {
+        storage::write(&nodal, Precision::F32, w).map_err(std::io::Error::other)
+    })?;
+    let mut fig = fig;
+    if let Value::Object(m) = &mut fig {
+        m.insert("nodes".into(), json!(nodal.nodes.len()));
+        m.insert("memory_bytes".into(), json!(nodal.memory_bytes()));
+        m.insert(
+            "file_bytes".into(),
+            json!(storage::file_size(&nodal, Precision::F32)),
+        );
+    }
+    st.end(fig, &line)?;
+    Ok(nodal)
 }
 
 /// One time-domain run and what it was.
@@ -1254,7 +1427,12 @@ fn stage_plots(
                 "VBM (N·m)",
                 0usize,
             ),
-            ("sections-shear.png", "Vertical shear force along the hull", "Q_z (N)", 1),
+            (
+                "sections-shear.png",
+                "Vertical shear force along the hull",
+                "Q_z (N)",
+                1,
+            ),
         ] {
             let p = LinePlot {
                 title: title.into(),

@@ -423,6 +423,7 @@ mod tests {
                 .collect()
         };
         NodalCoefficients {
+            positions_model: nodes.iter().map(|&n| [n as f64, 0.0, 0.0]).collect(),
             nodes,
             omega_rad_s: omega,
             heading_deg: heading,

@@ -223,8 +223,16 @@ pub fn spread_coefficients(run: &Run) -> NodalCoefficients {
             })
             .collect()
     };
+    let positions_model = nodes
+        .iter()
+        .map(|&n| {
+            let p = pos(n);
+            [p.x, p.y, p.z]
+        })
+        .collect();
     NodalCoefficients {
         nodes,
+        positions_model,
         omega_rad_s: res.omega.clone(),
         heading_deg: res.heading_deg.clone(),
         reference_model: [cg.x, cg.y, cg.z],
