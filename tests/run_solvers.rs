@@ -89,7 +89,10 @@ plots = false
                 .flat_map(|r| r.2.iter().map(|v| v.abs()))
                 .fold(0.0f64, f64::max);
             let ratio = max / magnitudes[k];
-            eprintln!("MYSTRAN case {}: largest reaction / load {ratio:.3e}", k + 1);
+            eprintln!(
+                "MYSTRAN case {}: largest reaction / load {ratio:.3e}",
+                k + 1
+            );
             assert!(ratio < 1e-6, "MYSTRAN case {}: {ratio:e}", k + 1);
         }
     }
@@ -104,7 +107,10 @@ plots = false
                 .flat_map(|r| r.1.iter().map(|v| v.abs()))
                 .fold(0.0f64, f64::max);
             let ratio = max / magnitudes[k];
-            eprintln!("CalculiX case {}: largest reaction / load {ratio:.3e}", k + 1);
+            eprintln!(
+                "CalculiX case {}: largest reaction / load {ratio:.3e}",
+                k + 1
+            );
             assert!(ratio < 1e-6, "CalculiX case {}: {ratio:e}", k + 1);
         }
     }
