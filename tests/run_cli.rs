@@ -117,6 +117,7 @@ fn small_run_writes_the_output_folder_and_reuses_the_bem_cache() {
         let o = v.as_object_mut().unwrap();
         o.remove("timings_s");
         o["hydro"].as_object_mut().unwrap().remove("cache");
+        o["transfer"].as_object_mut().unwrap().remove("cache");
         v
     };
     assert_eq!(strip(summary(&a)), strip(summary(&c)));

@@ -956,15 +956,32 @@ fn stage_transfer(
         "pressures at the FEM Gauss points, nodal force coefficients",
     )?;
     let _ = config;
-    let (nodal, fig, line) = match hydro.solution {
-        Err(nodal) => {
+    // the figures of a transfer are cached beside its coefficients, so that a run from
+    // the cache writes the same summary
+    let figures_path = hydro
+        .transfer_cache
+        .as_ref()
+        .map(|p| p.with_extension("json"));
+    let cached_figures = figures_path
+        .as_ref()
+        .and_then(|p| std::fs::read_to_string(p).ok())
+        .and_then(|t| serde_json::from_str::<Value>(&t).ok());
+    let (nodal, fig, line, hit) = match (hydro.solution, cached_figures) {
+        (Err(nodal), Some(fig)) => {
             let line = format!(
                 "{} wetted nodes (from the cache) -> transfer.bin",
                 nodal.nodes.len()
             );
-            (nodal, json!({"cache_hit": true}), line)
+            (nodal, fig, line, true)
         }
-        Ok(solution) => {
+        (Err(nodal), None) => {
+            let line = format!(
+                "{} wetted nodes (from the cache) -> transfer.bin",
+                nodal.nodes.len()
+            );
+            (nodal, json!({}), line, true)
+        }
+        (Ok(solution), _) => {
             let bar = st.bars.then(|| {
                 let b = indicatif::ProgressBar::new(0);
                 b.set_style(
@@ -1024,7 +1041,6 @@ fn stage_transfer(
                 .fold(0.0f64, f64::max);
             let p = &t.projection;
             let fig = json!({
-                "cache_hit": false,
                 "wetted_points": p.wetted,
                 "gauss_points": p.gauss_points,
                 "wetted_faces": t.wetted_faces,
@@ -1041,7 +1057,13 @@ fn stage_transfer(
                 t.nodal.nodes.len(),
                 100.0 * worst
             );
-            (t.nodal, fig, line)
+            if let Some(p) = &figures_path {
+                let _ = write_atomically(p, |w| {
+                    serde_json::to_writer(&mut *w, &fig)?;
+                    writeln!(w)
+                });
+            }
+            (t.nodal, fig, line, false)
         }
     };
     write_atomically(&dir.join("transfer.bin"), |w| {
@@ -1055,6 +1077,7 @@ fn stage_transfer(
             "file_bytes".into(),
             json!(storage::file_size(&nodal, Precision::F32)),
         );
+        m.insert("cache".into(), json!({"hit": hit}));
     }
     st.end(fig, &line)?;
     Ok(nodal)
