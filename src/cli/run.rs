@@ -300,7 +300,7 @@ fn pipeline(config: &RunConfig, dir: &Path, st: &mut Stages, cli: &Cli) -> Resul
     let nodal = stage_transfer(config, &floated, hydro, dir, st, cli)?;
     let td = stage_time_domain(config, &floated, &mesh, &results, dir, st)?;
     let events = stage_events(config, &floated, &td, Some(&nodal), dir, st)?;
-    let decks = stage_decks(config, &floated, &events, dir, st)?;
+    let decks = stage_decks(config, &floated, &events.cases, dir, st)?;
     if config.output.plots {
         stage_plots(&results, &td.runs, &events, dir, st)?;
     }
@@ -329,7 +329,7 @@ fn stage_events(
     nodal: Option<&seaload::transfer::NodalCoefficients>,
     dir: &Path,
     st: &mut Stages,
-) -> Result<Vec<EventCase>, CliError> {
+) -> Result<Events, CliError> {
     use seaload::loads::events::{EventOptions, EventSpec, select_events};
     use seaload::loads::hydro_case::{EventContext, event_load_case};
     use seaload::loads::sections::{
@@ -397,6 +397,17 @@ fn stage_events(
             sections,
         });
     }
+    // the summed nodal loads ("struct FEM") at about 100 instants of the run, for the
+    // plots against the simulations' own forces
+    let n = run.series.samples.len();
+    let step = (n / 100).max(1);
+    let mut fem = Vec::new();
+    for i in (0..n).step_by(step) {
+        let (_, d) = event_load_case(&ctx, &run.series, i, 1, "fem").map_err(bad)?;
+        if let Some(c) = d.components.iter().find(|c| c.name == "hydrodynamic") {
+            fem.push((d.time_s, c.nodal));
+        }
+    }
     let rows: Vec<(
         &seaload::loads::LoadCase,
         &[seaload::loads::sections::SectionLoads],
@@ -444,7 +455,14 @@ fn stage_events(
         json!({"run": run.label, "with_nodal_coefficients": nodal.is_some(), "events": figures}),
         &line,
     )?;
-    Ok(out)
+    Ok(Events { cases: out, fem })
+}
+
+/// The events stage's results.
+struct Events {
+    cases: Vec<EventCase>,
+    /// (t, hydrodynamic wrench summed over the nodes, body axes about the CG).
+    fem: Vec<(f64, [f64; 6])>,
 }
 
 /// The load decks written.
@@ -1317,7 +1335,7 @@ fn png(dir: &Path, name: &str, plot: &LinePlot) -> Result<String, CliError> {
 fn stage_plots(
     results: &HydroResults,
     runs: &[TdRun],
-    events: &[EventCase],
+    ev: &Events,
     dir: &Path,
     st: &mut Stages,
 ) -> Result<(), CliError> {
@@ -1441,6 +1459,60 @@ fn stage_plots(
             };
             written.push(png(dir, &format!("rao-heading-{b}.png"), &p)?);
         }
+    }
+    let events = &ev.cases;
+    // hydrodynamic heave force and pitch moment: hydro-mesh and FEM-shell seakeeping and
+    // the summed nodal loads ("struct FEM"), as the method's own figures compare them
+    let hydrodynamic = |x: &seaload::timedomain::Sample, d: usize| {
+        let f = &x.forces;
+        f.diffraction[d] + f.froude_krylov[d] + f.hydrostatic[d] + f.radiation[d]
+    };
+    for (file, title, unit, dof) in [
+        (
+            "compare-heave-force.png",
+            "Hydrodynamic heave force (body axes)",
+            "F_z (N)",
+            2usize,
+        ),
+        (
+            "compare-pitch-moment.png",
+            "Hydrodynamic pitch moment about the CG (body axes)",
+            "M_y (N·m)",
+            4,
+        ),
+    ] {
+        let mut series: Vec<Series> = runs
+            .iter()
+            .filter(|r| r.label.ends_with("nonlinear"))
+            .map(|r| {
+                let name = if r.label.starts_with("hydro") {
+                    "hydro seakeeping"
+                } else {
+                    "struct seakeeping"
+                };
+                Series::new(
+                    name,
+                    r.series
+                        .samples
+                        .iter()
+                        .map(|x| (x.t_s, hydrodynamic(x, dof)))
+                        .collect(),
+                )
+            })
+            .collect();
+        let mut fem = Series::new(
+            "struct FEM (summed nodal loads)",
+            ev.fem.iter().map(|(t, w)| (*t, w[dof])).collect(),
+        );
+        fem.dashed = true;
+        series.push(fem);
+        let p = LinePlot {
+            title: title.into(),
+            x_label: "t (s)".into(),
+            y_label: unit.into(),
+            series,
+        };
+        written.push(png(dir, file, &p)?);
     }
     if !events.is_empty() {
         for (file, title, unit, pick) in [
