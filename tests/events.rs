@@ -28,7 +28,7 @@ fn context<'a>(run: &'a Run, nodal: Option<&'a NodalCoefficients>) -> EventConte
         pose: &run.pose,
         field: &run.field,
         nodal,
-        radiation_window_s: 60.0,
+        radiation_window_s: 30.0,
     }
 }
 
@@ -233,9 +233,9 @@ fn nodal_coefficients_reproduce_the_simulation_forces() {
         let b = diag.simulation_acceleration;
         eprintln!("  acceleration solved {a:.4?}\n  simulation         {b:.4?}");
         // heave and pitch acceleration: every force of the simulation is in the case; the
-        // radiation memory by the Fourier series of a 45–60 s window differs from the
-        // simulation's convolution by a few % of the radiation force (printed above),
-        // which moves the heave acceleration by up to ~20 %
+        // radiation component (memory by convolution over the simulation's 30 s memory,
+        // plus A∞ times the solved acceleration) still differs from the simulation's by
+        // 1–12 % (printed above), which moves the heave acceleration by up to ~20 %
         for d in [2, 4] {
             assert!(
                 (a[d] - b[d]).abs() < 0.25 * b[d].abs(),

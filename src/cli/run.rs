@@ -358,7 +358,8 @@ fn stage_events(
     }
     specs.extend(config.events.times.iter().map(|t| EventSpec::Time(*t)));
     let duration = config.simulation.duration;
-    let window = 60.0f64.min(duration);
+    // the memory of the simulation's convolution, so that the nodal radiation memory is its own
+    let window = config.simulation.memory.min(duration);
     let ctx = EventContext {
         model: &f.model,
         mass: &f.masses,

@@ -17,9 +17,10 @@
 //!   The simulation evaluates the head by a Taylor series (error ≲ 2·10⁻⁴ of a wave
 //!   amplitude); this module evaluates it exactly.
 //! - **Linear parts** (only with [`NodalCoefficients`]): diffraction from the wave
-//!   components with the phase at the ship's position, radiation memory from the Fourier
-//!   series of the earth-axis velocity history `ν = (u, R ω_b)` over the last
-//!   [`EventContext::radiation_window_s`] seconds, and the infinite-frequency added-mass
+//!   components with the phase at the ship's position, radiation memory by convolution of
+//!   the nodal retardation functions with the earth-axis velocity history
+//!   `ν = (u, R ω_b)` over the last [`EventContext::radiation_window_s`] seconds (use the
+//!   simulation's memory length), and the infinite-frequency added-mass
 //!   force `−a_n(∞) ν̇` ([`crate::transfer::reconstruct`]). The coefficients act in the
 //!   earth frame as in the simulation: a coefficient force `f` (balanced model frame) is
 //!   `R₀ f` in the earth frame and `Qᵀ R₀ f` in the instantaneous model frame.
@@ -63,7 +64,8 @@ pub struct EventContext<'a> {
     /// Nodal diffraction, radiation and A∞ coefficients; `None` leaves those parts out.
     pub nodal: Option<&'a NodalCoefficients>,
     /// Length of the velocity history given to the radiation memory (s), > 0; the
-    /// history from t = 0 is used when it is shorter. 60–120 s for a ship.
+    /// history from t = 0 is used when it is shorter. The simulation's memory length
+    /// (`RadiationMethod::Convolution::memory_s`), so that the memory is the same.
     pub radiation_window_s: f64,
 }
 
@@ -355,7 +357,7 @@ pub fn event_load_case(
                 ]
             })
             .collect();
-        let f = reconstruct::nodal_radiation_memory(c, &hist, dt).map_err(coef_err)?;
+        let f = reconstruct::nodal_radiation_convolution(c, &hist, dt).map_err(coef_err)?;
         memory = coefficient_loads(c, &f, &coef_to_model);
         // A∞: f_n (current model) = −Qᵀ R₀ A_n blkdiag(Q, Q) a_model
         let mut q6 = Matrix6::zeros();

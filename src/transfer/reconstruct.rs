@@ -31,6 +31,17 @@
 //!   The series treats the window as one period: a window that does not end where it
 //!   starts leaks into neighbouring frequencies, so use a window several times the
 //!   longest natural period.
+//! - **Radiation memory by convolution** ([`nodal_radiation_convolution`], what the load
+//!   cases use): `f_n(t) = −Σ_j ∫₀^T K_nj(τ) ν_j(t − τ) dτ` with the nodal retardation
+//!   function `K_nj(τ) = (2/π) ∫₀^∞ b_nj(ω) cos ωτ dω` of the nodal damping, built as the
+//!   simulation builds its K(t) ([`crate::radiation::Retardation`] with the default tail:
+//!   b piecewise linear from 0 at ω = 0 through the table, then `b(Ω)(Ω/ω)²` up to 1000 Ω)
+//!   and the trapezoidal rule over the history samples. K is linear in b, so it is
+//!   written as `Σ_m b_nj(ω_m) g_m(τ)` with the kernels `g_m` of unit hats (the last one
+//!   with the tail), and the convolutions `C_jm = ∫ g_m(τ) ν_j(t − τ) dτ` are made once
+//!   per instant: summed over the nodes this is the simulation's own memory force for
+//!   the summed damping (wherever the simulation's tail applies: it drops it for a
+//!   coupling whose last three damping values are not all positive).
 //! - **Infinite-frequency added mass**: `f_n = −Σ_j a_nj(∞) ν̇_j`.
 
 use super::{C64, NodalCoefficients};
@@ -346,6 +357,86 @@ pub fn nodal_radiation_memory(
     Ok(out)
 }
 
+/// The nodal radiation-memory force at the last sample of `velocity_history` by
+/// convolution with the nodal retardation functions (module docs; same inputs as
+/// [`nodal_radiation_memory`]): the whole history given is the memory.
+pub fn nodal_radiation_convolution(
+    c: &NodalCoefficients,
+    velocity_history: &[[f64; 6]],
+    dt_s: f64,
+) -> Result<Vec<[f64; 3]>, ReconstructError> {
+    validate(c)?;
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return Err(ReconstructError::BadValue {
+            what: "time step (s)",
+            value: dt_s,
+        });
+    }
+    if let Some(v) = velocity_history.iter().flatten().find(|v| !v.is_finite()) {
+        return Err(ReconstructError::BadValue {
+            what: "velocity history (m/s, rad/s)",
+            value: *v,
+        });
+    }
+    let nn = c.nodes.len();
+    let mut out = vec![[0.0; 3]; nn];
+    let nw = c.omega_rad_s.len();
+    let nh = velocity_history.len();
+    if nw == 0 || nh < 2 {
+        return Ok(out);
+    }
+    // the frequency grid from 0, and the tail of the last hat (Retardation's default)
+    let mut grid = Vec::with_capacity(nw + 1);
+    grid.push(0.0);
+    grid.extend_from_slice(&c.omega_rad_s);
+    let last = *grid.last().unwrap_or(&0.0);
+    let mut tail_w = vec![last];
+    let mut tail_b = vec![1.0];
+    let mut x = last;
+    while x < 1000.0 * last {
+        x = (x * 1.02).min(1000.0 * last);
+        tail_w.push(x);
+        tail_b.push((last / x) * (last / x));
+    }
+    // C[m][j] = ∫ g_m(τ) ν_j(t − τ) dτ, trapezoid over the samples, τ_k = k Δt
+    let two_pi = 2.0 / std::f64::consts::PI;
+    let mut conv = vec![[0.0f64; 6]; nw];
+    for k in 0..nh {
+        let tau = k as f64 * dt_s;
+        let weight = if k == 0 || k == nh - 1 { 0.5 } else { 1.0 } * dt_s;
+        let v = &velocity_history[nh - 1 - k];
+        for m in 0..nw {
+            // the hat at grid index m + 1 (grid[0] = 0 carries no value)
+            let i = m + 1;
+            let hi = (i + 1).min(grid.len() - 1);
+            let xs = &grid[i - 1..=hi];
+            let ys: [f64; 3] = [0.0, 1.0, 0.0];
+            let mut g = crate::radiation::retardation::filon_linear(xs, &ys[..xs.len()], tau, true);
+            if i == grid.len() - 1 {
+                g += crate::radiation::retardation::filon_linear(&tail_w, &tail_b, tau, true);
+            }
+            let g = two_pi * g * weight;
+            for j in 0..6 {
+                conv[m][j] += g * v[j];
+            }
+        }
+    }
+    for (n, o) in out.iter_mut().enumerate() {
+        for (m, cm) in conv.iter().enumerate() {
+            let b = &c.damping[m][n];
+            for j in 0..6 {
+                if cm[j] == 0.0 {
+                    continue;
+                }
+                for d in 0..3 {
+                    o[d] -= b[j][d] * cm[j];
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
 /// The resultant `[Fx, Fy, Fz, Mx, My, Mz]` (N, N·m, model frame) of nodal forces at
 /// `positions_model` (m, in the order of the forces) about `about_model` (m).
 pub fn resultant(
@@ -502,6 +593,72 @@ mod tests {
             let s: f64 = h.iter().map(|(_, v)| v[j].re).sum();
             assert!((s - hist[100][j]).abs() < 1e-10, "{s} {}", hist[100][j]);
         }
+    }
+
+    /// Summed over the nodes, the convolution is the memory force of the summed damping
+    /// through [`crate::radiation::Retardation`] (the simulation's K(t), default tail)
+    /// and a trapezoidal convolution: an independent evaluation of the same integral.
+    #[test]
+    fn convolution_summed_over_nodes_is_the_rigid_memory() {
+        use crate::radiation::{Retardation, Tail};
+        let omega: Vec<f64> = (1..=12).map(|i| 0.15 * i as f64).collect();
+        // two nodes, z forces for heave (mode 2) and pitch (mode 4), positive damping
+        let bz = |w: f64, node: usize| (1.0 + node as f64) * 1e5 * w * (-0.8 * w).exp();
+        let mut damping = Vec::new();
+        for &w in &omega {
+            let mut per = Vec::new();
+            for node in 0..2 {
+                let mut f = [[0.0; 3]; 6];
+                f[2][2] = bz(w, node);
+                f[4][2] = 0.3 * bz(w, node);
+                per.push(f);
+            }
+            damping.push(per);
+        }
+        let zero = vec![vec![[[0.0; 3]; 6]; 2]; omega.len()];
+        let c = NodalCoefficients {
+            nodes: vec![1, 2],
+            positions_model: vec![[0.0; 3], [10.0, 0.0, 0.0]],
+            omega_rad_s: omega.clone(),
+            heading_deg: vec![180.0],
+            reference_model: [0.0; 3],
+            added_mass_inf: vec![[[0.0; 3]; 6]; 2],
+            added_mass: zero,
+            damping,
+            diffraction: vec![vec![vec![[C64::new(0.0, 0.0); 3]; 2]; 1]; omega.len()],
+            froude_krylov: vec![vec![vec![[C64::new(0.0, 0.0); 3]; 2]; 1]; omega.len()],
+        };
+        let dt = 0.05;
+        let n = 600;
+        let hist: Vec<[f64; 6]> = (0..n)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let mut v = [0.0; 6];
+                v[2] = (0.7 * t).sin() + 0.3 * (1.9 * t).cos();
+                v[4] = 0.01 * (0.5 * t).cos();
+                v
+            })
+            .collect();
+        let f = nodal_radiation_convolution(&c, &hist, dt).unwrap();
+        let total: f64 = f.iter().map(|x| x[2]).sum();
+        // rigid: B_z,heave = Σ_n b, B_z,pitch = 0.3 Σ_n b
+        let rigid = |scale: f64| {
+            let b: Vec<f64> = omega
+                .iter()
+                .map(|&w| scale * (bz(w, 0) + bz(w, 1)))
+                .collect();
+            Retardation::from_damping(&omega, &b, 0.0, Tail::default()).unwrap()
+        };
+        let (kh, kp) = (rigid(1.0), rigid(0.3));
+        let mut expect = 0.0;
+        for k in 0..n {
+            let w = if k == 0 || k == n - 1 { 0.5 } else { 1.0 } * dt;
+            let tau = k as f64 * dt;
+            let v = &hist[n - 1 - k];
+            expect -= w * (kh.eval(tau) * v[2] + kp.eval(tau) * v[4]);
+        }
+        let rel = (total - expect).abs() / expect.abs();
+        assert!(rel < 1e-10, "{total} vs {expect}: {rel:e}");
     }
 
     #[test]
