@@ -52,6 +52,10 @@ fn setup(f: Fixture, panels: usize, omegas: Vec<f64>, above_waterline: bool) -> 
         &MeshOptions {
             size: PanelSize::Panels(panels),
             above_waterline,
+            // the default of `seaload hydro` for ship meshes: without it the Wigley's
+            // first irregular frequency (about 1.9 rad/s) spoils B(ω) and with it the
+            // retardation functions
+            lid: true,
             ..MeshOptions::default()
         },
     )
@@ -59,9 +63,14 @@ fn setup(f: Fixture, panels: usize, omegas: Vec<f64>, above_waterline: bool) -> 
     let mesh = built.mesh;
     assert!(mesh.symmetric_y);
     let panel = |p: &[u32; 4]| Panel::new(&mesh.corners(p)).unwrap();
+    let lid_panel = |p: &[u32; 4]| {
+        let mut c = mesh.corners(p);
+        c.iter_mut().for_each(|x| x.z = 0.0);
+        Panel::new(&c).unwrap()
+    };
     let bem = BemMesh {
         hull: mesh.panels.iter().map(panel).collect(),
-        lid: Vec::new(),
+        lid: mesh.lid_panels.iter().map(lid_panel).collect(),
         symmetry: Symmetry::PortStarboard,
     };
     let mut cg = pose.to_earth(&mass.cg_model);
@@ -110,9 +119,25 @@ fn omegas(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
-fn wigley_setup(above_waterline: bool) -> Setup {
-    let f = wigley(&WigleyParams::default()).unwrap();
-    setup(f, 500, omegas(0.1, 3.0, 30), above_waterline)
+/// The Wigley solved once per test binary (per `above_waterline`): 1000 hull panels
+/// (about 1.9 m, λ/8 at 2.5 rad/s is 1.2 m: the highest frequencies are the least
+/// resolved), lid, 25 frequencies 0.1 … 2.5 rad/s. Beyond about 2.6 rad/s neither the
+/// plain nor the lidded solve of this mesh is clean (the lid leaves residual
+/// irregular-frequency spikes at 2.8 and 3.1 rad/s), and bad damping there spoils the
+/// retardation functions at every frequency, so the data stop at 2.5 rad/s and the
+/// fitted tail continues them.
+fn wigley_setup(above_waterline: bool) -> &'static Setup {
+    static BELOW: std::sync::OnceLock<Setup> = std::sync::OnceLock::new();
+    static ABOVE: std::sync::OnceLock<Setup> = std::sync::OnceLock::new();
+    let make = || {
+        let f = wigley(&WigleyParams::default()).unwrap();
+        setup(f, 1000, omegas(0.1, 2.5, 25), above_waterline)
+    };
+    if above_waterline {
+        ABOVE.get_or_init(make)
+    } else {
+        BELOW.get_or_init(make)
+    }
 }
 
 /// Surge, sway and yaw held by their frequency-domain responses, so that the ship does
@@ -185,11 +210,9 @@ fn linear_regular_waves_match_the_bem_rao() {
             worst[dof] = worst[dof].max(err);
         }
     }
-    // heave to 1 %; pitch to 2.5 %: the time domain's radiation memory carries the added
-    // mass that Ogilvie's relation rebuilds from B(ω) (see
-    // `ogilvie_added_mass_from_the_bem_damping_matches_the_bem_added_mass`), 1.7 % above
-    // the BEM's A55 near the pitch resonance of this 500-panel mesh, and the RAO uses the
-    // BEM's A55 itself
+    // both to 1 % (the check): with the data cut where the mesh still resolves
+    // them and the fitted tail, Ogilvie's relation rebuilds the BEM A(ω) to well under
+    // 1 % near resonance (`ogilvie_added_mass_from_the_bem_damping_matches_the_bem_added_mass`)
     eprintln!("worst: heave {:.3e}, pitch {:.3e}", worst[2], worst[4]);
     assert!(
         worst[2] < 0.01,
@@ -197,7 +220,7 @@ fn linear_regular_waves_match_the_bem_rao() {
         worst[2]
     );
     assert!(
-        worst[4] < 0.025,
+        worst[4] < 0.01,
         "pitch: worst relative error {:.3e}",
         worst[4]
     );
@@ -446,18 +469,18 @@ fn ogilvie_added_mass_from_the_bem_damping_matches_the_bem_added_mass() {
     let mut worst: f64 = 0.0;
     for dof in [2usize, 4] {
         let b: Vec<f64> = h.damping.iter().map(|m| m[(dof, dof)]).collect();
-        let k = Retardation::from_damping(
-            &h.omega_rad_s,
-            &b,
-            0.0,
-            Tail::PowerLaw {
-                exponent: None,
-                points: 4,
-                extension: 4.0,
-            },
-        )
-        .unwrap()
-        .sample(&times);
+        // the simulation's own retardation functions: the damping tail whose exponent
+        // the added mass chooses (`LinearHydro::tail_exponents`)
+        let n = h.tail_exponents()[dof];
+        eprintln!("dof {dof}: tail exponent {n}");
+        let tail = Tail::PowerLaw {
+            exponent: Some(n),
+            points: 3,
+            extension: 1000.0,
+        };
+        let k = Retardation::from_damping(&h.omega_rad_s, &b, 0.0, tail)
+            .unwrap()
+            .sample(&times);
         let a =
             added_mass_from_retardation(&times, &k, h.added_mass_inf[(dof, dof)], &h.omega_rad_s);
         // the scale of the frequency-dependent part: A(ω) − A(∞) at its largest
@@ -475,8 +498,8 @@ fn ogilvie_added_mass_from_the_bem_damping_matches_the_bem_added_mass() {
                     a[w]
                 );
             }
-            // below 0.3 rad/s the damping is hardly resolved; from about 1.9 rad/s the
-            // data carry the Wigley's first irregular frequency (no lid)
+            // below 0.3 rad/s the damping is hardly resolved; near the top the data
+            // end and the tail takes over
             if (0.3..=1.8).contains(omega) {
                 worst = worst.max(err);
             }

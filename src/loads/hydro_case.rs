@@ -123,6 +123,32 @@ pub struct EventDiagnostics {
     pub radiation_window_s: f64,
 }
 
+impl EventDiagnostics {
+    /// How well the summed nodal hydrodynamic load reproduces the simulation's at this
+    /// sample: `(|ΔF| / |F|, |ΔM| / M_scale)` of the `hydrodynamic` row, with `F` the
+    /// simulation's hydrodynamic force and `M_scale` the largest moment magnitude among
+    /// the simulation's hydrodynamic components (Froude–Krylov, hydrostatic, diffraction,
+    /// radiation). The total moment about the CG of a floating ship nearly cancels
+    /// (buoyancy stands under the CG), so a difference relative to it says little; the
+    /// components' moments are the scale the loads act on. `None` without that row.
+    pub fn hydrodynamic_agreement(&self) -> Option<(f64, f64)> {
+        let total = self.components.iter().find(|c| c.name == "hydrodynamic")?;
+        let n = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let d = total.difference();
+        let m_scale = self
+            .components
+            .iter()
+            .filter(|c| c.name != "hydrodynamic" && c.name != "gravity")
+            .map(|c| n(&c.simulation[3..]))
+            .fold(0.0f64, f64::max);
+        let rel = |a: f64, b: f64| if a == 0.0 { 0.0 } else { a / b };
+        Some((
+            rel(n(&d[..3]), n(&total.simulation[..3])),
+            rel(n(&d[3..]), m_scale),
+        ))
+    }
+}
+
 /// A precomputed Gauss point.
 struct Point {
     /// CG-relative position (m, model axes)
@@ -357,7 +383,8 @@ pub fn event_load_case(
                 ]
             })
             .collect();
-        let f = reconstruct::nodal_radiation_convolution(c, &hist, dt).map_err(coef_err)?;
+        let tails = series.stats.tail_exponents.unwrap_or([2.0; 6]);
+        let f = reconstruct::nodal_radiation_convolution(c, &hist, dt, &tails).map_err(coef_err)?;
         memory = coefficient_loads(c, &f, &coef_to_model);
         // A∞: f_n (current model) = −Qᵀ R₀ A_n blkdiag(Q, Q) a_model
         let mut q6 = Matrix6::zeros();

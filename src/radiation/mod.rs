@@ -17,7 +17,9 @@ pub mod retardation;
 pub mod statespace;
 
 pub use convolution::{RadiationConvolution, Stage};
-pub use retardation::{Retardation, Tail, added_mass_from_retardation, damping_from_retardation};
+pub use retardation::{
+    Retardation, Tail, added_mass_from_retardation, damping_from_retardation, matched_tail_exponent,
+};
 
 /// Errors of the radiation module, with the facts.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

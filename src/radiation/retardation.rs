@@ -33,9 +33,64 @@
 //! ([`Tail::Truncate`]); the bound is then `(2/π) Ω B(Ω)` (the B ~ ω⁻² integral from Ω),
 //! a crude estimate.
 
+//!
+//! ## Choosing the exponent from the added mass
+//!
+//! BEM damping of a ship falls much faster than `ω⁻²` past the last frequency a mesh
+//! resolves (the waves a hull makes fade like `e^{−2kT}`), and n = 2 then puts damping
+//! where there is none: on a Wigley hull solved to 2.5 rad/s it lifts Ogilvie's heave
+//! added mass 1.3 % above the BEM's. [`matched_tail_exponent`] picks, per mode, the
+//! exponent in 2 … 8 whose rebuilt `A(ω)` agrees best (least squares) with the given
+//! `A(ω)` over the upper half of the frequencies, i.e. it lets the added mass, which
+//! Kramers–Kronig ties to the damping beyond Ω, say how fast that damping falls. On data
+//! from a rational K (consistent by construction) it returns about 2; on the Wigley 4 to 8
+//! (tests/timedomain_bem.rs: Ogilvie's A then within 0.2 % of the BEM's at 1.3–1.7 rad/s).
+
 use std::f64::consts::PI;
 
 use super::RadiationError;
+
+/// The tail exponent n (2 … 8, steps of 0.25) of `B ≈ c ω⁻ⁿ` beyond the last frequency
+/// whose Ogilvie added mass `A(∞) − (1/ω) ∫₀^T K sin ωt dt` (T = 40 s, K sampled every
+/// 0.1 s) matches `added_mass` best in least squares over the upper half of `omega`
+/// (module docs). Damping and added mass of one coupling (usually a diagonal one) at the
+/// increasing frequencies `omega` (rad/s); `added_mass_inf` = A(∞). Returns 2 when the
+/// data do not allow a tail (last values not positive) or are invalid.
+pub fn matched_tail_exponent(
+    omega: &[f64],
+    damping: &[f64],
+    added_mass: &[f64],
+    added_mass_inf: f64,
+) -> f64 {
+    if omega.len() < 4 || added_mass.len() != omega.len() {
+        return 2.0;
+    }
+    let times: Vec<f64> = (0..=400).map(|i| i as f64 * 0.1).collect();
+    let upper = &omega[omega.len() / 2..];
+    let target = &added_mass[omega.len() / 2..];
+    let mut best = (f64::INFINITY, 2.0);
+    for step in 0..=24 {
+        let n = 2.0 + 0.25 * step as f64;
+        let tail = Tail::PowerLaw {
+            exponent: Some(n),
+            points: 3,
+            extension: 1000.0,
+        };
+        let Ok(r) = Retardation::from_damping(omega, damping, 0.0, tail) else {
+            return 2.0;
+        };
+        if r.tail_exponent().is_none() {
+            return 2.0;
+        }
+        let k = r.sample(&times);
+        let a = added_mass_from_retardation(&times, &k, added_mass_inf, upper);
+        let err: f64 = a.iter().zip(target).map(|(x, y)| (x - y) * (x - y)).sum();
+        if err < best.0 {
+            best = (err, n);
+        }
+    }
+    best.1
+}
 
 /// How B(ω) is continued beyond the last frequency.
 #[derive(Debug, Clone, Copy, PartialEq)]

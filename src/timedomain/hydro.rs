@@ -54,11 +54,25 @@ impl LinearHydro {
         results: &crate::bem::results::HydroResults,
         stiffness: &Matrix6<f64>,
     ) -> Result<Self, TimeDomainError> {
+        Self::from_rigid(
+            &crate::transfer::RigidCoefficients::from_results(results),
+            stiffness,
+        )
+    }
+
+    /// The coefficients of one integration surface, e.g. those of the FEM mesh
+    /// ([`crate::transfer::NodalCoefficients::integrated`], "struct"), so that a
+    /// simulation on the FEM outer shell uses the linear forces its nodal loads sum to;
+    /// otherwise as [`LinearHydro::from_results`] (about the CG, earth axes).
+    pub fn from_rigid(
+        c: &crate::transfer::RigidCoefficients,
+        stiffness: &Matrix6<f64>,
+    ) -> Result<Self, TimeDomainError> {
         let m6 = |m: &[[f64; 6]; 6]| Matrix6::from_fn(|i, j| m[i][j]);
-        let mut order: Vec<usize> = (0..results.heading_deg.len()).collect();
-        order.sort_by(|&a, &b| results.heading_deg[a].total_cmp(&results.heading_deg[b]));
+        let mut order: Vec<usize> = (0..c.heading_deg.len()).collect();
+        order.sort_by(|&a, &b| c.heading_deg[a].total_cmp(&c.heading_deg[b]));
         let table = |x: &crate::bem::results::ComplexArray| -> Vec<Vec<[C64; 6]>> {
-            (0..results.omega.len())
+            (0..c.omega.len())
                 .map(|w| {
                     order
                         .iter()
@@ -68,20 +82,41 @@ impl LinearHydro {
                 .collect()
         };
         let hydro = LinearHydro {
-            omega_rad_s: results.omega.clone(),
+            omega_rad_s: c.omega.clone(),
             heading_rad: order
                 .iter()
-                .map(|&b| results.heading_deg[b].to_radians())
+                .map(|&b| c.heading_deg[b].to_radians())
                 .collect(),
-            added_mass: results.added_mass.iter().map(m6).collect(),
-            damping: results.damping.iter().map(m6).collect(),
-            added_mass_inf: m6(&results.added_mass_inf),
-            diffraction: table(&results.diffraction),
-            froude_krylov: table(&results.froude_krylov),
+            added_mass: c.added_mass.iter().map(m6).collect(),
+            damping: c.damping.iter().map(m6).collect(),
+            added_mass_inf: m6(&c.added_mass_inf),
+            diffraction: table(&c.diffraction),
+            froude_krylov: table(&c.froude_krylov),
             hydrostatic_stiffness: *stiffness,
         };
         hydro.validate()?;
         Ok(hydro)
+    }
+
+    /// Per mode (surge … yaw) the exponent n of the damping tail `B ~ ω⁻ⁿ` beyond the
+    /// last frequency that the retardation functions of that mode use: chosen on the
+    /// diagonal coupling so that Ogilvie's added mass matches `added_mass`
+    /// ([`crate::radiation::matched_tail_exponent`]); 2 for a mode without damping.
+    pub fn tail_exponents(&self) -> [f64; 6] {
+        std::array::from_fn(|i| {
+            let b: Vec<f64> = self.damping.iter().map(|m| m[(i, i)]).collect();
+            let a: Vec<f64> = self.added_mass.iter().map(|m| m[(i, i)]).collect();
+            if b.iter().all(|&x| x == 0.0) {
+                2.0
+            } else {
+                crate::radiation::matched_tail_exponent(
+                    &self.omega_rad_s,
+                    &b,
+                    &a,
+                    self.added_mass_inf[(i, i)],
+                )
+            }
+        })
     }
 
     /// Checks the sizes and values.

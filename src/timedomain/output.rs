@@ -83,6 +83,11 @@ pub struct RunStats {
     pub points: usize,
     /// Equilibrium offset found before the run (heave m, roll rad, pitch rad).
     pub equilibrium_offset: [f64; 3],
+    /// With convolution radiation: the exponent n of the damping tail `B ~ ω⁻ⁿ` beyond
+    /// the last frequency per mode (surge … yaw; [`super::LinearHydro::tail_exponents`]),
+    /// used for every coupling of that mode, so that the nodal memory forces of
+    /// [`crate::transfer::reconstruct::nodal_radiation_convolution`] can use the same.
+    pub tail_exponents: Option<[f64; 6]>,
 }
 
 /// A simulation's time series: one [`Sample`] per step, from t = 0.

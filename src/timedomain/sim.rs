@@ -640,8 +640,11 @@ pub fn simulate(
         ss_states: 0,
     };
     let zero = |i: usize, j: usize| hydro.damping.iter().all(|b| b[(i, j)] == 0.0);
+    let mut tail_exponents = None;
     match &params.radiation {
         RadiationMethod::Convolution { memory_s } => {
+            let tails = hydro.tail_exponents();
+            tail_exponents = Some(tails);
             let mut kernels: Vec<Option<Retardation>> = Vec::with_capacity(36);
             for i in 0..6 {
                 for j in 0..6 {
@@ -653,7 +656,11 @@ pub fn simulate(
                             &hydro.omega_rad_s,
                             &b,
                             0.0,
-                            Tail::default(),
+                            Tail::PowerLaw {
+                                exponent: Some(tails[i]),
+                                points: 3,
+                                extension: 1000.0,
+                            },
                         )?)
                     });
                 }
@@ -759,6 +766,7 @@ pub fn simulate(
             },
             points: rhs.pressure.as_ref().map_or(0, |p| p.surface().len()),
             equilibrium_offset: offset,
+            tail_exponents,
         },
     })
 }

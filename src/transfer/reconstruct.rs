@@ -34,8 +34,9 @@
 //! - **Radiation memory by convolution** ([`nodal_radiation_convolution`], what the load
 //!   cases use): `f_n(t) = −Σ_j ∫₀^T K_nj(τ) ν_j(t − τ) dτ` with the nodal retardation
 //!   function `K_nj(τ) = (2/π) ∫₀^∞ b_nj(ω) cos ωτ dω` of the nodal damping, built as the
-//!   simulation builds its K(t) ([`crate::radiation::Retardation`] with the default tail:
-//!   b piecewise linear from 0 at ω = 0 through the table, then `b(Ω)(Ω/ω)²` up to 1000 Ω)
+//!   simulation builds its K(t) ([`crate::radiation::Retardation`]: b piecewise linear
+//!   from 0 at ω = 0 through the table, then `b(Ω)(Ω/ω)^n_j` up to 1000 Ω with the
+//!   simulation's tail exponent of mode j, [`crate::timedomain::RunStats::tail_exponents`])
 //!   and the trapezoidal rule over the history samples. K is linear in b, so it is
 //!   written as `Σ_m b_nj(ω_m) g_m(τ)` with the kernels `g_m` of unit hats (the last one
 //!   with the tail), and the convolutions `C_jm = ∫ g_m(τ) ν_j(t − τ) dτ` are made once
@@ -364,6 +365,7 @@ pub fn nodal_radiation_convolution(
     c: &NodalCoefficients,
     velocity_history: &[[f64; 6]],
     dt_s: f64,
+    tail_exponents: &[f64; 6],
 ) -> Result<Vec<[f64; 3]>, ReconstructError> {
     validate(c)?;
     if !(dt_s.is_finite() && dt_s > 0.0) {
@@ -385,20 +387,31 @@ pub fn nodal_radiation_convolution(
     if nw == 0 || nh < 2 {
         return Ok(out);
     }
-    // the frequency grid from 0, and the tail of the last hat (Retardation's default)
+    for (j, &n) in tail_exponents.iter().enumerate() {
+        if !(n.is_finite() && n > 1.0) {
+            return Err(ReconstructError::BadValue {
+                what: "tail exponent (mode index)",
+                value: j as f64,
+            });
+        }
+    }
+    // the frequency grid from 0, and the tails of the last hat per mode (the
+    // simulation's: b(Ω)(Ω/ω)^n_j on a geometric grid up to 1000 Ω)
     let mut grid = Vec::with_capacity(nw + 1);
     grid.push(0.0);
     grid.extend_from_slice(&c.omega_rad_s);
     let last = *grid.last().unwrap_or(&0.0);
     let mut tail_w = vec![last];
-    let mut tail_b = vec![1.0];
     let mut x = last;
     while x < 1000.0 * last {
         x = (x * 1.02).min(1000.0 * last);
         tail_w.push(x);
-        tail_b.push((last / x) * (last / x));
     }
-    // C[m][j] = ∫ g_m(τ) ν_j(t − τ) dτ, trapezoid over the samples, τ_k = k Δt
+    let tail_b: Vec<Vec<f64>> = tail_exponents
+        .iter()
+        .map(|&n| tail_w.iter().map(|&w| (last / w).powf(n)).collect())
+        .collect();
+    // C[m][j] = ∫ g_mj(τ) ν_j(t − τ) dτ, trapezoid over the samples, τ_k = k Δt
     let two_pi = 2.0 / std::f64::consts::PI;
     let mut conv = vec![[0.0f64; 6]; nw];
     for k in 0..nh {
@@ -411,13 +424,18 @@ pub fn nodal_radiation_convolution(
             let hi = (i + 1).min(grid.len() - 1);
             let xs = &grid[i - 1..=hi];
             let ys: [f64; 3] = [0.0, 1.0, 0.0];
-            let mut g = crate::radiation::retardation::filon_linear(xs, &ys[..xs.len()], tau, true);
+            let g = crate::radiation::retardation::filon_linear(xs, &ys[..xs.len()], tau, true);
             if i == grid.len() - 1 {
-                g += crate::radiation::retardation::filon_linear(&tail_w, &tail_b, tau, true);
-            }
-            let g = two_pi * g * weight;
-            for j in 0..6 {
-                conv[m][j] += g * v[j];
+                for j in 0..6 {
+                    let t =
+                        crate::radiation::retardation::filon_linear(&tail_w, &tail_b[j], tau, true);
+                    conv[m][j] += two_pi * (g + t) * weight * v[j];
+                }
+            } else {
+                let g = two_pi * g * weight;
+                for j in 0..6 {
+                    conv[m][j] += g * v[j];
+                }
             }
         }
     }
@@ -639,17 +657,24 @@ mod tests {
                 v
             })
             .collect();
-        let f = nodal_radiation_convolution(&c, &hist, dt).unwrap();
+        // a different tail per mode, as the simulation may choose
+        let tails = [2.0, 2.0, 3.5, 2.0, 6.25, 2.0];
+        let f = nodal_radiation_convolution(&c, &hist, dt, &tails).unwrap();
         let total: f64 = f.iter().map(|x| x[2]).sum();
         // rigid: B_z,heave = Σ_n b, B_z,pitch = 0.3 Σ_n b
-        let rigid = |scale: f64| {
+        let rigid = |scale: f64, n: f64| {
             let b: Vec<f64> = omega
                 .iter()
                 .map(|&w| scale * (bz(w, 0) + bz(w, 1)))
                 .collect();
-            Retardation::from_damping(&omega, &b, 0.0, Tail::default()).unwrap()
+            let tail = Tail::PowerLaw {
+                exponent: Some(n),
+                points: 3,
+                extension: 1000.0,
+            };
+            Retardation::from_damping(&omega, &b, 0.0, tail).unwrap()
         };
-        let (kh, kp) = (rigid(1.0), rigid(0.3));
+        let (kh, kp) = (rigid(1.0, tails[2]), rigid(0.3, tails[4]));
         let mut expect = 0.0;
         for k in 0..n {
             let w = if k == 0 || k == n - 1 { 0.5 } else { 1.0 } * dt;
