@@ -372,6 +372,33 @@ fn assert_nodal_sums(c: &Case, t: &Transfer) {
     }
     eprintln!("nodal sums vs FEM-integrated coefficients: worst {worst:.2e}");
     assert!(worst < 1e-10, "{worst}");
+    // the library's own sums (what `seaload run` gives the simulation on the FEM shell)
+    let g = n.integrated(&c.position);
+    let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-10 * scale;
+    let sc = group_scales(|i, j| s.added_mass_inf[i][j].abs());
+    for i in 0..6 {
+        for j in 0..6 {
+            assert!(close(
+                g.added_mass_inf[i][j],
+                s.added_mass_inf[i][j],
+                sc[j / 3]
+            ));
+        }
+    }
+    for iw in 0..n.omega_rad_s.len() {
+        let sb = group_scales(|i, j| s.damping[iw][i][j].abs());
+        let sd = group_scales(|_, j| s.diffraction.get(iw, 0, j).norm());
+        for i in 0..6 {
+            for j in 0..6 {
+                assert!(close(g.damping[iw][i][j], s.damping[iw][i][j], sb[j / 3]));
+            }
+            let e = (g.diffraction.get(iw, 0, i) - s.diffraction.get(iw, 0, i)).norm();
+            assert!(e <= 1e-10 * sd[i / 3]);
+        }
+    }
+    for k in 0..3 {
+        assert!((g.rotation_center[k] - s.rotation_center[k]).abs() < 1e-9);
+    }
 }
 
 // ---------------------------------------------------------------------------------------

@@ -90,6 +90,7 @@ pub fn bem_mesh_without_lid(mesh: &HydroMesh) -> Result<BemMesh, (usize, PanelEr
     })
 }
 
+use crate::bem::results::ComplexArray;
 use crate::model::Id;
 
 /// Forces on one node for the six rigid-body modes: `[mode][xyz]` (model frame).
@@ -143,6 +144,66 @@ impl NodalCoefficients {
         let nw = self.omega_rad_s.len() as u64;
         let nb = self.heading_deg.len() as u64;
         n * (4 + 24 + 8 * 18 * (1 + 2 * nw) + 16 * 3 * 2 * nw * nb)
+    }
+
+    /// The rigid-body coefficients of the FEM mesh rebuilt from the nodal ones: every
+    /// nodal force summed with its moment about [`NodalCoefficients::reference_model`]
+    /// ([`NodalCoefficients::resultant_model`]) and turned from the balanced model axes
+    /// into the earth axes by `position` (the balanced floating position the transfer was
+    /// made for). Equals [`Transfer::struct_coefficients`] to round-off (the elements are
+    /// isoparametric), so it gives the same from a stored coefficient file.
+    pub fn integrated(
+        &self,
+        position: &crate::hydrostatics::FloatingPosition,
+    ) -> RigidCoefficients {
+        let r = position.rotation();
+        let r = r.matrix();
+        let to_earth = |v: [C64; 6]| -> [C64; 6] {
+            let mut out = [C64::new(0.0, 0.0); 6];
+            for blk in [0, 3] {
+                for i in 0..3 {
+                    for j in 0..3 {
+                        out[blk + i] += v[blk + j] * r[(i, j)];
+                    }
+                }
+            }
+            out
+        };
+        let real = |v: [f64; 6]| to_earth(v.map(|x| C64::new(x, 0.0))).map(|z| z.re);
+        let nw = self.omega_rad_s.len();
+        let nb = self.heading_deg.len();
+        let matrix =
+            |row: &dyn Fn(usize) -> [f64; 6]| -> [[f64; 6]; 6] { std::array::from_fn(row) };
+        let added_mass_inf = matrix(&|i| real(self.resultant_model(|a| self.added_mass_inf[a][i])));
+        let added_mass = (0..nw)
+            .map(|w| matrix(&|i| real(self.resultant_model(|a| self.added_mass[w][a][i]))))
+            .collect();
+        let damping = (0..nw)
+            .map(|w| matrix(&|i| real(self.resultant_model(|a| self.damping[w][a][i]))))
+            .collect();
+        let mut diffraction = ComplexArray::zeros(nw, nb);
+        let mut froude_krylov = ComplexArray::zeros(nw, nb);
+        for w in 0..nw {
+            for b in 0..nb {
+                let d = to_earth(self.resultant_model(|a| self.diffraction[w][b][a]));
+                let h = to_earth(self.resultant_model(|a| self.froude_krylov[w][b][a]));
+                for j in 0..6 {
+                    diffraction.set(w, b, j, d[j]);
+                    froude_krylov.set(w, b, j, h[j]);
+                }
+            }
+        }
+        let c = position.to_earth(&nalgebra::Point3::from(self.reference_model));
+        RigidCoefficients {
+            rotation_center: [c.x, c.y, c.z],
+            omega: self.omega_rad_s.clone(),
+            heading_deg: self.heading_deg.clone(),
+            added_mass,
+            damping,
+            added_mass_inf,
+            diffraction,
+            froude_krylov,
+        }
     }
 
     /// The resultant `[F, M]` (model axes, moments about
