@@ -1,7 +1,9 @@
 //! `seaload run`: the output folder of DESIGN.md §4 from a small configuration, the BEM
 //! cache (a changed sea state does not solve again), determinism (same inputs, same
 //! files apart from timings), an existing folder kept without `--force`, configuration
-//! errors with file, line and column (exit 2).
+//! errors with file, line and column (exit 2); the event cases' summed nodal
+//! hydrodynamic loads against the simulation's forces (1 %); `simulate` and `loads`,
+//! which stop at their stages.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -88,6 +90,29 @@ fn small_run_writes_the_output_folder_and_reuses_the_bem_cache() {
     let csv = std::fs::read_to_string(a.join("timeseries.csv")).unwrap();
     assert!(csv.starts_with("t,surge,sway,heave"), "{}", &csv[..60]);
     assert_eq!(csv.lines().count(), 1 + 201);
+    // the main run (FEM shell) takes the FEM-integrated coefficients, so the summed
+    // nodal hydrodynamic loads of every event reproduce its forces (issue 10: 1 %)
+    assert_eq!(
+        s["timedomain"]["struct nonlinear"]["linear_coefficients"],
+        "FEM mesh (transfer)"
+    );
+    let events = s["events"]["events"].as_array().unwrap();
+    assert!(!events.is_empty());
+    for e in events {
+        let h = &e["hydrodynamic_agreement"];
+        let f = h["force_rel"].as_f64().unwrap();
+        let m = h["moment_rel_to_components"].as_f64().unwrap();
+        eprintln!(
+            "event {}: hydrodynamic force {f:.2e}, moment {m:.2e}",
+            e["label"]
+        );
+        assert!(f < 0.01, "{}: force {f}", e["label"]);
+        // the moments differ at second order: the simulation turns the earth-frame
+        // linear wrench into body axes, the nodal forces keep their earth directions
+        // at the displaced nodes (a pitch θ moves the arm of a vertical force F by
+        // θ·z); formats/run.md
+        assert!(m < 0.03, "{}: moment {m}", e["label"]);
+    }
     // no temporary files left behind
     for e in std::fs::read_dir(&a).unwrap() {
         let n = e.unwrap().file_name().to_string_lossy().into_owned();
@@ -128,6 +153,61 @@ fn small_run_writes_the_output_folder_and_reuses_the_bem_cache() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--force"));
     let out = run(&dir, &["run", cfg.to_str().unwrap(), "-o", "a", "--force"]);
     assert!(out.status.success());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn simulate_and_loads_stop_at_their_stages() {
+    let dir = temp_dir("stages");
+    let cfg = small_config(&dir, 6.0);
+    let out = run(
+        &dir,
+        &["simulate", cfg.to_str().unwrap(), "-o", "s", "--json"],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let js: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(js["command"], "simulate");
+    assert_eq!(js["status"], "complete");
+    assert!(
+        js["timedomain"]["struct nonlinear"]["steps"]
+            .as_u64()
+            .unwrap()
+            > 0
+    );
+    assert!(js.get("events").is_none());
+    let strip = |mut v: Value| {
+        v.as_object_mut().unwrap().remove("timings_s");
+        v
+    };
+    assert_eq!(strip(js.clone()), strip(summary(&dir.join("s"))));
+    let s = dir.join("s");
+    assert!(s.join("timeseries.csv").is_file());
+    assert!(!s.join("loads.bdf").exists() && !s.join("plots").exists());
+
+    let out = run(&dir, &["loads", cfg.to_str().unwrap(), "-o", "l", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let js: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(js["pass"], true);
+    let cases = js["load_cases"].as_array().unwrap();
+    // two events (max and min midship VBM), in both decks
+    assert_eq!(cases.len(), 4, "{js}");
+    for c in cases {
+        let t = c["time"].as_f64().unwrap();
+        assert!((0.0..=20.0).contains(&t), "{c}");
+        assert!(c["imbalance"].as_f64().unwrap() < 1e-9, "{c}");
+    }
+    let l = dir.join("l");
+    assert!(l.join("loads.bdf").is_file() && l.join("loads.inp").is_file());
+    assert!(l.join("check.json").is_file() && !l.join("plots").exists());
+    assert_eq!(summary(&l)["status"], "complete");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -45,6 +45,32 @@ pub struct RunArgs {
     /// Write into an output folder that already has files in it.
     #[arg(long)]
     force: bool,
+    /// Print JSON on stdout: the summary (`run`, `simulate`) or, for `loads`, per load
+    /// case its event time and imbalance.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Which stages a command runs: `run` all of them, `simulate` up to the time domain,
+/// `loads` up to the checked load decks (no plots).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scope {
+    /// `seaload run`.
+    Run,
+    /// `seaload simulate`.
+    Simulate,
+    /// `seaload loads`.
+    Loads,
+}
+
+impl Scope {
+    fn stages(self, plots: bool) -> usize {
+        match self {
+            Scope::Run => 9 + usize::from(plots),
+            Scope::Simulate => 6,
+            Scope::Loads => 9,
+        }
+    }
 }
 
 /// Stage bookkeeping: progress lines, timings and the summary file.
@@ -89,6 +115,16 @@ impl Stages {
     }
 
     fn write_summary(&self, failed: Option<(&str, &str)>) -> Result<(), CliError> {
+        let value = self.summary_value(failed);
+        let path = self.dir.join("summary.json");
+        write_atomically(&path, |w| {
+            serde_json::to_writer_pretty(&mut *w, &value)?;
+            writeln!(w)
+        })
+    }
+
+    /// The summary as it stands: the stages' figures, timings and status.
+    fn summary_value(&self, failed: Option<(&str, &str)>) -> Value {
         let mut s = self.summary.clone();
         s.insert(
             "timings_s".into(),
@@ -105,11 +141,7 @@ impl Stages {
                 Some((stage, message)) => json!({"failed_stage": stage, "message": message}),
             },
         );
-        let path = self.dir.join("summary.json");
-        write_atomically(&path, |w| {
-            serde_json::to_writer_pretty(&mut *w, &Value::Object(s))?;
-            writeln!(w)
-        })
+        Value::Object(s)
     }
 
     /// Wraps a stage's error: the message names the stage and the summary says so.
@@ -164,7 +196,7 @@ fn cache_dir(config: &RunConfig) -> Option<PathBuf> {
     var("HOME").map(|h| PathBuf::from(h).join(".cache").join("seaload"))
 }
 
-fn check_output_dir(dir: &Path, force: bool) -> Result<(), CliError> {
+fn check_output_dir(dir: &Path, force: bool, plots: bool) -> Result<(), CliError> {
     if dir.exists() {
         if !dir.is_dir() {
             return Err(CliError::input(format!(
@@ -184,8 +216,12 @@ fn check_output_dir(dir: &Path, force: bool) -> Result<(), CliError> {
             )));
         }
     }
-    std::fs::create_dir_all(dir.join("plots"))
-        .map_err(|e| CliError::input(format!("error: {}: {e}", dir.display())))?;
+    std::fs::create_dir_all(if plots {
+        dir.join("plots")
+    } else {
+        dir.to_path_buf()
+    })
+    .map_err(|e| CliError::input(format!("error: {}: {e}", dir.display())))?;
     Ok(())
 }
 
@@ -229,6 +265,11 @@ fn mat6(a: &[[f64; 6]; 6]) -> Matrix6<f64> {
 
 /// Runs `run`.
 pub fn run(args: &RunArgs, cli: &Cli) -> Result<Exit, CliError> {
+    execute(args, cli, Scope::Run)
+}
+
+/// Runs the stages of `scope`.
+pub fn execute(args: &RunArgs, cli: &Cli, scope: Scope) -> Result<Exit, CliError> {
     let config = match &args.config {
         Some(p) => RunConfig::read(p)?,
         None => RunConfig::default(),
@@ -246,13 +287,14 @@ pub fn run(args: &RunArgs, cli: &Cli) -> Result<Exit, CliError> {
             dir.display()
         )));
     }
-    check_output_dir(&dir, args.force)?;
+    let plots = scope == Scope::Run && config.output.plots;
+    check_output_dir(&dir, args.force, plots)?;
     let interactive = std::io::stderr().is_terminal();
     let mut st = Stages {
         dir: dir.clone(),
         quiet: cli.quiet,
         bars: !cli.quiet && !cli.no_progress && interactive,
-        total: 9 + usize::from(config.output.plots),
+        total: scope.stages(config.output.plots),
         done: 0,
         summary: serde_json::Map::new(),
         timings: serde_json::Map::new(),
@@ -265,8 +307,26 @@ pub fn run(args: &RunArgs, cli: &Cli) -> Result<Exit, CliError> {
         "config".into(),
         serde_json::to_value(&config).unwrap_or(Value::Null),
     );
-    match pipeline(&config, &dir, &mut st, cli) {
-        Ok(()) => {
+    st.summary.insert(
+        "command".into(),
+        json!(match scope {
+            Scope::Run => "run",
+            Scope::Simulate => "simulate",
+            Scope::Loads => "loads",
+        }),
+    );
+    match pipeline(&config, &dir, &mut st, cli, scope) {
+        Ok(check) => {
+            if args.json {
+                let value = match (&check, scope) {
+                    (Some(c), Scope::Loads) => c.cases.clone(),
+                    _ => st.summary_value(None),
+                };
+                let mut out = std::io::stdout().lock();
+                serde_json::to_writer_pretty(&mut out, &value)
+                    .map_err(|e| CliError::new(format!("error: stdout: {e}"), Exit::BadInput))?;
+                writeln!(out)?;
+            }
             if !cli.quiet {
                 let mut e = std::io::stderr().lock();
                 writeln!(
@@ -276,7 +336,17 @@ pub fn run(args: &RunArgs, cli: &Cli) -> Result<Exit, CliError> {
                     dir.join("summary.json").display()
                 )?;
             }
-            Ok(Exit::Ok)
+            match check {
+                Some(c) if !c.pass => {
+                    let message = "a load case does not balance to 1e-6 (check.json)";
+                    st.write_summary(Some(("check", message)))?;
+                    Err(CliError::new(
+                        format!("error: stage check: {message}"),
+                        Exit::CheckFailed,
+                    ))
+                }
+                _ => Ok(Exit::Ok),
+            }
         }
         Err(e) => Err(st.fail(e)),
     }
@@ -292,19 +362,40 @@ fn same_dir(file: &Path, dir: &Path) -> bool {
     }
 }
 
-fn pipeline(config: &RunConfig, dir: &Path, st: &mut Stages, cli: &Cli) -> Result<(), CliError> {
+/// What the check stage found: per load case its time and imbalance, and whether all
+/// passed.
+struct CheckOutcome {
+    cases: Value,
+    pass: bool,
+}
+
+fn pipeline(
+    config: &RunConfig,
+    dir: &Path,
+    st: &mut Stages,
+    cli: &Cli,
+    scope: Scope,
+) -> Result<Option<CheckOutcome>, CliError> {
     let floated = stage_model(config, dir, st)?;
     let mesh = stage_mesh(config, &floated, dir, st)?;
     let hydro = stage_hydro(config, &floated, &mesh, dir, st, cli)?;
     let results = hydro.results.clone();
     let nodal = stage_transfer(config, &floated, hydro, dir, st, cli)?;
-    let td = stage_time_domain(config, &floated, &mesh, &results, dir, st)?;
+    let td = stage_time_domain(config, &floated, &mesh, &results, &nodal, dir, st)?;
+    if scope == Scope::Simulate {
+        return Ok(None);
+    }
     let events = stage_events(config, &floated, &td, Some(&nodal), dir, st)?;
     let decks = stage_decks(config, &floated, &events.cases, dir, st)?;
-    if config.output.plots {
+    if scope == Scope::Run && config.output.plots {
         stage_plots(&results, &td.runs, &events, dir, st)?;
     }
-    stage_check(&floated, &decks, dir, st)
+    let times: std::collections::HashMap<seaload::model::Id, f64> = events
+        .cases
+        .iter()
+        .map(|c| (c.case.id, c.event.time_s))
+        .collect();
+    stage_check(&floated, &decks, &times, dir, st).map(Some)
 }
 
 /// A load case at an event, with its sectional loads and how it compares with the
@@ -437,6 +528,9 @@ fn stage_events(
                     json!({"component": c.name, "force_rel": rf, "moment_rel": rm,
                            "nodal": c.nodal, "simulation": c.simulation})
                 }).collect::<Vec<_>>(),
+                "hydrodynamic_agreement": d.hydrodynamic_agreement().map(|(f, m)| {
+                    json!({"force_rel": f, "moment_rel_to_components": m})
+                }),
                 "acceleration": d.acceleration,
                 "simulation_acceleration": d.simulation_acceleration,
                 "midship_vbm_nm": e.sections[9].vertical_bending_nm,
@@ -578,12 +672,19 @@ fn stage_decks(
 }
 
 /// Reads the written decks back and checks every case (as `seaload check`).
-fn stage_check(f: &Floated, decks: &Decks, dir: &Path, st: &mut Stages) -> Result<(), CliError> {
+fn stage_check(
+    f: &Floated,
+    decks: &Decks,
+    times: &std::collections::HashMap<seaload::model::Id, f64>,
+    dir: &Path,
+    st: &mut Stages,
+) -> Result<CheckOutcome, CliError> {
     st.begin("check", "equilibrium of the written load cases")?;
     let tolerance = 1e-6;
     let mut reports = Vec::new();
     let mut lines = Vec::new();
     let mut pass = true;
+    let mut per_case = Vec::new();
     for path in &decks.files {
         let opts = seaload::bdf::ReadOptions {
             units: f.model.units,
@@ -616,6 +717,16 @@ fn stage_check(f: &Floated, decks: &Decks, dir: &Path, st: &mut Stages) -> Resul
             if report.pass { "pass" } else { "FAIL" }
         ));
         pass &= report.pass;
+        for c in &report.load_cases {
+            per_case.push(json!({
+                "deck": name,
+                "id": c.id,
+                "name": c.name,
+                "time": times.get(&c.id),
+                "imbalance": c.imbalance_ratio,
+                "max_reaction_ratio": c.max_reaction_ratio,
+            }));
+        }
         reports.push(report);
     }
     let value = json!({"tolerance": tolerance, "decks": reports, "pass": pass});
@@ -627,14 +738,10 @@ fn stage_check(f: &Floated, decks: &Decks, dir: &Path, st: &mut Stages) -> Resul
         json!({"pass": pass, "file": "check.json"}),
         &lines.join("; "),
     )?;
-    if pass {
-        Ok(())
-    } else {
-        Err(CliError::new(
-            "error: a load case does not balance to 1e-6 (check.json)",
-            Exit::CheckFailed,
-        ))
-    }
+    Ok(CheckOutcome {
+        cases: json!({"load_cases": per_case, "pass": pass}),
+        pass,
+    })
 }
 
 fn stage_model(config: &RunConfig, dir: &Path, st: &mut Stages) -> Result<Floated, CliError> {
@@ -1122,6 +1229,7 @@ fn stage_time_domain(
     f: &Floated,
     mesh: &seaload::hydromesh::HydroMesh,
     results: &HydroResults,
+    nodal: &seaload::transfer::NodalCoefficients,
     dir: &Path,
     st: &mut Stages,
 ) -> Result<TimeDomain, CliError> {
@@ -1132,6 +1240,11 @@ fn stage_time_domain(
     let hydro = LinearHydro::from_results(results, &stiffness)
         .map_err(|e| CliError::input(format!("error: hydro database: {e}")))?;
     let pose = &f.balanced.position;
+    // a run on the FEM shell takes the linear forces its nodal loads sum to: the
+    // coefficients integrated over the FEM mesh (the transfer's), so that the event load
+    // cases reproduce the simulation's forces; a run on the hydro mesh takes the BEM's
+    let struct_hydro = LinearHydro::from_rigid(&nodal.integrated(pose), &stiffness)
+        .map_err(|e| CliError::input(format!("error: transfer coefficients: {e}")))?;
     let ship = Ship::from_mass(&f.mass, pose);
     let heading = sea.heading_deg.to_radians();
     let bad_sea = |e: seaload::waves::WaveError| CliError::input(format!("error: sea: {e}"));
@@ -1213,9 +1326,9 @@ fn stage_time_domain(
     let mut figures = serde_json::Map::new();
     for (k, (surface_name, fk)) in plan.into_iter().enumerate() {
         let label = format!("{surface_name} {}", fk_name(fk));
-        let surface = match (surface_name, &on_hydro) {
-            ("hydro", Some(h)) => h,
-            _ => &on_struct,
+        let (surface, coefficients, coefficients_name) = match (surface_name, &on_hydro) {
+            ("hydro", Some(h)) => (h, &hydro, "hydro mesh (BEM)"),
+            _ => (&on_struct, &struct_hydro, "FEM mesh (transfer)"),
         };
         let params = SimulationParams {
             dt_s: sim.dt,
@@ -1254,8 +1367,15 @@ fn stage_time_domain(
                 ));
             }
         };
-        let series = simulate(&ship, &hydro, &field, Some(surface), &params, &mut progress)
-            .map_err(|e| CliError::input(format!("error: {label} run: {e}")))?;
+        let series = simulate(
+            &ship,
+            coefficients,
+            &field,
+            Some(surface),
+            &params,
+            &mut progress,
+        )
+        .map_err(|e| CliError::input(format!("error: {label} run: {e}")))?;
         if let Some(b) = &bar {
             b.finish_and_clear();
         }
@@ -1278,6 +1398,7 @@ fn stage_time_domain(
             label.clone(),
             json!({
                 "file": file,
+                "linear_coefficients": coefficients_name,
                 "steps": series.stats.steps,
                 "points": series.stats.points,
                 "equilibrium_offset": series.stats.equilibrium_offset,
