@@ -152,6 +152,12 @@ pub enum Command {
     /// plots, into an output folder, from a TOML configuration (none: the built-in
     /// frigate in Hs = 10 m head seas).
     Run(run::RunArgs),
+    /// The pipeline of `run` up to the time-domain simulation (its time series in the
+    /// output folder; no events, decks or plots); `--json` prints the summary.
+    Simulate(run::RunArgs),
+    /// The pipeline of `run` up to the checked load decks (no plots); `--json` prints
+    /// per load case its event time and imbalance.
+    Loads(run::RunArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell) on stdout,
     /// e.g. `seaload completions bash > ~/.local/share/bash-completion/completions/seaload`.
     Completions {
@@ -203,6 +209,8 @@ pub fn run() -> Result<Exit, CliError> {
         Command::Hydro(args) => hydro::run(args, &cli),
         Command::Check(args) => check::run(args, &cli),
         Command::Run(args) => run::run(args, &cli),
+        Command::Simulate(args) => run::execute(args, &cli, run::Scope::Simulate),
+        Command::Loads(args) => run::execute(args, &cli, run::Scope::Loads),
         Command::Completions { shell } => {
             let mut cmd = command();
             clap_complete::generate(*shell, &mut cmd, "seaload", &mut std::io::stdout());
