@@ -43,8 +43,9 @@
 //! exponent in 2 … 8 whose rebuilt `A(ω)` agrees best (least squares) with the given
 //! `A(ω)` over the upper half of the frequencies, i.e. it lets the added mass, which
 //! Kramers–Kronig ties to the damping beyond Ω, say how fast that damping falls. On data
-//! from a rational K (consistent by construction) it returns about 2; on the Wigley 4 to 8
-//! (tests/timedomain_bem.rs: Ogilvie's A then within 0.2 % of the BEM's at 1.3–1.7 rad/s).
+//! from a rational K (consistent by construction) it stays near 2 (unit test); on the
+//! Wigley it picks 8 for heave and 5.5 for pitch, and Ogilvie's A is then within 0.4 % of
+//! the BEM's at 1.3–1.7 rad/s (tests/timedomain_bem.rs).
 
 use std::f64::consts::PI;
 
@@ -392,6 +393,42 @@ pub(crate) mod tests {
         }
         // against the radiation part A − A∞ alone, 1 %
         assert!(worst < 0.01, "worst {worst}");
+    }
+
+    #[test]
+    fn the_matched_tail_of_consistent_data_is_near_the_rational_asymptote() {
+        // data of a rational K (relative degree 1: B ~ ω⁻² far out) cut at 3 rad/s,
+        // where B still falls faster than ω⁻²: the added mass asks for n close to 2, and
+        // with that tail A(ω) is rebuilt to 1 % of A − A∞
+        let m = two_modes();
+        let a_inf = 2.0;
+        let omega: Vec<f64> = (1..=60).map(|i| i as f64 * 0.05).collect();
+        let b: Vec<f64> = omega.iter().map(|&w| m.freq(w).re).collect();
+        let a: Vec<f64> = omega.iter().map(|&w| a_inf + m.freq(w).im / w).collect();
+        let n = matched_tail_exponent(&omega, &b, &a, a_inf);
+        assert!((2.0..=3.0).contains(&n), "matched exponent {n}");
+        let tail = Tail::PowerLaw {
+            exponent: Some(n),
+            points: 3,
+            extension: 1000.0,
+        };
+        let r = Retardation::from_damping(&omega, &b, 0.0, tail).unwrap();
+        let times: Vec<f64> = (0..=1200).map(|i| i as f64 * 0.05).collect();
+        let a_re = added_mass_from_retardation(&times, &r.sample(&times), a_inf, &omega);
+        let scale = a.iter().map(|x| (x - a_inf).abs()).fold(0.0, f64::max);
+        for i in 10..omega.len() {
+            assert!(
+                (a_re[i] - a[i]).abs() < 0.01 * scale,
+                "ω {}: {} vs {}",
+                omega[i],
+                a_re[i],
+                a[i]
+            );
+        }
+        // no tail possible (last damping not positive): 2, harmless
+        let mut b0 = b.clone();
+        *b0.last_mut().unwrap() = 0.0;
+        assert_eq!(matched_tail_exponent(&omega, &b0, &a, a_inf), 2.0);
     }
 
     #[test]
