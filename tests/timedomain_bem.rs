@@ -11,7 +11,9 @@
 //! - FEM outer shell ("struct") against the hydro mesh ("hydro") as integration
 //!   surface: motions within 3 %;
 //! - nonlinear against linear Froude–Krylov in a 10 m wave: the nonlinear heave force is
-//!   asymmetric (crest against trough), the linear one is not.
+//!   asymmetric (crest against trough), the linear one is not;
+//! - convolution against Perez–Fossen state-space radiation in an irregular head sea:
+//!   the same heave and pitch within 2 % of their largest amplitude.
 
 use std::f64::consts::PI;
 
@@ -28,7 +30,7 @@ use seaload::timedomain::{
     Constraint, FroudeKrylov, IntegrationSurface, LinearHydro, RadiationMethod, Ship,
     SimulationParams, TimeSeries, simulate,
 };
-use seaload::waves::{Water, WaveField, regular};
+use seaload::waves::{DiscretisationParams, Spectrum, Water, WaveField, irregular, regular};
 
 struct Setup {
     hull: Hull,
@@ -507,4 +509,97 @@ fn ogilvie_added_mass_from_the_bem_damping_matches_the_bem_added_mass() {
     }
     eprintln!("worst difference (0.3 ≤ ω ≤ 1.8 rad/s) relative to max |A|: {worst:.3e}");
     assert!(worst < 0.02, "{worst}");
+}
+
+/// Fit targets of the state-space models here: R² 0.995 of A, B and K(t), tighter than
+/// the default 0.99 (as the synthetic test in src/radiation/statespace.rs does). The
+/// sway–roll coupling misses them up to order 12 (R² of A 0.93) and keeps the
+/// convolution; it is not excited in head seas.
+fn fit_params() -> seaload::radiation::statespace::FitParams {
+    seaload::radiation::statespace::FitParams {
+        r2_frequency: 0.995,
+        r2_impulse: 0.995,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn convolution_and_state_space_give_the_same_motions_with_bem_coefficients() {
+    let s = wigley_setup(false);
+    {
+        use nalgebra::DMatrix;
+        use seaload::radiation::statespace::identify_matrix;
+        let h = &s.hydro;
+        let d = |m: &Matrix6<f64>| DMatrix::from_fn(6, 6, |i, j| m[(i, j)]);
+        let am: Vec<_> = h.added_mass.iter().map(d).collect();
+        let bm: Vec<_> = h.damping.iter().map(d).collect();
+        for cf in identify_matrix(
+            &h.omega_rad_s,
+            &am,
+            &bm,
+            &d(&h.added_mass_inf),
+            &fit_params(),
+        ) {
+            let bmax = bm.iter().map(|m| m[(cf.i, cf.j)].abs()).fold(0.0, f64::max);
+            match &cf.fit {
+                None => {}
+                Some(Ok(f)) => eprintln!(
+                    "({}, {}): |B|max {bmax:.3e} order {} R² A {:.4} B {:.4} K {:.4}",
+                    cf.i,
+                    cf.j,
+                    f.model.order(),
+                    f.report.quality.r2_a,
+                    f.report.quality.r2_b,
+                    f.report.quality.r2_k
+                ),
+                Some(Err(e)) => eprintln!("({}, {}): |B|max {bmax:.3e} {e}", cf.i, cf.j),
+            }
+        }
+    }
+    let sp = Spectrum::jonswap(3.0, 6.0, 3.3).unwrap();
+    let train = irregular(
+        &sp,
+        PI,
+        &DiscretisationParams {
+            count: 60,
+            omega_min: Some(0.5),
+            omega_max: Some(2.4),
+            seed: 7,
+            ..DiscretisationParams::default()
+        },
+    )
+    .unwrap();
+    let field = WaveField::new(train.components, Water::default());
+    let mut p = fixed_horizontal(SimulationParams {
+        dt_s: 0.05,
+        duration_s: 150.0,
+        radiation: RadiationMethod::Convolution { memory_s: 40.0 },
+        froude_krylov: FroudeKrylov::Linear,
+        ..SimulationParams::default()
+    });
+    let conv = simulate(&s.ship, &s.hydro, &field, None, &p, &mut |_| {}).unwrap();
+    p.radiation = RadiationMethod::StateSpace(fit_params());
+    let ss = simulate(&s.ship, &s.hydro, &field, None, &p, &mut |_| {}).unwrap();
+    eprintln!(
+        "couplings kept on the convolution: {:?}",
+        ss.stats.convolution_couplings
+    );
+    for dof in [2usize, 4] {
+        let amp = conv
+            .samples
+            .iter()
+            .map(|x| x.motion[dof].abs())
+            .fold(0.0, f64::max);
+        let diff = conv
+            .samples
+            .iter()
+            .zip(&ss.samples)
+            .map(|(a, b)| (a.motion[dof] - b.motion[dof]).abs())
+            .fold(0.0, f64::max);
+        eprintln!(
+            "dof {dof}: max |x| {amp:.4e}, max |convolution − state space| {diff:.3e} ({:.3} %)",
+            100.0 * diff / amp
+        );
+        assert!(diff < 0.02 * amp, "dof {dof}: {diff} vs {amp}");
+    }
 }

@@ -1399,6 +1399,8 @@ fn stage_time_domain(
             json!({
                 "file": file,
                 "linear_coefficients": coefficients_name,
+                "radiation_tail_exponents": series.stats.tail_exponents,
+                "convolution_couplings": series.stats.convolution_couplings,
                 "steps": series.stats.steps,
                 "points": series.stats.points,
                 "equilibrium_offset": series.stats.equilibrium_offset,

@@ -607,8 +607,21 @@ pub fn identify(
             value: params.min_order as f64,
         });
     }
-    let ogilvie =
-        Retardation::from_damping(data.omega, data.damping, data.damping_inf, Tail::default())?;
+    // the impulse response is checked against Ogilvie's K(t) with the damping tail the
+    // added mass asks for (as the convolution builds it), not a fixed ω⁻² tail that
+    // the data do not follow
+    let damping: Vec<f64> = data.damping.iter().map(|b| b - data.damping_inf).collect();
+    let tail = Tail::PowerLaw {
+        exponent: Some(super::matched_tail_exponent(
+            data.omega,
+            &damping,
+            data.added_mass,
+            data.added_mass_inf,
+        )),
+        points: 3,
+        extension: 1000.0,
+    };
+    let ogilvie = Retardation::from_damping(data.omega, data.damping, data.damping_inf, tail)?;
     let nt = (params.impulse_horizon_s / params.impulse_step_s).round() as usize + 1;
     let times: Vec<f64> = (0..nt).map(|i| i as f64 * params.impulse_step_s).collect();
     let k_ref = ogilvie.sample(&times);
@@ -803,12 +816,20 @@ pub struct CouplingFit {
     pub i: usize,
     /// Column (motion mode).
     pub j: usize,
-    /// The fit, `None` when the coupling's data are all zero (no memory).
+    /// The fit, `None` when the coupling's data are zero or negligible (no memory).
     pub fit: Option<Result<RationalFit, RadiationError>>,
 }
 
+/// Below this fraction of the geometric mean of the two diagonal couplings' largest
+/// values (of `A(ω) − A(∞)` and of B) a coupling is taken as zero by
+/// [`identify_matrix`]: couplings that vanish by symmetry come out of a BEM solve as
+/// round-off (1e-12 of the diagonal on a symmetric Wigley), and a fit of round-off fails.
+pub const NEGLIGIBLE_COUPLING: f64 = 1e-8;
+
 /// Identifies every coupling of `n × n` matrices given per frequency (`added_mass[w]`,
-/// `damping[w]`, each n × n) with A(∞) `added_mass_inf` and B(∞) = 0.
+/// `damping[w]`, each n × n) with A(∞) `added_mass_inf` and B(∞) = 0. A coupling whose
+/// data are zero, or negligible against the diagonal ([`NEGLIGIBLE_COUPLING`]), gets no
+/// model (`fit: None`).
 pub fn identify_matrix(
     omega: &[f64],
     added_mass: &[DMatrix<f64>],
@@ -818,12 +839,23 @@ pub fn identify_matrix(
 ) -> Vec<CouplingFit> {
     let n = added_mass_inf.nrows();
     let mut out = Vec::new();
+    let peak_a = |i: usize, j: usize| {
+        added_mass
+            .iter()
+            .map(|m| (m[(i, j)] - added_mass_inf[(i, j)]).abs())
+            .fold(0.0, f64::max)
+    };
+    let peak_b = |i: usize, j: usize| damping.iter().map(|m| m[(i, j)].abs()).fold(0.0, f64::max);
     for i in 0..n {
         for j in 0..n {
             let a: Vec<f64> = added_mass.iter().map(|m| m[(i, j)]).collect();
             let b: Vec<f64> = damping.iter().map(|m| m[(i, j)]).collect();
             let ainf = added_mass_inf[(i, j)];
-            let zero = a.iter().all(|&x| x == ainf) && b.iter().all(|&x| x == 0.0);
+            let exactly_zero = a.iter().all(|&x| x == ainf) && b.iter().all(|&x| x == 0.0);
+            let negligible = i != j
+                && peak_a(i, j) <= NEGLIGIBLE_COUPLING * (peak_a(i, i) * peak_a(j, j)).sqrt()
+                && peak_b(i, j) <= NEGLIGIBLE_COUPLING * (peak_b(i, i) * peak_b(j, j)).sqrt();
+            let zero = exactly_zero || negligible;
             let fit = (!zero).then(|| {
                 identify(
                     &CouplingData {

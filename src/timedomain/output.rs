@@ -69,7 +69,7 @@ pub struct Sample {
 }
 
 /// Statistics of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct RunStats {
     /// Steps taken.
     pub steps: usize,
@@ -88,6 +88,11 @@ pub struct RunStats {
     /// used for every coupling of that mode, so that the nodal memory forces of
     /// [`crate::transfer::reconstruct::nodal_radiation_convolution`] can use the same.
     pub tail_exponents: Option<[f64; 6]>,
+    /// With state-space radiation: the couplings (row, column) whose fit missed the
+    /// targets of [`crate::radiation::statespace::FitParams`] up to its highest order
+    /// and kept the convolution of their retardation function (memory = the fit's
+    /// impulse horizon). Empty otherwise.
+    pub convolution_couplings: Vec<(usize, usize)>,
 }
 
 /// A simulation's time series: one [`Sample`] per step, from t = 0.

@@ -641,6 +641,7 @@ pub fn simulate(
     };
     let zero = |i: usize, j: usize| hydro.damping.iter().all(|b| b[(i, j)] == 0.0);
     let mut tail_exponents = None;
+    let mut convolution_couplings = Vec::new();
     match &params.radiation {
         RadiationMethod::Convolution { memory_s } => {
             let tails = hydro.tail_exponents();
@@ -685,14 +686,50 @@ pub fn simulate(
                 .map(|m| DMatrix::from_fn(6, 6, |i, j| m[(i, j)]))
                 .collect();
             let ainf = DMatrix::from_fn(6, 6, |i, j| hydro.added_mass_inf[(i, j)]);
+            // a coupling whose fit misses the targets keeps the convolution (reported in
+            // RunStats::convolution_couplings) rather than stopping the run
+            let mut fallback = Vec::new();
             for cf in identify_matrix(&hydro.omega_rad_s, &am, &bm, &ainf, fp) {
-                if let Some(fit) = cf.fit {
-                    let fit = fit?;
-                    let n = fit.model.order();
-                    rad.ss.push((cf.i, cf.j, fit.model, rad.ss_states));
-                    rad.ss_states += n;
+                match cf.fit {
+                    None => {}
+                    Some(Ok(fit)) => {
+                        let n = fit.model.order();
+                        rad.ss.push((cf.i, cf.j, fit.model, rad.ss_states));
+                        rad.ss_states += n;
+                    }
+                    Some(Err(crate::radiation::RadiationError::NoFit { .. })) => {
+                        fallback.push((cf.i, cf.j));
+                    }
+                    Some(Err(e)) => return Err(e.into()),
                 }
             }
+            if !fallback.is_empty() {
+                let tails = hydro.tail_exponents();
+                tail_exponents = Some(tails);
+                let mut kernels: Vec<Option<Retardation>> = vec![None; 36];
+                for &(i, j) in &fallback {
+                    let b: Vec<f64> = hydro.damping.iter().map(|m| m[(i, j)]).collect();
+                    kernels[i * 6 + j] = Some(Retardation::from_damping(
+                        &hydro.omega_rad_s,
+                        &b,
+                        0.0,
+                        Tail::PowerLaw {
+                            exponent: Some(tails[i]),
+                            points: 3,
+                            extension: 1000.0,
+                        },
+                    )?);
+                }
+                let memory_s = fp.impulse_horizon_s.max(dt);
+                rad.conv = Some(RadiationConvolution::new(
+                    6,
+                    dt,
+                    memory_s,
+                    &nu_of(&y),
+                    |i, j, t| kernels[i * 6 + j].as_ref().map_or(0.0, |k| k.eval(t)),
+                )?);
+            }
+            convolution_couplings = fallback;
         }
     }
     y.resize(NS + rad.ss_states, 0.0);
@@ -767,6 +804,7 @@ pub fn simulate(
             points: rhs.pressure.as_ref().map_or(0, |p| p.surface().len()),
             equilibrium_offset: offset,
             tail_exponents,
+            convolution_couplings,
         },
     })
 }
