@@ -475,12 +475,7 @@ fn ogilvie_added_mass_from_the_bem_damping_matches_the_bem_added_mass() {
         // the added mass chooses (`LinearHydro::tail_exponents`)
         let n = h.tail_exponents()[dof];
         eprintln!("dof {dof}: tail exponent {n}");
-        let tail = Tail::PowerLaw {
-            exponent: Some(n),
-            points: 3,
-            extension: 1000.0,
-        };
-        let k = Retardation::from_damping(&h.omega_rad_s, &b, 0.0, tail)
+        let k = Retardation::from_damping(&h.omega_rad_s, &b, 0.0, Tail::fixed(n))
             .unwrap()
             .sample(&times);
         let a =

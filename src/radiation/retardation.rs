@@ -72,12 +72,7 @@ pub fn matched_tail_exponent(
     let mut best = (f64::INFINITY, 2.0);
     for step in 0..=24 {
         let n = 2.0 + 0.25 * step as f64;
-        let tail = Tail::PowerLaw {
-            exponent: Some(n),
-            points: 3,
-            extension: 1000.0,
-        };
-        let Ok(r) = Retardation::from_damping(omega, damping, 0.0, tail) else {
+        let Ok(r) = Retardation::from_damping(omega, damping, 0.0, Tail::fixed(n)) else {
             return 2.0;
         };
         if r.tail_exponent().is_none() {
@@ -107,6 +102,19 @@ pub enum Tail {
     },
     /// No continuation: B = 0 beyond Ω.
     Truncate,
+}
+
+impl Tail {
+    /// `c ω⁻ⁿ` with the exponent n given, from the last value (the last 3 must be
+    /// positive) up to 1000 Ω: the tail of the simulation's retardation functions, n from
+    /// [`matched_tail_exponent`].
+    pub fn fixed(exponent: f64) -> Self {
+        Tail::PowerLaw {
+            exponent: Some(exponent),
+            points: 3,
+            extension: 1000.0,
+        }
+    }
 }
 
 impl Default for Tail {
@@ -407,12 +415,7 @@ pub(crate) mod tests {
         let a: Vec<f64> = omega.iter().map(|&w| a_inf + m.freq(w).im / w).collect();
         let n = matched_tail_exponent(&omega, &b, &a, a_inf);
         assert!((2.0..=3.0).contains(&n), "matched exponent {n}");
-        let tail = Tail::PowerLaw {
-            exponent: Some(n),
-            points: 3,
-            extension: 1000.0,
-        };
-        let r = Retardation::from_damping(&omega, &b, 0.0, tail).unwrap();
+        let r = Retardation::from_damping(&omega, &b, 0.0, Tail::fixed(n)).unwrap();
         let times: Vec<f64> = (0..=1200).map(|i| i as f64 * 0.05).collect();
         let a_re = added_mass_from_retardation(&times, &r.sample(&times), a_inf, &omega);
         let scale = a.iter().map(|x| (x - a_inf).abs()).fold(0.0, f64::max);

@@ -611,16 +611,12 @@ pub fn identify(
     // added mass asks for (as the convolution builds it), not a fixed ω⁻² tail that
     // the data do not follow
     let damping: Vec<f64> = data.damping.iter().map(|b| b - data.damping_inf).collect();
-    let tail = Tail::PowerLaw {
-        exponent: Some(super::matched_tail_exponent(
-            data.omega,
-            &damping,
-            data.added_mass,
-            data.added_mass_inf,
-        )),
-        points: 3,
-        extension: 1000.0,
-    };
+    let tail = Tail::fixed(super::matched_tail_exponent(
+        data.omega,
+        &damping,
+        data.added_mass,
+        data.added_mass_inf,
+    ));
     let ogilvie = Retardation::from_damping(data.omega, data.damping, data.damping_inf, tail)?;
     let nt = (params.impulse_horizon_s / params.impulse_step_s).round() as usize + 1;
     let times: Vec<f64> = (0..nt).map(|i| i as f64 * params.impulse_step_s).collect();

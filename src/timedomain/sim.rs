@@ -642,37 +642,14 @@ pub fn simulate(
     let zero = |i: usize, j: usize| hydro.damping.iter().all(|b| b[(i, j)] == 0.0);
     let mut tail_exponents = None;
     let mut convolution_couplings = Vec::new();
-    match &params.radiation {
+    // the couplings whose memory is a convolution, and its length
+    let (convolved, memory_s) = match &params.radiation {
         RadiationMethod::Convolution { memory_s } => {
-            let tails = hydro.tail_exponents();
-            tail_exponents = Some(tails);
-            let mut kernels: Vec<Option<Retardation>> = Vec::with_capacity(36);
-            for i in 0..6 {
-                for j in 0..6 {
-                    kernels.push(if zero(i, j) {
-                        None
-                    } else {
-                        let b: Vec<f64> = hydro.damping.iter().map(|m| m[(i, j)]).collect();
-                        Some(Retardation::from_damping(
-                            &hydro.omega_rad_s,
-                            &b,
-                            0.0,
-                            Tail::PowerLaw {
-                                exponent: Some(tails[i]),
-                                points: 3,
-                                extension: 1000.0,
-                            },
-                        )?)
-                    });
-                }
-            }
-            rad.conv = Some(RadiationConvolution::new(
-                6,
-                dt,
-                *memory_s,
-                &nu_of(&y),
-                |i, j, t| kernels[i * 6 + j].as_ref().map_or(0.0, |k| k.eval(t)),
-            )?);
+            let all = (0..36)
+                .map(|k| (k / 6, k % 6))
+                .filter(|&(i, j)| !zero(i, j))
+                .collect();
+            (all, *memory_s)
         }
         RadiationMethod::StateSpace(fp) => {
             let am: Vec<DMatrix<f64>> = hydro
@@ -703,34 +680,32 @@ pub fn simulate(
                     Some(Err(e)) => return Err(e.into()),
                 }
             }
-            if !fallback.is_empty() {
-                let tails = hydro.tail_exponents();
-                tail_exponents = Some(tails);
-                let mut kernels: Vec<Option<Retardation>> = vec![None; 36];
-                for &(i, j) in &fallback {
-                    let b: Vec<f64> = hydro.damping.iter().map(|m| m[(i, j)]).collect();
-                    kernels[i * 6 + j] = Some(Retardation::from_damping(
-                        &hydro.omega_rad_s,
-                        &b,
-                        0.0,
-                        Tail::PowerLaw {
-                            exponent: Some(tails[i]),
-                            points: 3,
-                            extension: 1000.0,
-                        },
-                    )?);
-                }
-                let memory_s = fp.impulse_horizon_s.max(dt);
-                rad.conv = Some(RadiationConvolution::new(
-                    6,
-                    dt,
-                    memory_s,
-                    &nu_of(&y),
-                    |i, j, t| kernels[i * 6 + j].as_ref().map_or(0.0, |k| k.eval(t)),
-                )?);
-            }
-            convolution_couplings = fallback;
+            convolution_couplings = fallback.clone();
+            (fallback, fp.impulse_horizon_s.max(dt))
         }
+    };
+    let convolution = matches!(params.radiation, RadiationMethod::Convolution { .. });
+    if convolution || !convolved.is_empty() {
+        // every coupling of mode i with the damping tail mode i's added mass asks for
+        let tails = hydro.tail_exponents();
+        tail_exponents = Some(tails);
+        let mut kernels: Vec<Option<Retardation>> = vec![None; 36];
+        for &(i, j) in &convolved {
+            let b: Vec<f64> = hydro.damping.iter().map(|m| m[(i, j)]).collect();
+            kernels[i * 6 + j] = Some(Retardation::from_damping(
+                &hydro.omega_rad_s,
+                &b,
+                0.0,
+                Tail::fixed(tails[i]),
+            )?);
+        }
+        rad.conv = Some(RadiationConvolution::new(
+            6,
+            dt,
+            memory_s,
+            &nu_of(&y),
+            |i, j, t| kernels[i * 6 + j].as_ref().map_or(0.0, |k| k.eval(t)),
+        )?);
     }
     y.resize(NS + rad.ss_states, 0.0);
 

@@ -667,12 +667,7 @@ mod tests {
                 .iter()
                 .map(|&w| scale * (bz(w, 0) + bz(w, 1)))
                 .collect();
-            let tail = Tail::PowerLaw {
-                exponent: Some(n),
-                points: 3,
-                extension: 1000.0,
-            };
-            Retardation::from_damping(&omega, &b, 0.0, tail).unwrap()
+            Retardation::from_damping(&omega, &b, 0.0, Tail::fixed(n)).unwrap()
         };
         let (kh, kp) = (rigid(1.0, tails[2]), rigid(0.3, tails[4]));
         let mut expect = 0.0;
