@@ -25,8 +25,8 @@ mod support;
 use seaload::loads::events::{EventOptions, EventSpec, select_events};
 use seaload::loads::hydro_case::{EventContext, event_load_case};
 use seaload::loads::*;
-use seaload::model::Model;
 use support::hydro_run::{Run, head_sea_run};
+use support::mesh::triangulated;
 use support::solvers::{Solver, ccx_node_forces, mystran_spc_forces, run_dir, solver_or_skip};
 
 /// The five cases of the deck (module docs) and the id of the unbalanced one.
@@ -139,38 +139,6 @@ fn compare(name: &str, solver: &str, predicted: &[CheckedCase], got: &[Reactions
         got[4],
         predicted[4].reactions
     );
-}
-
-/// `model` with every CQUAD4 split along its 1–3 diagonal into two CTRIA3 (as in
-/// tests/loads.rs).
-fn triangulated(model: &Model) -> Model {
-    use seaload::model::{ElementCard, ElementKind, NodeIds};
-    let mut out = model.clone();
-    let mut next = model.elements.iter().map(|e| e.id).max().unwrap_or(0);
-    let mut elements = Vec::with_capacity(model.elements.len() * 2);
-    for e in &model.elements {
-        if e.kind != ElementKind::Quad4 {
-            elements.push(e.clone());
-            continue;
-        }
-        let n = &e.nodes;
-        for (id, corners) in [(e.id, [n[0], n[1], n[2]]), (0, [n[0], n[2], n[3]])] {
-            let mut t = e.clone();
-            t.id = if id == 0 {
-                next += 1;
-                next
-            } else {
-                id
-            };
-            t.kind = ElementKind::Tria3;
-            t.card = ElementCard::CTRIA3;
-            t.nodes = NodeIds::from_slice(&corners);
-            elements.push(t);
-        }
-    }
-    out.elements = elements;
-    out.build_indices();
-    out
 }
 
 fn run_both(name: &str, tol_mystran: f64, tol_ccx: f64) {

@@ -1456,6 +1456,9 @@ fn png(dir: &Path, name: &str, plot: &LinePlot) -> Result<String, CliError> {
     Ok(format!("plots/{name}"))
 }
 
+/// A quantity of a time-series sample (for the plots).
+type SampleValue = dyn Fn(&seaload::timedomain::Sample) -> f64;
+
 fn stage_plots(
     results: &HydroResults,
     runs: &[TdRun],
@@ -1484,75 +1487,42 @@ fn stage_plots(
         ],
     };
     written.push(png(dir, "heave-force-components.png", &heave)?);
-    for (file, title, unit, dof) in [
+    // one curve per run of a quantity of its samples
+    let per_run =
+        |title: &str, unit: &str, f: &dyn Fn(&seaload::timedomain::Sample) -> f64| LinePlot {
+            title: title.into(),
+            x_label: "t (s)".into(),
+            y_label: unit.into(),
+            series: runs
+                .iter()
+                .map(|r| {
+                    let points = r.series.samples.iter().map(|x| (x.t_s, f(x))).collect();
+                    Series::new(r.label.clone(), points)
+                })
+                .collect(),
+        };
+    let plots: [(&str, &str, &str, &SampleValue); 4] = [
         (
             "total-heave-force.png",
             "Total heave force",
             "F_z (N)",
-            2usize,
+            &|x| x.forces.total[2],
         ),
         (
             "total-pitch-moment.png",
             "Total pitch moment",
             "M_y (N·m)",
-            4,
+            &|x| x.forces.total[4],
         ),
-    ] {
-        let p = LinePlot {
-            title: title.into(),
-            x_label: "t (s)".into(),
-            y_label: unit.into(),
-            series: runs
-                .iter()
-                .map(|r| {
-                    Series::new(
-                        r.label.clone(),
-                        r.series
-                            .samples
-                            .iter()
-                            .map(|x| (x.t_s, x.forces.total[dof]))
-                            .collect(),
-                    )
-                })
-                .collect(),
-        };
-        written.push(png(dir, file, &p)?);
-    }
-    for (file, title, unit, dof, scale) in [
-        (
-            "heave-motion.png",
-            "Heave of the CG",
-            "heave (m)",
-            2usize,
-            1.0,
-        ),
-        (
-            "pitch-motion.png",
-            "Pitch",
-            "pitch (deg)",
-            4,
-            180.0 / std::f64::consts::PI,
-        ),
-    ] {
-        let p = LinePlot {
-            title: title.into(),
-            x_label: "t (s)".into(),
-            y_label: unit.into(),
-            series: runs
-                .iter()
-                .map(|r| {
-                    Series::new(
-                        r.label.clone(),
-                        r.series
-                            .samples
-                            .iter()
-                            .map(|x| (x.t_s, x.motion[dof] * scale))
-                            .collect(),
-                    )
-                })
-                .collect(),
-        };
-        written.push(png(dir, file, &p)?);
+        ("heave-motion.png", "Heave of the CG", "heave (m)", &|x| {
+            x.motion[2]
+        }),
+        ("pitch-motion.png", "Pitch", "pitch (deg)", &|x| {
+            x.motion[4].to_degrees()
+        }),
+    ];
+    for (file, title, unit, f) in plots {
+        written.push(png(dir, file, &per_run(title, unit, f))?);
     }
     if let Some(rao) = &results.rao {
         for (b, beta) in results.heading_deg.iter().enumerate() {

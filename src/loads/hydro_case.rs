@@ -36,7 +36,7 @@
 
 use nalgebra::{Matrix3, Matrix6, Point3, Rotation3, Vector3, Vector6};
 
-use super::{LoadCase, LoadsError, NodalLoad, RigidBodyMotion, inertia_loads, merge};
+use super::{LoadCase, LoadsError, NodalLoad, RigidBodyMotion, inertia_loads, merge, resultant};
 use crate::hull::Hull;
 use crate::hydrostatics::FloatingPosition;
 use crate::model::mass::MassModel;
@@ -244,25 +244,6 @@ fn pressure_loads(
         }
     }
     wet
-}
-
-/// Resultant of `loads` about `cg` (model frame).
-fn resultant(
-    model: &Model,
-    loads: &[NodalLoad],
-    cg: &Point3<f64>,
-) -> Result<(Vector3<f64>, Vector3<f64>), LoadsError> {
-    let mut f = Vector3::zeros();
-    let mut m = Vector3::zeros();
-    for l in loads {
-        let p = model.position(l.node).ok_or(LoadsError::MissingNode {
-            case: 0,
-            node: l.node,
-        })?;
-        f += l.force_model_n;
-        m += (p - cg).cross(&l.force_model_n) + l.moment_model_nm;
-    }
-    Ok((f, m))
 }
 
 fn wrench_body(r0: &Matrix3<f64>, fm: (Vector3<f64>, Vector3<f64>)) -> Wrench {

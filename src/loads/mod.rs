@@ -222,16 +222,7 @@ pub fn balancing_motion(
 ) -> Result<RigidBodyMotion, LoadsError> {
     let props = mass.properties();
     let cg = props.cg_model;
-    let mut force = Vector3::zeros();
-    let mut moment = Vector3::zeros();
-    for l in external {
-        let p = model.position(l.node).ok_or(LoadsError::MissingNode {
-            case: 0,
-            node: l.node,
-        })?;
-        force += l.force_model_n;
-        moment += (p - cg).cross(&l.force_model_n) + l.moment_model_nm;
-    }
+    let (force, moment) = resultant(model, external, &cg)?;
     let m6 = mass.rigid_body_matrix(cg);
     let inertia = m6.fixed_view::<3, 3>(3, 3).into_owned();
     let w = angular_velocity_model_rad_s;
@@ -514,6 +505,26 @@ pub(crate) fn real_inp(v: f64, out: &mut String) {
     use std::fmt::Write;
     let v = if v == 0.0 { 0.0 } else { v };
     let _ = write!(out, "{v:.12E}");
+}
+
+/// Force and moment about `cg` (model frame) of nodal loads; a load on a node the
+/// model does not have is an error.
+pub(crate) fn resultant(
+    model: &Model,
+    loads: &[NodalLoad],
+    cg: &Point3<f64>,
+) -> Result<(Vector3<f64>, Vector3<f64>), LoadsError> {
+    let mut f = Vector3::zeros();
+    let mut m = Vector3::zeros();
+    for l in loads {
+        let p = model.position(l.node).ok_or(LoadsError::MissingNode {
+            case: 0,
+            node: l.node,
+        })?;
+        f += l.force_model_n;
+        m += (p - cg).cross(&l.force_model_n) + l.moment_model_nm;
+    }
+    Ok((f, m))
 }
 
 #[cfg(test)]

@@ -5,4 +5,5 @@
 #![allow(dead_code)]
 
 pub mod hydro_run;
+pub mod mesh;
 pub mod solvers;
