@@ -182,7 +182,9 @@ fn breakdown() {
                 let n = geo.len();
                 for a in 0..n {
                     for b in a..n {
-                        let (g, dr, dz, _) = green.eval_radial(geo.panels[a].centroid, geo.panels[b].centroid);
+                        let (x, xi) = (geo.panels[a].centroid, geo.panels[b].centroid);
+                        let rh = (x.x - xi.x).hypot(x.y - xi.y);
+                        let (g, dr, dz, _) = green.eval_radial(rh, x.z, xi.z);
                         acc += g + dr + dz;
                     }
                 }
@@ -213,7 +215,12 @@ fn breakdown() {
                 lu_solve(&mut k, &mut r2, par).unwrap();
                 tl += t.elapsed().as_secs_f64();
             }
-            println!("sym {sym}: n {n}: rankine cache {tc:.3} s, assembly {ta:.3} s, LU f64 {tl:.3} s, LU mixed {tm:.3} s");
+            // the same assembly again after the LUs: equal to the first one when the vector
+            // state faer's kernels leave is cleared (bem::solve::ClearVectorState)
+            let t = Instant::now();
+            drop(assemble(&geo, Surface::Wave(&green), Some(&cache)));
+            let ta2 = t.elapsed().as_secs_f64();
+            println!("sym {sym}: n {n}: rankine cache {tc:.3} s, assembly {ta:.3} s, LU f64 {tl:.3} s, LU mixed {tm:.3} s, assembly after the LUs {ta2:.3} s");
         }
     });
 }

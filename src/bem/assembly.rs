@@ -47,9 +47,10 @@
 //!
 //! Memory, N unknowns (hull + lid) of the whole body: the complex f64 system matrix,
 //! 16·N² bytes (two systems of (N/2)² with symmetry: 8·N²), factorised in place; the
-//! mixed-precision solve adds its complex f32 copy (8·N², 4·N² with symmetry); the Rankine
-//! cache is 8·N² (4·N²). In all at most 32·N² bytes without symmetry, 16·N² with; the
-//! matrix `S` is never formed.
+//! mixed-precision solve adds one complex f32 copy (8·N², 2·N² with symmetry: the two
+//! systems take it in turn); the Rankine cache is 8·N² (4·N²). In all at most 32·N² bytes
+//! without symmetry, 14·N² with; the matrices are allocated once per solve and the matrix
+//! `S` is never formed.
 
 use faer::Mat;
 use nalgebra::{Point3, Vector3};
@@ -301,15 +302,40 @@ const TILE: usize = 32;
 /// the Rankine integrals are computed here.
 pub fn assemble(geo: &Geometry, surface: Surface<'_>, cache: Option<&RankineCache>) -> Vec<System> {
     let n = geo.len();
+    let mut mats: Vec<Mat<C64>> = geo.signs().iter().map(|_| Mat::zeros(n, n)).collect();
+    let ys = assemble_into(geo, surface, cache, &mut mats);
+    mats.into_iter()
+        .zip(ys)
+        .map(|(k, y)| System { k, y })
+        .collect()
+}
+
+/// [`assemble`] into matrices the caller owns (one per system, N × N, any content: every
+/// entry is written), so that a solve over many frequencies allocates them once (fresh
+/// pages of a 100 MB matrix cost a page fault each, several per cent of a frequency).
+/// Returns `Y^s` per system.
+///
+/// # Panics
+/// If `mats` does not hold one N × N matrix per system.
+pub fn assemble_into(
+    geo: &Geometry,
+    surface: Surface<'_>,
+    cache: Option<&RankineCache>,
+    mats: &mut [Mat<C64>],
+) -> Vec<Vec<[C64; 6]>> {
+    let n = geo.len();
     let signs = geo.signs();
     let ns = signs.len();
+    assert!(
+        mats.len() == ns && mats.iter().all(|m| m.nrows() == n && m.ncols() == n),
+        "assemble_into: one {n} x {n} matrix per system"
+    );
     let (image_sign, wave) = match surface {
         Surface::Wave(w) => (w.image_sign(), Some(w)),
         Surface::Limit { image_sign } => (image_sign, None),
     };
     let cache = if image_sign > 0.0 { cache } else { None };
     let log = wave.and_then(|w| w.surface_log());
-    let mut mats: Vec<Mat<C64>> = (0..ns).map(|_| Mat::<C64>::zeros(n, n)).collect();
     let ptrs: Vec<SendPtr> = mats.iter_mut().map(|m| SendPtr(m.as_ptr_mut())).collect();
     let col_stride: Vec<isize> = mats.iter().map(|m| m.col_stride()).collect();
     let nt = n.div_ceil(TILE);
@@ -396,12 +422,13 @@ pub fn assemble(geo: &Geometry, surface: Surface<'_>, cache: Option<&RankineCach
                                 };
                                 // source b (or b') seen from a; G symmetric: serves (b, a') too
                                 let cb = wave_point(pa.centroid, sb);
-                                let (g, dr, dz, dzeta) = w.eval_radial(pa.centroid, cb);
                                 let dx = pa.centroid.x - cb.x;
                                 let dy = pa.centroid.y - cb.y;
-                                let rh = dx.hypot(dy);
+                                let rh = (dx * dx + dy * dy).sqrt();
+                                let (g, dr, dz, dzeta) = w.eval_radial(rh, pa.centroid.z, cb.z);
+                                let inv_rh = 1.0 / rh;
                                 let (ex, ey) = if rh > 0.0 {
-                                    (dx / rh, dy / rh)
+                                    (dx * inv_rh, dy * inv_rh)
                                 } else {
                                     (0.0, 0.0)
                                 };
@@ -419,7 +446,7 @@ pub fn assemble(geo: &Geometry, surface: Surface<'_>, cache: Option<&RankineCach
                                     let dx2 = pb.centroid.x - ca.x;
                                     let dy2 = pb.centroid.y - ca.y;
                                     let (ex2, ey2) = if rh > 0.0 {
-                                        (dx2 / rh, dy2 / rh)
+                                        (dx2 * inv_rh, dy2 * inv_rh)
                                     } else {
                                         (0.0, 0.0)
                                     };
@@ -493,11 +520,5 @@ pub fn assemble(geo: &Geometry, surface: Surface<'_>, cache: Option<&RankineCach
             }
         }
     }
-    mats.into_iter()
-        .enumerate()
-        .map(|(si, k)| System {
-            k,
-            y: y[si * n..(si + 1) * n].to_vec(),
-        })
-        .collect()
+    (0..ns).map(|si| y[si * n..(si + 1) * n].to_vec()).collect()
 }

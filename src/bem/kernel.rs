@@ -57,23 +57,17 @@ pub trait WaveGreen: Sync {
         None
     }
 
-    /// `(G_w, ∂G_w/∂r_h, ∂G_w/∂z, ∂G_w/∂ζ)` for a pair of points (`z` the field point's
-    /// height, `ζ` the source's). `G_w` being symmetric, these serve both orders of the
-    /// pair (the horizontal direction changes sign, `∂/∂ζ` becomes the field point's
-    /// derivative), so the assembly evaluates each unordered pair once. The default
-    /// derives them from [`WaveGreen::eval`] (twice).
-    fn eval_radial(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, C64, C64, C64) {
+    /// `(G_w, ∂G_w/∂r_h, ∂G_w/∂z, ∂G_w/∂ζ)` for a pair of points at horizontal distance
+    /// `r_h` (m), `z` the field point's height and `zeta` the source's (m). `G_w` being
+    /// symmetric, these serve both orders of the pair (the horizontal direction changes
+    /// sign, `∂/∂ζ` becomes the field point's derivative), so the assembly evaluates each
+    /// unordered pair once. The default derives them from [`WaveGreen::eval`] (twice).
+    fn eval_radial(&self, r_h: f64, z: f64, zeta: f64) -> (C64, C64, C64, C64) {
+        let x = Point3::new(r_h, 0.0, z);
+        let xi = Point3::new(0.0, 0.0, zeta);
         let (g, grad) = self.eval(x, xi);
-        let dx = x.x - xi.x;
-        let dy = x.y - xi.y;
-        let rh = dx.hypot(dy);
-        let dr = if rh > 0.0 {
-            (grad.x * dx + grad.y * dy) / rh
-        } else {
-            C64::new(0.0, 0.0)
-        };
         let (_, grad_back) = self.eval(xi, x);
-        (g, dr, grad.z, grad_back.z)
+        (g, grad.x, grad.z, grad_back.z)
     }
 
     /// The sign `s_i` of the free-surface image `1/r₁` that goes with this wave term: +1
@@ -102,9 +96,8 @@ impl WaveGreen for DeepWater {
         self.surface_log.then_some((-2.0 * self.k, self.k))
     }
 
-    fn eval_radial(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, C64, C64, C64) {
-        let rh = (x.x - xi.x).hypot(x.y - xi.y);
-        let w = crate::bem::green::wave_deep::wave_deep(rh, x.z + xi.z, self.k);
+    fn eval_radial(&self, r_h: f64, z: f64, zeta: f64) -> (C64, C64, C64, C64) {
+        let w = crate::bem::green::wave_deep::wave_deep(r_h, z + zeta, self.k);
         (w.g, w.dg_dr, w.dg_dz, w.dg_dz)
     }
 }
@@ -132,9 +125,8 @@ impl WaveGreen for FiniteDepthWater {
         self.surface_log.then_some((-2.0 * nu, nu))
     }
 
-    fn eval_radial(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, C64, C64, C64) {
-        let rh = (x.x - xi.x).hypot(x.y - xi.y);
-        let w = self.green.wave_term(rh, x.z, xi.z);
+    fn eval_radial(&self, r_h: f64, z: f64, zeta: f64) -> (C64, C64, C64, C64) {
+        let w = self.green.wave_term(r_h, z, zeta);
         (w.g, w.dg_dr, w.dg_dz, w.dg_dzeta)
     }
 }
@@ -161,9 +153,8 @@ impl WaveGreen for FiniteDepthInfinite {
         (w.g, Vector3::new(cx, cy, w.dg_dz))
     }
 
-    fn eval_radial(&self, x: Point3<f64>, xi: Point3<f64>) -> (C64, C64, C64, C64) {
-        let rh = (x.x - xi.x).hypot(x.y - xi.y);
-        let w = infinite_frequency_term(rh, x.z, xi.z, self.depth_m);
+    fn eval_radial(&self, r_h: f64, z: f64, zeta: f64) -> (C64, C64, C64, C64) {
+        let w = infinite_frequency_term(r_h, z, zeta, self.depth_m);
         (w.g, w.dg_dr, w.dg_dz, w.dg_dzeta)
     }
 

@@ -43,10 +43,10 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::factor::{lu_in_place, lu_in_place_scratch};
 use faer::linalg::lu::partial_pivoting::solve::{solve_in_place, solve_in_place_scratch};
-use faer::{Mat, Par};
+use faer::{Mat, Par, c32};
 use nalgebra::{Matrix6, Point3, Vector6};
 
-use crate::bem::assembly::{Geometry, RankineCache, Surface, System, assemble, rankine_cache};
+use crate::bem::assembly::{Geometry, RankineCache, Surface, assemble_into, rankine_cache};
 use crate::bem::checks::{Warning, check};
 use crate::bem::green::finite_depth::{FiniteDepth, MAX_KH, wavenumber as wavenumber_of};
 use crate::bem::green::rankine::RankineOptions;
@@ -284,13 +284,10 @@ pub fn solve(
     let threads = pool.current_num_threads();
     let n = geo.len();
     let ns = geo.signs().len();
-    // complex f64 system (16 bytes an entry) and, for mixed precision, its f32 copy (8)
-    let per_entry = if options.precision == Precision::Mixed && n >= 256 {
-        24
-    } else {
-        16
-    };
-    let system_bytes = (per_entry * n * n * ns) as u64;
+    // complex f64 systems (16 bytes an entry) and, for mixed precision, one f32 copy (8)
+    // shared by the systems in turn
+    let copy = options.precision == Precision::Mixed && n >= MIXED_MIN_UNKNOWNS;
+    let system_bytes = (16 * n * n * ns + if copy { 8 * n * n } else { 0 }) as u64;
     let cache_bytes = (8 * n * n * ns) as u64;
     let use_cache = match options.rankine_storage {
         RankineStorage::Cache => true,
@@ -348,6 +345,7 @@ fn solve_all(
     };
 
     let depth = options.depth;
+    let mut work = Workspace::new(geo.len(), geo.signs().len(), options.precision);
     for (iw, &omega) in options.omegas.iter().enumerate() {
         let nu = omega * omega / g;
         let deep = DeepWater {
@@ -381,10 +379,11 @@ fn solve_all(
             (None, true) => Surface::Wave(&deep),
             (None, false) => Surface::Limit { image_sign: 1.0 },
         };
-        let systems = assemble(geo, surface, cache);
+        let ys = assemble_into(geo, surface, cache, &mut work.k);
         let out = solve_systems(
             geo,
-            systems,
+            &mut work,
+            ys,
             omega,
             (k, profile_depth),
             g,
@@ -422,10 +421,11 @@ fn solve_all(
         Some(b) => Surface::Wave(b),
         None => Surface::Limit { image_sign: -1.0 },
     };
-    let systems = assemble(geo, surface, None);
+    let ys = assemble_into(geo, surface, None, &mut work.k);
     let out = solve_systems(
         geo,
-        systems,
+        &mut work,
+        ys,
         f64::INFINITY,
         (f64::INFINITY, None),
         g,
@@ -578,7 +578,8 @@ struct SystemOutput {
 #[allow(clippy::too_many_arguments)]
 fn solve_systems(
     geo: &Geometry,
-    systems: Vec<System>,
+    work: &mut Workspace,
+    ys: Vec<Vec<[C64; 6]>>,
     omega: f64,
     k: (f64, Option<f64>),
     g: f64,
@@ -633,7 +634,8 @@ fn solve_systems(
     let mut diff_sources = vec![vec![zero; nfull]; headings_deg.len()];
     let factor = if sym { 2.0 } else { 1.0 };
 
-    for (si, mut system) in systems.into_iter().enumerate() {
+    let Workspace { k: mats, k32 } = work;
+    for (si, (k_mat, y)) in mats.iter_mut().zip(ys).enumerate() {
         let modes: Vec<usize> = if !sym {
             (0..6).collect()
         } else if si == 0 {
@@ -655,18 +657,21 @@ fn solve_systems(
             }
         }
         // small systems: the f64 LU is cheap and the f32 copy gains nothing
-        let mixed = precision == Precision::Mixed
-            && n >= 256
-            && lu_solve_mixed(&system.k, &mut rhs, par).is_ok();
+        let mixed = match k32 {
+            Some(k32) if precision == Precision::Mixed => {
+                lu_solve_mixed_with(k_mat, k32, &mut rhs, par).is_ok()
+            }
+            _ => false,
+        };
         if !mixed {
-            lu_solve(&mut system.k, &mut rhs, par).map_err(|_| SolveError::Singular { omega })?;
+            lu_solve(k_mat, &mut rhs, par).map_err(|_| SolveError::Singular { omega })?;
         }
         // forces: I_m = factor Σ_b Y_bm σ_b, for the modes of this parity
         for (c, &r) in modes.iter().enumerate() {
             for &m in &modes {
                 let mut acc = zero;
                 for b in 0..n {
-                    acc += system.y[b][m] * rhs[(b, c)];
+                    acc += y[b][m] * rhs[(b, c)];
                 }
                 rad_integrals[r][m] = acc * factor;
             }
@@ -682,7 +687,7 @@ fn solve_systems(
             for &m in &modes {
                 let mut acc = zero;
                 for b in 0..n {
-                    acc += system.y[b][m] * rhs[(b, c)];
+                    acc += y[b][m] * rhs[(b, c)];
                 }
                 diff_integrals[ib][m] = acc * factor;
             }
@@ -716,22 +721,94 @@ pub enum Precision {
     /// LU of a complex f32 copy, then iterative refinement with the f64 matrix until every
     /// right-hand side's residual is below 1e-10 of its norm (up to 10 steps; the solve
     /// fails over to [`Precision::Double`] if it does not converge). About twice as fast
-    /// for large N; 24·N² bytes per system.
+    /// for large N; adds 8·n² bytes for one f32 copy of an n × n system.
     Mixed,
+}
+
+/// Systems smaller than this are factorised in f64 whatever [`Precision`] says: the f64
+/// LU is cheap there and the f32 copy gains nothing.
+const MIXED_MIN_UNKNOWNS: usize = 256;
+
+/// The matrices of a solve, allocated once for all its frequencies: the system matrices
+/// (one per symmetry class) and, for the mixed-precision LU, the complex f32 copy that is
+/// factorised (one, reused by the systems in turn).
+struct Workspace {
+    k: Vec<Mat<C64>>,
+    k32: Option<Mat<c32>>,
+}
+
+impl Workspace {
+    fn new(n: usize, systems: usize, precision: Precision) -> Self {
+        let mixed = precision == Precision::Mixed && n >= MIXED_MIN_UNKNOWNS;
+        Workspace {
+            k: (0..systems).map(|_| Mat::zeros(n, n)).collect(),
+            k32: mixed.then(|| Mat::zeros(n, n)),
+        }
+    }
+}
+
+/// Clears the upper halves of the vector registers of every thread that may have run
+/// faer's kernels, when dropped.
+///
+/// faer's matrix kernels use AVX-512 where the CPU has it and return without
+/// `vzeroupper`. On Intel cores the dirty upper register state left behind slows the
+/// scalar and SSE code that runs next on the same thread (the assembly's Green function,
+/// `exp` and `log` of libm) by a factor of about 3.5: measured on this project's 2-core
+/// Xeon, the assembly of a 3000-panel hemisphere with symmetry took 0.70–0.75 s after an
+/// LU instead of 0.16–0.24 s (the per-frequency times of `cargo bench --bench bem --
+/// --breakdown`). `vzeroupper` on the threads of the pool (and the calling one) restores
+/// the clean state.
+struct ClearVectorState(Par);
+
+impl Drop for ClearVectorState {
+    fn drop(&mut self) {
+        if let Par::Rayon(_) = self.0 {
+            rayon::broadcast(|_| clear_upper_vector_state());
+        }
+        clear_upper_vector_state();
+    }
+}
+
+/// `vzeroupper` on this thread, where the CPU has AVX; nothing elsewhere.
+fn clear_upper_vector_state() {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx")]
+        fn zero_upper() {
+            std::arch::x86_64::_mm256_zeroupper();
+        }
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked just above)
+            unsafe { zero_upper() }
+        }
+    }
 }
 
 /// Solve `k x = rhs` by a complex f32 LU and refinement in f64 (see [`Precision::Mixed`]);
 /// `rhs` is overwritten with `x`. Returns the number of refinement steps, or `Err` when
 /// it did not reach the tolerance (then `k` and `rhs` are unchanged).
 pub fn lu_solve_mixed(k: &Mat<C64>, rhs: &mut Mat<C64>, par: Par) -> Result<usize, LuFailed> {
-    use faer::c32;
+    let mut k32 = Mat::<c32>::zeros(k.nrows(), k.nrows());
+    lu_solve_mixed_with(k, &mut k32, rhs, par)
+}
+
+/// [`lu_solve_mixed`] factorising in `k32`, a caller-owned N × N buffer (overwritten).
+fn lu_solve_mixed_with(
+    k: &Mat<C64>,
+    k32: &mut Mat<c32>,
+    rhs: &mut Mat<C64>,
+    par: Par,
+) -> Result<usize, LuFailed> {
     use faer::linalg::matmul::matmul;
+    let _clear = ClearVectorState(par);
     let n = k.nrows();
     let nrhs = rhs.ncols();
-    let mut k32 = Mat::<c32>::from_fn(n, n, |i, j| {
-        let v = k[(i, j)];
-        c32::new(v.re as f32, v.im as f32)
-    });
+    assert!(k.ncols() == n && k32.nrows() == n && k32.ncols() == n && rhs.nrows() == n);
+    for j in 0..n {
+        for (d, v) in k32.col_mut(j).iter_mut().zip(k.col(j).iter()) {
+            *d = c32::new(v.re as f32, v.im as f32);
+        }
+    }
     let mut perm = vec![0usize; n];
     let mut perm_inv = vec![0usize; n];
     let params = Default::default();
@@ -794,6 +871,7 @@ pub fn lu_solve_mixed(k: &Mat<C64>, rhs: &mut Mat<C64>, par: Par) -> Result<usiz
 /// LU-factorise `k` in place (partial pivoting) and overwrite `rhs` with `k⁻¹ rhs`.
 /// Fails on a zero or non-finite pivot.
 pub fn lu_solve(k: &mut Mat<C64>, rhs: &mut Mat<C64>, par: Par) -> Result<(), LuFailed> {
+    let _clear = ClearVectorState(par);
     let n = k.nrows();
     let mut perm = vec![0usize; n];
     let mut perm_inv = vec![0usize; n];
