@@ -270,11 +270,13 @@ fn dimensional_form_scaling_and_imaginary_part() {
         let w = wave_deep(rh, zs, k);
         let (r, z) = (k * rh, k * zs);
         let red = wave_reduced(r, z);
-        // imaginary parts: exactly 2πk e^Z J₀(R), −2πk² e^Z J₁(R), 2πk² e^Z J₀(R)
+        // imaginary parts: 2πk e^Z J₀(R), −2πk² e^Z J₁(R), 2πk² e^Z J₀(R), with J₀ and J₁
+        // from a table accurate to 2e-10 absolute (special::j0_j1_tabulated)
         let ez = z.exp();
-        assert!((w.g.im - 2.0 * PI * k * ez * j0(r)).abs() < 1e-15);
-        assert!((w.dg_dr.im + 2.0 * PI * k * k * ez * j1(r)).abs() < 1e-15);
-        assert!((w.dg_dz.im - 2.0 * PI * k * k * ez * j0(r)).abs() < 1e-15);
+        let tol = 2.0 * PI * k * ez * 2e-10;
+        assert!((w.g.im - 2.0 * PI * k * ez * j0(r)).abs() < tol);
+        assert!((w.dg_dr.im + 2.0 * PI * k * k * ez * j1(r)).abs() < k * tol);
+        assert!((w.dg_dz.im - 2.0 * PI * k * k * ez * j0(r)).abs() < k * tol);
         assert!((w.g.re - 2.0 * k * red.f).abs() < 1e-15);
         // dimensional derivatives against finite differences of the complex term
         let h = 1e-6;

@@ -85,6 +85,53 @@ const INV_K: [f64; 42] = {
     a
 };
 
+/// Node spacing of the J₀, J₁ table of [`j0_j1_tabulated`].
+const J_TABLE_STEP: f64 = 1.0 / 64.0;
+/// End of that table; [`j0_j1`] beyond.
+const J_TABLE_END: f64 = 20.0;
+
+/// `(J₀(x), J₁(x))` by cubic Hermite interpolation in a table of `J₀, J₁` and their
+/// derivatives (`J₀' = −J₁`, `J₁' = J₀ − J₁/x`) at spacing `h = 1/64` on `[0, 20]`, built
+/// from [`j0_j1`] once per process (41 kB); [`j0_j1`] itself beyond 20. Interpolation
+/// error below `h⁴/384 · max|f⁗| ≤ 1.6·10⁻¹⁰` (the derivatives of J₀ and J₁ are bounded by
+/// 1), the accuracy of [`j0_j1`]; a few times faster than its series near `x = 10`.
+pub fn j0_j1_tabulated(x: f64) -> (f64, f64) {
+    if x >= J_TABLE_END || x.is_nan() {
+        return j0_j1(x);
+    }
+    let t = j_table();
+    let u = x.max(0.0) * (1.0 / J_TABLE_STEP);
+    let i = (u as usize).min(t.len() - 2);
+    let s = u - i as f64;
+    let (a, b) = (&t[i], &t[i + 1]);
+    // Hermite basis on [0, 1] with the derivatives scaled by h
+    let s2 = s * s;
+    let h01 = s2 * (3.0 - 2.0 * s);
+    let h00 = 1.0 - h01;
+    let h10 = s * (1.0 - s) * (1.0 - s) * J_TABLE_STEP;
+    let h11 = s2 * (s - 1.0) * J_TABLE_STEP;
+    (
+        h00 * a[0] + h10 * a[2] + h01 * b[0] + h11 * b[2],
+        h00 * a[1] + h10 * a[3] + h01 * b[1] + h11 * b[3],
+    )
+}
+
+/// `[J₀, J₁, J₀', J₁']` at the nodes `i·h`, `i = 0 … 20/h`.
+fn j_table() -> &'static [[f64; 4]] {
+    static TABLE: std::sync::OnceLock<Vec<[f64; 4]>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let n = (J_TABLE_END / J_TABLE_STEP).round() as usize;
+        (0..=n)
+            .map(|i| {
+                let x = i as f64 * J_TABLE_STEP;
+                let (j0, j1) = j0_j1(x);
+                let dj1 = if x == 0.0 { 0.5 } else { j0 - j1 / x };
+                [j0, j1, -j1, dj1]
+            })
+            .collect()
+    })
+}
+
 /// Bessel function of the second kind of order 0, `Y₀(x)`, `x > 0` (−∞ at 0).
 pub fn y0(x: f64) -> f64 {
     if x < BESSEL_SWITCH {
@@ -281,6 +328,24 @@ fn hankel_pq(x: f64, nu: u32) -> (f64, f64) {
 #[allow(clippy::excessive_precision)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tabulated_j_matches_the_series() {
+        let mut worst = 0.0f64;
+        // points between the nodes (the worst place for the interpolation) and on them
+        for i in 0..=25_000 {
+            let x = i as f64 * 0.000_997_3;
+            let (a0, a1) = j0_j1(x);
+            let (t0, t1) = j0_j1_tabulated(x);
+            worst = worst.max((a0 - t0).abs()).max((a1 - t1).abs());
+        }
+        assert!(worst < 2e-10, "worst {worst:e}");
+        // at and past the end of the table: the exact function
+        for x in [20.0, 20.5, 37.0] {
+            assert_eq!(j0_j1_tabulated(x), j0_j1(x));
+        }
+        assert_eq!(j0_j1_tabulated(0.0), (1.0, 0.0));
+    }
 
     // reference values computed with mpmath 30-digit arithmetic (besselj, bessely, struveh)
     const J0: [(f64, f64); 6] = [

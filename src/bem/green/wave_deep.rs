@@ -28,7 +28,8 @@
 //!
 //! ## Evaluation
 //!
-//! The imaginary part is evaluated exactly (closed form with [`special::j0_j1`]).
+//! The imaginary part is evaluated in closed form, `J₀` and `J₁` from the table of
+//! [`special::j0_j1_tabulated`] (1.6·10⁻¹⁰ absolute, the accuracy of the series).
 //! The real part `F` and `F_R`:
 //!
 //! - **Exact one-dimensional form** (used to build the table). Integrating the ODE
@@ -121,9 +122,9 @@ pub struct Reduced {
 pub fn wave_deep(r_h: f64, z_sum: f64, k: f64) -> WaveTerm {
     let r = k * r_h;
     let z = (k * z_sum).min(0.0);
-    let red = wave_reduced(r, z);
     let ez = z.exp();
-    let (j0, j1) = special::j0_j1(r);
+    let red = reduced_with_exp(r, z, ez);
+    let (j0, j1) = special::j0_j1_tabulated(r);
     let im0 = PI * ez * j0;
     let k2 = 2.0 * k * k;
     WaveTerm {
@@ -144,7 +145,7 @@ pub fn wave_deep_at(
 ) -> (Complex<f64>, Vector3<Complex<f64>>) {
     let dx = x.x - xi.x;
     let dy = x.y - xi.y;
-    let r_h = dx.hypot(dy);
+    let r_h = (dx * dx + dy * dy).sqrt();
     let w = wave_deep(r_h, x.z + xi.z, k);
     let (cx, cy) = if r_h > 0.0 {
         (w.dg_dr * (dx / r_h), w.dg_dr * (dy / r_h))
@@ -157,13 +158,18 @@ pub fn wave_deep_at(
 /// `F`, `F_R`, `F_Z` at `R ≥ 0`, `Z ≤ 0` (dimensionless): the table inside
 /// `R, −Z ≤ 20`, the asymptotic expansion beyond.
 pub fn wave_reduced(r: f64, z: f64) -> Reduced {
+    reduced_with_exp(r, z, z.exp())
+}
+
+/// [`wave_reduced`] given `ez = e^Z` (computed once by the callers that need it too).
+fn reduced_with_exp(r: f64, z: f64, ez: f64) -> Reduced {
     let a = -z;
     if r <= TABLE_LIMIT && a <= TABLE_LIMIT {
         let t = table();
         let (ta, tb) = t.interpolate(r, a);
-        finish(r, z, ta, tb)
+        finish(r, z, ez, ta, tb)
     } else {
-        asymptotic(r, z)
+        asymptotic(r, z, ez)
     }
 }
 
@@ -187,7 +193,7 @@ pub fn wave_reduced_direct(r: f64, z: f64) -> Reduced {
         j += 1;
     }
     let ez = z.exp();
-    finish(r, z, ez * (ta0 - ia), ez * (tb0 + ib))
+    finish(r, z, ez, ez * (ta0 - ia), ez * (tb0 + ib))
 }
 
 /// Edge of the table in `R` and `−Z`.
@@ -205,21 +211,23 @@ fn axis_unmap(v: f64) -> f64 {
     0.5 * (v + (v * (v + 4.0)).sqrt())
 }
 
-/// `F` and its derivatives from the tabulated (or directly computed) bounded parts.
-fn finish(r: f64, z: f64, ta: f64, tb: f64) -> Reduced {
+/// `F` and its derivatives from the tabulated (or directly computed) bounded parts,
+/// `ez = e^Z`.
+fn finish(r: f64, z: f64, ez: f64, ta: f64, tb: f64) -> Reduced {
     let a = -z;
-    let rho = r.hypot(z);
-    let ez = z.exp();
+    // table region, R and −Z ≤ 20: the squares cannot overflow
+    let rho = (r * r + z * z).sqrt();
+    let inv_rho = 1.0 / rho;
     let f = ta - ez * ((rho + a).ln() + rho - r);
     let f_r = if r == 0.0 {
         0.0
     } else {
-        tb - ez * (r / (rho * (rho + a)) + r / rho)
+        tb - ez * r * inv_rho * (1.0 / (rho + a) + 1.0)
     };
     Reduced {
         f,
         f_r,
-        f_z: f + 1.0 / rho,
+        f_z: f + inv_rho,
     }
 }
 
@@ -291,7 +299,7 @@ fn legendre_with_derivative(n: usize, t: f64) -> (f64, f64) {
 }
 
 /// Asymptotic expansion for large `ρ` (module docs).
-fn asymptotic(r: f64, z: f64) -> Reduced {
+fn asymptotic(r: f64, z: f64, ez: f64) -> Reduced {
     let rho = r.hypot(z);
     let c = -z / rho;
     let sin = r / rho;
@@ -324,7 +332,6 @@ fn asymptotic(r: f64, z: f64) -> Reduced {
     }
     let (mut f, mut f_r) = (-s, sr);
     if r >= 1.0 {
-        let ez = z.exp();
         f -= PI * ez * special::y0(r);
         f_r += PI * ez * special::y1(r);
     }
@@ -339,10 +346,9 @@ fn asymptotic(r: f64, z: f64) -> Reduced {
 struct Table {
     /// Nodes per axis.
     n: usize,
-    /// `T_A` at `(R_i, −Z_j)`, index `i n + j`.
-    ta: Vec<f64>,
-    /// `T_B`, same layout.
-    tb: Vec<f64>,
+    /// `[T_A, T_B]` at `(R_i, −Z_j)`, index `i n + j` (interleaved: one interpolation
+    /// reads both from the same cache lines).
+    ab: Vec<[f64; 2]>,
 }
 
 fn table() -> &'static Table {
@@ -355,8 +361,7 @@ impl Table {
         let gl = gauss_legendre_16();
         let n = (axis_unmap(TABLE_LIMIT) / TABLE_STEP).ceil() as usize + 3;
         let nodes: Vec<f64> = (0..n).map(|j| axis_map(j as f64 * TABLE_STEP)).collect();
-        let mut ta = vec![0.0; n * n];
-        let mut tb = vec![0.0; n * n];
+        let mut ab = vec![[0.0; 2]; n * n];
         for i in 0..n {
             let r = nodes[i];
             let (a0, b0) = surface_parts(r);
@@ -368,26 +373,24 @@ impl Table {
                     ib += pb;
                 }
                 let ez = (-nodes[j]).exp();
-                ta[i * n + j] = ez * (a0 - ia);
-                tb[i * n + j] = ez * (b0 + ib);
+                ab[i * n + j] = [ez * (a0 - ia), ez * (b0 + ib)];
             }
         }
-        Table { n, ta, tb }
+        Table { n, ab }
     }
 
     /// Cubic Lagrange interpolation of `(T_A, T_B)` at `R`, `a = −Z`.
     fn interpolate(&self, r: f64, a: f64) -> (f64, f64) {
-        let (i, wx) = stencil(axis_unmap(r) / TABLE_STEP, self.n);
-        let (j, wy) = stencil(axis_unmap(a) / TABLE_STEP, self.n);
+        let (i, wx) = stencil(axis_unmap(r) * (1.0 / TABLE_STEP), self.n);
+        let (j, wy) = stencil(axis_unmap(a) * (1.0 / TABLE_STEP), self.n);
         let (mut sa, mut sb) = (0.0, 0.0);
         for (di, wxi) in wx.iter().enumerate() {
             let row = (i + di) * self.n + j;
-            let ra = &self.ta[row..row + 4];
-            let rb = &self.tb[row..row + 4];
+            let cells = &self.ab[row..row + 4];
             let (mut ca, mut cb) = (0.0, 0.0);
             for dj in 0..4 {
-                ca += wy[dj] * ra[dj];
-                cb += wy[dj] * rb[dj];
+                ca += wy[dj] * cells[dj][0];
+                cb += wy[dj] * cells[dj][1];
             }
             sa += wxi * ca;
             sb += wxi * cb;
@@ -396,15 +399,18 @@ impl Table {
     }
 }
 
-/// First node and the 4 cubic Lagrange weights for the fractional index `x`.
+/// First node and the 4 cubic Lagrange weights for the fractional index `x ≥ 0`.
 fn stencil(x: f64, n: usize) -> (usize, [f64; 4]) {
-    let i = (x.floor() as usize).clamp(1, n - 3);
+    // truncation is the floor for x ≥ 0 (and without a libm call)
+    let i = (x as usize).clamp(1, n - 3);
     let t = x - i as f64;
+    let (tm1, tm2, tp1) = (t - 1.0, t - 2.0, t + 1.0);
+    const SIXTH: f64 = 1.0 / 6.0;
     let w = [
-        -t * (t - 1.0) * (t - 2.0) / 6.0,
-        (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0,
-        -(t + 1.0) * t * (t - 2.0) / 2.0,
-        (t + 1.0) * t * (t - 1.0) / 6.0,
+        -t * tm1 * tm2 * SIXTH,
+        0.5 * tp1 * tm1 * tm2,
+        -0.5 * tp1 * t * tm2,
+        tp1 * t * tm1 * SIXTH,
     ];
     (i - 1, w)
 }
@@ -474,7 +480,7 @@ mod tests {
             (0.5, -20.0),
             (20.0, 0.0),
         ] {
-            let a = asymptotic(r, z);
+            let a = asymptotic(r, z, z.exp());
             let d = wave_reduced_direct(r, z);
             assert!((a.f - d.f).abs() < 1e-7, "F {r},{z}: {} {}", a.f, d.f);
             assert!(
