@@ -215,12 +215,21 @@ fn breakdown() {
                 lu_solve(&mut k, &mut r2, par).unwrap();
                 tl += t.elapsed().as_secs_f64();
             }
+            let systems = assemble(&geo, Surface::Wave(&green), Some(&cache));
+            let mut tg = 0.0;
+            for s in systems {
+                let mut r = faer::Mat::<C64>::from_fn(n, 4, |i, j| C64::new((i + j) as f64, 1.0));
+                let t = Instant::now();
+                let it = seaload::bem::gmres::gmres(s.k.as_ref(), &mut r, 1e-11, 100, par);
+                tg += t.elapsed().as_secs_f64();
+                println!("GMRES: {it:?}");
+            }
             // the same assembly again after the LUs: equal to the first one when the vector
             // state faer's kernels leave is cleared (bem::solve::ClearVectorState)
             let t = Instant::now();
             drop(assemble(&geo, Surface::Wave(&green), Some(&cache)));
             let ta2 = t.elapsed().as_secs_f64();
-            println!("sym {sym}: n {n}: rankine cache {tc:.3} s, assembly {ta:.3} s, LU f64 {tl:.3} s, LU mixed {tm:.3} s, assembly after the LUs {ta2:.3} s");
+            println!("sym {sym}: n {n}: rankine cache {tc:.3} s, assembly {ta:.3} s, LU f64 {tl:.3} s, LU mixed {tm:.3} s, GMRES {tg:.3} s, assembly after the LUs {ta2:.3} s");
         }
     });
 }

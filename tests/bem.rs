@@ -12,7 +12,7 @@ use nalgebra::Vector3;
 use seaload::bem::kernel::C64;
 use seaload::bem::mesh::{BemMesh, Symmetry};
 use seaload::bem::panel::Panel;
-use seaload::bem::solve::{RankineStorage, Solution, SolveOptions, solve};
+use seaload::bem::solve::{LinearSolver, RankineStorage, Solution, SolveOptions, solve};
 use serde_json::Value;
 use std::f64::consts::PI;
 
@@ -269,6 +269,35 @@ fn symmetric_and_full_solves_agree() {
     let d = max_difference(&a, &b);
     eprintln!("barge with lid symmetric vs full: {d:.2e}");
     assert!(d < 1e-10, "{d}");
+}
+
+/// The GMRES path of `LinearSolver::Auto` (systems of 1000 unknowns or more) gives the
+/// LU's results: both stop at a residual of 1e-10 of the right-hand side.
+#[test]
+fn gmres_and_lu_solves_agree() {
+    let mesh = BemMesh::new(hemisphere(1.0, 20, 60)); // 1200 panels, no symmetry
+    let mut o = options(vec![0.8, 1.6, 3.0]);
+    o.headings_deg = vec![0.0, 60.0];
+    o.linear_solver = LinearSolver::Auto;
+    let a = run(&mesh, &o);
+    o.linear_solver = LinearSolver::Lu;
+    let b = run(&mesh, &o);
+    let s = a.linear_solves;
+    eprintln!("GMRES {s:?}");
+    assert!(s.gmres >= 3, "GMRES took {} of the systems", s.gmres);
+    assert_eq!(b.linear_solves.gmres, 0);
+    let d = max_difference(&a, &b);
+    eprintln!("hemisphere GMRES vs LU: {d:.2e}");
+    assert!(d < 1e-8, "{d}");
+    // the source strengths too (the field pressure is made of them)
+    let (sa, sb) = (&a.sources.radiation[1][2], &b.sources.radiation[1][2]);
+    let scale = sb.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let worst = sa
+        .iter()
+        .zip(sb)
+        .map(|(x, y)| (x - y).norm())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-8 * scale, "{worst:e} of {scale:e}");
 }
 
 #[test]

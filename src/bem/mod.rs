@@ -5,7 +5,8 @@
 //!   [`kernel`]: the wave term behind a trait (a second Green function plugs in there)
 //!   and the integration of its free-surface logarithm.
 //! - [`assembly`]: the influence matrices (ω-independent Rankine parts cached).
-//! - [`solve`]: LU per frequency for every right-hand side, symmetry, lid, A(∞), RAOs.
+//! - [`solve`]: LU per frequency for every right-hand side, symmetry, lid, A(∞), RAOs;
+//!   [`gmres`]: the iterative solve that replaces the LU on large systems.
 //! - [`results`]: the database type (DESIGN.md §4 keys); [`database`]: its versioned
 //!   file (formats/hydro.md); [`wamit`]: WAMIT `.1`/`.3`/`.4` export and import; [`field`]: potential and
 //!   pressure anywhere in the fluid; [`checks`]: warnings before a solve.
@@ -23,8 +24,10 @@
 
 pub mod assembly;
 pub mod checks;
+mod cpu;
 pub mod database;
 pub mod field;
+pub mod gmres;
 pub mod green;
 pub mod kernel;
 pub mod mesh;

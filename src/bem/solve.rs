@@ -48,6 +48,7 @@ use nalgebra::{Matrix6, Point3, Vector6};
 
 use crate::bem::assembly::{Geometry, RankineCache, Surface, assemble_into, rankine_cache};
 use crate::bem::checks::{Warning, check};
+use crate::bem::cpu::ClearVectorState;
 use crate::bem::green::finite_depth::{FiniteDepth, MAX_KH, wavenumber as wavenumber_of};
 use crate::bem::green::rankine::RankineOptions;
 use crate::bem::kernel::{C64, DeepWater, FiniteDepthInfinite, FiniteDepthWater};
@@ -94,7 +95,30 @@ pub struct SolveOptions {
     pub precision: Precision,
     /// Water depth (m), finite and > 0; `None` (the default) for deep water.
     pub depth: Option<f64>,
+    /// Linear solver of the systems (default [`LinearSolver::Auto`]).
+    pub linear_solver: LinearSolver,
 }
+
+/// How the dense systems are solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LinearSolver {
+    /// GMRES ([`crate::bem::gmres`]) on systems of at least [`GMRES_MIN_UNKNOWNS`]
+    /// unknowns, to the residual the LU's refinement reaches (10⁻¹⁰), falling back to the
+    /// LU when it does not converge within about the cost of the LU (the LU then also
+    /// takes the remaining frequencies of that symmetry class: the higher frequencies
+    /// converge more slowly). The LU ([`Precision`]) on smaller systems. GMRES converges
+    /// in 8–9 iterations on the benchmark hemispheres, in 18–38 on the frigate fixture
+    /// (3000 panels), where the LU is mostly faster.
+    Auto,
+    /// Always the LU.
+    Lu,
+}
+
+/// Systems from this size on are solved by GMRES under [`LinearSolver::Auto`]. Measured
+/// on the benchmark hemispheres (`cargo bench --bench bem -- --breakdown`): GMRES takes 8–9
+/// iterations to 10⁻¹¹, 0.034 s for 1500 unknowns against 0.065–0.095 s for the mixed LU,
+/// 0.22 s for 3000 against 0.45–0.73 s; near 1000 unknowns the two cost about the same.
+pub const GMRES_MIN_UNKNOWNS: usize = 1000;
 
 impl Default for SolveOptions {
     fn default() -> Self {
@@ -111,6 +135,7 @@ impl Default for SolveOptions {
             rankine: RankineOptions::default(),
             precision: Precision::Mixed,
             depth: None,
+            linear_solver: LinearSolver::Auto,
         }
     }
 }
@@ -222,6 +247,51 @@ pub struct Solution {
     pub warnings: Vec<Warning>,
     /// Bytes of the dense matrices (system matrices and Rankine cache) at the peak.
     pub matrix_bytes: u64,
+    /// How the systems were solved.
+    pub linear_solves: LinearSolveStats,
+}
+
+/// How many systems (one per frequency and symmetry class, and the `A(∞)` ones) each
+/// linear solver took.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LinearSolveStats {
+    /// Systems solved by GMRES.
+    pub gmres: usize,
+    /// Fewest and most GMRES iterations of those (0, 0 without any).
+    pub gmres_iterations: (usize, usize),
+    /// Systems solved by an LU (including GMRES's fallbacks).
+    pub lu: usize,
+    /// Of those, the systems GMRES gave up on.
+    pub gmres_fallbacks: usize,
+}
+
+impl LinearSolveStats {
+    fn add(&mut self, solver: Solved) {
+        match solver {
+            Solved::Gmres(it) => {
+                self.gmres_iterations = if self.gmres == 0 {
+                    (it, it)
+                } else {
+                    (
+                        self.gmres_iterations.0.min(it),
+                        self.gmres_iterations.1.max(it),
+                    )
+                };
+                self.gmres += 1;
+            }
+            Solved::Lu { after_gmres } => {
+                self.lu += 1;
+                self.gmres_fallbacks += usize::from(after_gmres);
+            }
+        }
+    }
+}
+
+/// How one system was solved.
+#[derive(Debug, Clone, Copy)]
+enum Solved {
+    Gmres(usize),
+    Lu { after_gmres: bool },
 }
 
 /// Modes of the symmetric (`s = +1`) and antisymmetric systems.
@@ -309,11 +379,12 @@ pub fn solve(
             threads,
         )
     })
-    .map(|(results, sources)| Solution {
+    .map(|(results, sources, linear_solves)| Solution {
         results,
         sources,
         warnings,
         matrix_bytes,
+        linear_solves,
     })
 }
 
@@ -325,7 +396,7 @@ fn solve_all(
     progress: &(dyn Fn(usize, usize) + Sync),
     cache: Option<&RankineCache>,
     threads: usize,
-) -> Result<(HydroResults, SourceStrengths), SolveError> {
+) -> Result<(HydroResults, SourceStrengths, LinearSolveStats), SolveError> {
     let nw = options.omegas.len();
     let nb = options.headings_deg.len();
     let total = nw + 1;
@@ -346,6 +417,7 @@ fn solve_all(
 
     let depth = options.depth;
     let mut work = Workspace::new(geo.len(), geo.signs().len(), options.precision);
+    let mut stats = LinearSolveStats::default();
     for (iw, &omega) in options.omegas.iter().enumerate() {
         let nu = omega * omega / g;
         let deep = DeepWater {
@@ -390,7 +462,9 @@ fn solve_all(
             &options.headings_deg,
             par,
             options.precision,
+            options.linear_solver,
         )?;
+        out.solved.iter().for_each(|&x| stats.add(x));
         let mut am = [[0.0; 6]; 6];
         let mut bd = [[0.0; 6]; 6];
         for i in 0..6 {
@@ -415,7 +489,8 @@ fn solve_all(
         progress(iw + 1, total);
     }
 
-    // A(∞): φ = 0 on z = 0, and with a sea bed its images
+    // A(∞): φ = 0 on z = 0, and with a sea bed its images; a system of its own for GMRES
+    work.gmres_allowed.fill(true);
     let bed = depth.map(|h| FiniteDepthInfinite { depth_m: h });
     let surface = match &bed {
         Some(b) => Surface::Wave(b),
@@ -432,7 +507,9 @@ fn solve_all(
         &[],
         par,
         options.precision,
+        options.linear_solver,
     )?;
+    out.solved.iter().for_each(|&x| stats.add(x));
     let mut added_mass_inf = [[0.0; 6]; 6];
     for i in 0..6 {
         for j in 0..6 {
@@ -502,7 +579,7 @@ fn solve_all(
         surface_log: options.surface_log,
         depth,
     };
-    Ok((results, sources))
+    Ok((results, sources, stats))
 }
 
 /// The vertical profile of the incident wave and its z-derivative at height `z` (m):
@@ -569,6 +646,7 @@ fn diffraction_bc(p: &Panel, g: f64, omega: f64, (k, depth): (f64, Option<f64>),
 }
 
 struct SystemOutput {
+    solved: Vec<Solved>,
     rad_integrals: [[C64; 6]; 6],
     diff_integrals: Vec<[C64; 6]>,
     rad_sources: [Vec<C64>; 6],
@@ -586,6 +664,7 @@ fn solve_systems(
     headings_deg: &[f64],
     par: Par,
     precision: Precision,
+    linear_solver: LinearSolver,
 ) -> Result<SystemOutput, SolveError> {
     let n = geo.len();
     let nh = geo.n_hull;
@@ -634,7 +713,12 @@ fn solve_systems(
     let mut diff_sources = vec![vec![zero; nfull]; headings_deg.len()];
     let factor = if sym { 2.0 } else { 1.0 };
 
-    let Workspace { k: mats, k32 } = work;
+    let Workspace {
+        k: mats,
+        k32,
+        gmres_allowed,
+    } = work;
+    let mut solved = Vec::new();
     for (si, (k_mat, y)) in mats.iter_mut().zip(ys).enumerate() {
         let modes: Vec<usize> = if !sym {
             (0..6).collect()
@@ -657,13 +741,29 @@ fn solve_systems(
             }
         }
         // small systems: the f64 LU is cheap and the f32 copy gains nothing
-        let mixed = match k32 {
-            Some(k32) if precision == Precision::Mixed => {
-                lu_solve_mixed_with(k_mat, k32, &mut rhs, par).is_ok()
-            }
-            _ => false,
+        let tried =
+            linear_solver == LinearSolver::Auto && n >= GMRES_MIN_UNKNOWNS && gmres_allowed[si];
+        let iterations = if tried {
+            gmres_solve(k_mat, &mut rhs, par).ok()
+        } else {
+            None
         };
-        if !mixed {
+        if tried && iterations.is_none() {
+            gmres_allowed[si] = false;
+        }
+        let iterative = iterations.is_some();
+        solved.push(match iterations {
+            Some(it) => Solved::Gmres(it),
+            None => Solved::Lu { after_gmres: tried },
+        });
+        let mixed = !iterative
+            && match k32 {
+                Some(k32) if precision == Precision::Mixed => {
+                    lu_solve_mixed_with(k_mat, k32, &mut rhs, par).is_ok()
+                }
+                _ => false,
+            };
+        if !iterative && !mixed {
             lu_solve(k_mat, &mut rhs, par).map_err(|_| SolveError::Singular { omega })?;
         }
         // forces: I_m = factor Σ_b Y_bm σ_b, for the modes of this parity
@@ -700,6 +800,7 @@ fn solve_systems(
         }
     }
     Ok(SystemOutput {
+        solved,
         rad_integrals,
         diff_integrals,
         rad_sources,
@@ -735,6 +836,9 @@ const MIXED_MIN_UNKNOWNS: usize = 256;
 struct Workspace {
     k: Vec<Mat<C64>>,
     k32: Option<Mat<c32>>,
+    /// Per system: GMRES has not given up on it yet in this solve (after a give-up the
+    /// higher frequencies, harder still, go straight to the LU).
+    gmres_allowed: Vec<bool>,
 }
 
 impl Workspace {
@@ -743,45 +847,22 @@ impl Workspace {
         Workspace {
             k: (0..systems).map(|_| Mat::zeros(n, n)).collect(),
             k32: mixed.then(|| Mat::zeros(n, n)),
+            gmres_allowed: vec![true; systems],
         }
     }
 }
 
-/// Clears the upper halves of the vector registers of every thread that may have run
-/// faer's kernels, when dropped.
-///
-/// faer's matrix kernels use AVX-512 where the CPU has it and return without
-/// `vzeroupper`. On Intel cores the dirty upper register state left behind slows the
-/// scalar and SSE code that runs next on the same thread (the assembly's Green function,
-/// `exp` and `log` of libm) by a factor of about 3.5: measured on this project's 2-core
-/// Xeon, the assembly of a 3000-panel hemisphere with symmetry took 0.70–0.75 s after an
-/// LU instead of 0.16–0.24 s (the per-frequency times of `cargo bench --bench bem --
-/// --breakdown`). `vzeroupper` on the threads of the pool (and the calling one) restores
-/// the clean state.
-struct ClearVectorState(Par);
-
-impl Drop for ClearVectorState {
-    fn drop(&mut self) {
-        if let Par::Rayon(_) = self.0 {
-            rayon::broadcast(|_| clear_upper_vector_state());
-        }
-        clear_upper_vector_state();
-    }
-}
-
-/// `vzeroupper` on this thread, where the CPU has AVX; nothing elsewhere.
-fn clear_upper_vector_state() {
-    #[cfg(target_arch = "x86_64")]
-    {
-        #[target_feature(enable = "avx")]
-        fn zero_upper() {
-            std::arch::x86_64::_mm256_zeroupper();
-        }
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: the CPU has AVX (checked just above)
-            unsafe { zero_upper() }
-        }
-    }
+/// [`crate::bem::gmres::gmres`] to a true residual of 10⁻¹⁰ of each right-hand side (as
+/// the refinement of [`lu_solve_mixed`]), with at most N/100 iterations (between 10 and
+/// 60: about what the mixed LU of N unknowns costs, [`GMRES_MIN_UNKNOWNS`]). `rhs` is
+/// unchanged on `Err`.
+fn gmres_solve(
+    k: &Mat<C64>,
+    rhs: &mut Mat<C64>,
+    par: Par,
+) -> Result<usize, crate::bem::gmres::NotConverged> {
+    let max_iter = (k.nrows() / 100).clamp(10, 60);
+    crate::bem::gmres::gmres(k.as_ref(), rhs, 1e-11, max_iter, par)
 }
 
 /// Solve `k x = rhs` by a complex f32 LU and refinement in f64 (see [`Precision::Mixed`]);

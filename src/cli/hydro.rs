@@ -15,7 +15,7 @@ use super::{Cli, CliError, DeckArgs, Exit, write_atomically, write_json};
 use seaload::bem::mesh::{BemMesh, Symmetry as BemSymmetry};
 use seaload::bem::panel::Panel;
 use seaload::bem::results::{HydroResults, Hydrostatics as BemHydrostatics};
-use seaload::bem::solve::{BodyDynamics, SolveOptions, solve};
+use seaload::bem::solve::{BodyDynamics, LinearSolver, SolveOptions, solve};
 use seaload::bem::{database, wamit};
 use seaload::hull::{Hull, HullOptions, Selection, extract_hull};
 use seaload::hydromesh::{
@@ -79,6 +79,11 @@ pub struct HydroArgs {
     /// rotation centre lies on y = 0) or `none` (also `off`).
     #[arg(long, value_name = "MODE", default_value = "auto")]
     symmetry: String,
+    /// Linear solver of the BEM systems: `auto` (GMRES on systems of 1000 unknowns or
+    /// more, to the same 1e-10 residual, with the LU as fallback; the LU below) or `lu`
+    /// (always the dense LU).
+    #[arg(long, value_name = "SOLVER", value_enum, default_value_t = SolverArg::Auto)]
+    solver: SolverArg,
     /// Model only: about this many hull panels (default: sized for the highest --omega,
     /// λ/8, or 2000 when that is 0).
     #[arg(long, value_name = "N", conflicts_with = "omega_max")]
@@ -127,6 +132,15 @@ pub struct HydroArgs {
     gauss: usize,
 }
 
+/// `--solver`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum SolverArg {
+    /// GMRES on large systems, LU as fallback and below.
+    Auto,
+    /// Always the dense LU.
+    Lu,
+}
+
 /// What to solve, every flag checked.
 struct Job {
     source: Source,
@@ -139,6 +153,7 @@ struct Job {
     depth: Option<f64>,
     lid: bool,
     symmetry: bool,
+    linear_solver: LinearSolver,
     output: Option<PathBuf>,
     wamit: Option<(PathBuf, f64)>,
     transfer: Option<TransferJob>,
@@ -286,6 +301,10 @@ fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         "none" | "off" => false,
         other => return Err(bad("--symmetry", other, "use auto or none")),
     };
+    let linear_solver = match args.solver {
+        SolverArg::Auto => LinearSolver::Auto,
+        SolverArg::Lu => LinearSolver::Lu,
+    };
     if !(args.wamit_ulen.is_finite() && args.wamit_ulen > 0.0) {
         return Err(bad(
             "--wamit-ulen",
@@ -385,6 +404,7 @@ fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         depth,
         lid,
         symmetry,
+        linear_solver,
         output: args.output.clone(),
         wamit,
         transfer,
@@ -691,6 +711,7 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
         headings_deg: job.headings_deg.clone(),
         threads: cli.threads.unwrap_or(0),
         depth: job.depth,
+        linear_solver: job.linear_solver,
         ..SolveOptions::default()
     };
     let bar = progress_reporter(!cli.quiet && !cli.no_progress);
@@ -717,6 +738,14 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
         for w in &solution.warnings {
             writeln!(err, "warning: hydro: {w}")?;
         }
+    }
+    if cli.verbose > 0 && !cli.quiet {
+        let s = &solution.linear_solves;
+        writeln!(
+            err,
+            "hydro: linear solves: {} by GMRES ({}–{} iterations), {} by LU ({} after GMRES gave up)",
+            s.gmres, s.gmres_iterations.0, s.gmres_iterations.1, s.lu, s.gmres_fallbacks
+        )?;
     }
     drop(err);
     let transferred = match (&job.transfer, &prepared.fem) {

@@ -1,0 +1,40 @@
+//! CPU state that the dense kernels leave behind.
+
+use faer::Par;
+
+/// Clears the upper halves of the vector registers of every thread that may have run
+/// faer's kernels, when dropped.
+///
+/// faer's matrix kernels use AVX-512 where the CPU has it and return without
+/// `vzeroupper`. On Intel cores the dirty upper register state left behind slows the
+/// scalar and SSE code that runs next on the same thread (the assembly's Green function,
+/// `exp` and `log` of libm) by a factor of about 3.5: measured on this project's 2-core
+/// Xeon, the assembly of a 3000-panel hemisphere with symmetry took 0.70–0.75 s after an
+/// LU instead of 0.16–0.24 s (the per-frequency times of `cargo bench --bench bem --
+/// --breakdown`). `vzeroupper` on the threads of the pool (and the calling one) restores
+/// the clean state.
+pub(crate) struct ClearVectorState(pub(crate) Par);
+
+impl Drop for ClearVectorState {
+    fn drop(&mut self) {
+        if let Par::Rayon(_) = self.0 {
+            rayon::broadcast(|_| clear_upper_vector_state());
+        }
+        clear_upper_vector_state();
+    }
+}
+
+/// `vzeroupper` on this thread, where the CPU has AVX; nothing elsewhere.
+fn clear_upper_vector_state() {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx")]
+        fn zero_upper() {
+            std::arch::x86_64::_mm256_zeroupper();
+        }
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX (checked just above)
+            unsafe { zero_upper() }
+        }
+    }
+}
