@@ -203,7 +203,12 @@ pub fn rankine_exact(panel: &Panel, x: Point3<f64>) -> RankineIntegral {
         };
         let ra = xa.norm();
         let rb = (b - x).norm();
-        let l = if sa >= 0.0 {
+        // x on a vertex of the edge: h = 0 there, so nothing for Φ, and the gradient
+        // term is singular as on the segment below (without this, 0 · ∞ = NaN)
+        let at_vertex = if sa >= 0.0 { ra + sa } else { rb - sb } <= f64::MIN_POSITIVE;
+        let l = if at_vertex {
+            continue;
+        } else if sa >= 0.0 {
             ((rb + sb) / (ra + sa)).ln()
         } else if sb <= 0.0 {
             ((ra - sa) / (rb - sb)).ln()
@@ -409,6 +414,39 @@ mod tests {
                         r[k + 1]
                     );
                 }
+            }
+        }
+    }
+
+    /// Field points on a vertex or on the line of an edge (where the edge formulas meet
+    /// 0/0): a finite potential equal to the limit from nearby points, no NaN.
+    #[test]
+    fn points_on_vertices_and_edge_lines() {
+        for p in [skew_quad(), triangle()] {
+            let v = p.vertices().to_vec();
+            let c = p.centroid;
+            let size = p.radius;
+            let (v0, v1) = (v[0], v[1]);
+            let e = (v1 - v0).normalize();
+            for x in [
+                v0,
+                v1,
+                v1 + 0.4 * size * e, // on the edge line, beyond v1
+                v0 - 0.4 * size * e, // on the edge line, before v0
+                v0 + 0.8 * size * p.normal,
+            ] {
+                let r = rankine_exact(&p, x);
+                assert!(r.potential.is_finite(), "Φ at {x}: {}", r.potential);
+                // the potential is continuous: compare with a point 1e-7 towards the centroid
+                let near = rankine_exact(&p, x + 1e-7 * (c - x));
+                assert!(
+                    (r.potential - near.potential).abs() < 1e-5 * size,
+                    "Φ at {x}: {} vs {} nearby",
+                    r.potential,
+                    near.potential
+                );
+                // the gradient is singular on the edge line (log): only no NaN
+                assert!(!r.gradient.iter().any(|g| g.is_nan()), "∇Φ at {x}");
             }
         }
     }
