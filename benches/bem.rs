@@ -160,7 +160,7 @@ fn breakdown() {
         let (t, _) = timed(&mesh, om, RankineStorage::Cache, false);
         println!("sym solve with {m} frequencies: {t:.3} s");
     }
-    use seaload::bem::assembly::{Geometry, Surface, assemble, rankine_cache};
+    use seaload::bem::assembly::{Geometry, Surface, assemble, assemble_into, rankine_cache};
     use seaload::bem::kernel::{C64, DeepWater};
     use seaload::bem::solve::{lu_solve, lu_solve_mixed};
     let pool = rayon::ThreadPoolBuilder::new()
@@ -195,10 +195,15 @@ fn breakdown() {
             let cache = rankine_cache(&geo);
             let tc = t.elapsed().as_secs_f64();
             let green = DeepWater { k: 1.0 / 9.81, surface_log: false };
-            let t = Instant::now();
-            let systems = assemble(&geo, Surface::Wave(&green), Some(&cache));
-            let ta = t.elapsed().as_secs_f64();
+            // the assembly as the solve does it: into matrices allocated once
             let n = geo.len();
+            let mut mats: Vec<faer::Mat<C64>> =
+                geo.signs().iter().map(|_| faer::Mat::zeros(n, n)).collect();
+            drop(assemble_into(&geo, Surface::Wave(&green), Some(&cache), &mut mats));
+            let t = Instant::now();
+            drop(assemble_into(&geo, Surface::Wave(&green), Some(&cache), &mut mats));
+            let ta = t.elapsed().as_secs_f64();
+            let systems = assemble(&geo, Surface::Wave(&green), Some(&cache));
             let par = faer::Par::rayon(2);
             let mut tl = 0.0;
             let mut tm = 0.0;
@@ -219,15 +224,17 @@ fn breakdown() {
             let mut tg = 0.0;
             for s in systems {
                 let mut r = faer::Mat::<C64>::from_fn(n, 4, |i, j| C64::new((i + j) as f64, 1.0));
+                // K held row by row, as the solve holds it (bem::solve, Storage::Transposed)
+                let kt = s.k.transpose().to_owned();
                 let t = Instant::now();
-                let it = seaload::bem::gmres::gmres(s.k.as_ref(), &mut r, 1e-11, 100, par);
+                let it = seaload::bem::gmres::gmres(kt.transpose(), &mut r, 1e-11, 100, par);
                 tg += t.elapsed().as_secs_f64();
                 println!("GMRES: {it:?}");
             }
             // the same assembly again after the LUs: equal to the first one when the vector
             // state faer's kernels leave is cleared (bem::solve::ClearVectorState)
             let t = Instant::now();
-            drop(assemble(&geo, Surface::Wave(&green), Some(&cache)));
+            drop(assemble_into(&geo, Surface::Wave(&green), Some(&cache), &mut mats));
             let ta2 = t.elapsed().as_secs_f64();
             println!("sym {sym}: n {n}: rankine cache {tc:.3} s, assembly {ta:.3} s, LU f64 {tl:.3} s, LU mixed {tm:.3} s, GMRES {tg:.3} s, assembly after the LUs {ta2:.3} s");
         }

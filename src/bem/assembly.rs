@@ -306,14 +306,19 @@ pub fn assemble(geo: &Geometry, surface: Surface<'_>, cache: Option<&RankineCach
     let ys = assemble_into(geo, surface, cache, &mut mats);
     mats.into_iter()
         .zip(ys)
-        .map(|(k, y)| System { k, y })
+        .map(|(kt, y)| System {
+            k: kt.transpose().to_owned(),
+            y,
+        })
         .collect()
 }
 
 /// [`assemble`] into matrices the caller owns (one per system, N × N, any content: every
 /// entry is written), so that a solve over many frequencies allocates them once (fresh
 /// pages of a 100 MB matrix cost a page fault each, several per cent of a frequency).
-/// Returns `Y^s` per system.
+/// Each receives the **transpose** `(K^s)ᵀ` (K row by row: the layout in which the
+/// products of the iterative solve and of the refinement stream it;
+/// [`crate::bem::solve`]). Returns `Y^s` per system.
 ///
 /// # Panics
 /// If `mats` does not hold one N × N matrix per system.
@@ -471,9 +476,9 @@ pub fn assemble_into(
                             let diag = if a == b { jump[a] } else { 0.0 };
                             let kab = C64::new(diag, 0.0) - k_ab[si] * inv4pi;
                             // SAFETY: every ordered pair (a, b) is written by exactly one
-                            // task, inside the matrix bounds
+                            // task, inside the matrix bounds; K_ab goes to (b, a) of Kᵀ
                             unsafe {
-                                *ptrs[si].0.offset(a as isize + b as isize * col_stride[si]) = kab;
+                                *ptrs[si].0.offset(b as isize + a as isize * col_stride[si]) = kab;
                             }
                             let sab = -s_ab[si] * inv4pi;
                             let y = &mut yacc[si * n + b];
@@ -483,7 +488,7 @@ pub fn assemble_into(
                             if a != b {
                                 let kba = -k_ba[si] * inv4pi;
                                 unsafe {
-                                    *ptrs[si].0.offset(b as isize + a as isize * col_stride[si]) =
+                                    *ptrs[si].0.offset(a as isize + b as isize * col_stride[si]) =
                                         kba;
                                 }
                                 let sba = -s_ba[si] * inv4pi;

@@ -42,7 +42,10 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::factor::{lu_in_place, lu_in_place_scratch};
-use faer::linalg::lu::partial_pivoting::solve::{solve_in_place, solve_in_place_scratch};
+use faer::linalg::lu::partial_pivoting::solve::{
+    solve_in_place, solve_in_place_scratch, solve_transpose_in_place,
+    solve_transpose_in_place_scratch,
+};
 use faer::{Mat, Par, c32};
 use nalgebra::{Matrix6, Point3, Vector6};
 
@@ -744,7 +747,7 @@ fn solve_systems(
         let tried =
             linear_solver == LinearSolver::Auto && n >= GMRES_MIN_UNKNOWNS && gmres_allowed[si];
         let iterations = if tried {
-            gmres_solve(k_mat, &mut rhs, par).ok()
+            gmres_solve(k_mat, Storage::Transposed, &mut rhs, par).ok()
         } else {
             None
         };
@@ -759,12 +762,13 @@ fn solve_systems(
         let mixed = !iterative
             && match k32 {
                 Some(k32) if precision == Precision::Mixed => {
-                    lu_solve_mixed_with(k_mat, k32, &mut rhs, par).is_ok()
+                    lu_solve_mixed_with(k_mat, Storage::Transposed, k32, &mut rhs, par).is_ok()
                 }
                 _ => false,
             };
         if !iterative && !mixed {
-            lu_solve(k_mat, &mut rhs, par).map_err(|_| SolveError::Singular { omega })?;
+            lu_solve_stored(k_mat, Storage::Transposed, &mut rhs, par)
+                .map_err(|_| SolveError::Singular { omega })?;
         }
         // forces: I_m = factor Σ_b Y_bm σ_b, for the modes of this parity
         for (c, &r) in modes.iter().enumerate() {
@@ -834,6 +838,7 @@ const MIXED_MIN_UNKNOWNS: usize = 256;
 /// (one per symmetry class) and, for the mixed-precision LU, the complex f32 copy that is
 /// factorised (one, reused by the systems in turn).
 struct Workspace {
+    /// `(K^s)ᵀ` of each system ([`assemble_into`], [`Storage::Transposed`]).
     k: Vec<Mat<C64>>,
     k32: Option<Mat<c32>>,
     /// Per system: GMRES has not given up on it yet in this solve (after a give-up the
@@ -858,11 +863,34 @@ impl Workspace {
 /// unchanged on `Err`.
 fn gmres_solve(
     k: &Mat<C64>,
+    storage: Storage,
     rhs: &mut Mat<C64>,
     par: Par,
 ) -> Result<usize, crate::bem::gmres::NotConverged> {
     let max_iter = (k.nrows() / 100).clamp(10, 60);
-    crate::bem::gmres::gmres(k.as_ref(), rhs, 1e-11, max_iter, par)
+    crate::bem::gmres::gmres(storage.view(k), rhs, 1e-11, max_iter, par)
+}
+
+/// How a system matrix is held: `K` itself, or its transpose (column-major `Kᵀ`, i.e.
+/// `K` row by row), which is what the assembly writes. faer's product of a row-major
+/// matrix with a few columns streams it at the memory bandwidth, twice the speed of the
+/// column-major product (3000 × 3000 by 3000 × 7 on this machine: 10.4 ms against
+/// 21.2 ms): it is the cost of a GMRES iteration and of a refinement step. The LU
+/// factorises the storage and solves with its transpose.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Storage {
+    Direct,
+    Transposed,
+}
+
+impl Storage {
+    /// `K` as a view of the stored matrix.
+    fn view(self, m: &Mat<C64>) -> faer::MatRef<'_, C64> {
+        match self {
+            Storage::Direct => m.as_ref(),
+            Storage::Transposed => m.as_ref().transpose(),
+        }
+    }
 }
 
 /// Solve `k x = rhs` by a complex f32 LU and refinement in f64 (see [`Precision::Mixed`]);
@@ -870,12 +898,14 @@ fn gmres_solve(
 /// it did not reach the tolerance (then `k` and `rhs` are unchanged).
 pub fn lu_solve_mixed(k: &Mat<C64>, rhs: &mut Mat<C64>, par: Par) -> Result<usize, LuFailed> {
     let mut k32 = Mat::<c32>::zeros(k.nrows(), k.nrows());
-    lu_solve_mixed_with(k, &mut k32, rhs, par)
+    lu_solve_mixed_with(k, Storage::Direct, &mut k32, rhs, par)
 }
 
-/// [`lu_solve_mixed`] factorising in `k32`, a caller-owned N × N buffer (overwritten).
+/// [`lu_solve_mixed`] of the system held in `k` as `storage` says, factorising in `k32`,
+/// a caller-owned N × N buffer (overwritten).
 fn lu_solve_mixed_with(
     k: &Mat<C64>,
+    storage: Storage,
     k32: &mut Mat<c32>,
     rhs: &mut Mat<C64>,
     par: Par,
@@ -895,7 +925,8 @@ fn lu_solve_mixed_with(
     let params = Default::default();
     let mut buf = MemBuffer::new(
         lu_in_place_scratch::<usize, c32>(n, n, par, params)
-            .or(solve_in_place_scratch::<usize, c32>(n, nrhs, par)),
+            .or(solve_in_place_scratch::<usize, c32>(n, nrhs, par))
+            .or(solve_transpose_in_place_scratch::<usize, c32>(n, nrhs, par)),
     );
     let stack = MemStack::new(&mut buf);
     let (_, p) = lu_in_place(k32.as_mut(), &mut perm, &mut perm_inv, par, stack, params);
@@ -922,7 +953,14 @@ fn lu_solve_mixed_with(
             let v = r[(i, j)];
             c32::new(v.re as f32, v.im as f32)
         });
-        solve_in_place(k32.as_ref(), k32.as_ref(), p, d.as_mut(), par, stack);
+        match storage {
+            Storage::Direct => {
+                solve_in_place(k32.as_ref(), k32.as_ref(), p, d.as_mut(), par, stack)
+            }
+            Storage::Transposed => {
+                solve_transpose_in_place(k32.as_ref(), k32.as_ref(), p, d.as_mut(), par, stack)
+            }
+        }
         for j in 0..nrhs {
             for i in 0..n {
                 let v = d[(i, j)];
@@ -933,7 +971,7 @@ fn lu_solve_mixed_with(
         matmul(
             r.as_mut(),
             faer::Accum::Add,
-            k.as_ref(),
+            storage.view(k),
             x.as_ref(),
             C64::new(-1.0, 0.0),
             par,
@@ -952,6 +990,16 @@ fn lu_solve_mixed_with(
 /// LU-factorise `k` in place (partial pivoting) and overwrite `rhs` with `k⁻¹ rhs`.
 /// Fails on a zero or non-finite pivot.
 pub fn lu_solve(k: &mut Mat<C64>, rhs: &mut Mat<C64>, par: Par) -> Result<(), LuFailed> {
+    lu_solve_stored(k, Storage::Direct, rhs, par)
+}
+
+/// [`lu_solve`] of the system held in `k` as `storage` says.
+fn lu_solve_stored(
+    k: &mut Mat<C64>,
+    storage: Storage,
+    rhs: &mut Mat<C64>,
+    par: Par,
+) -> Result<(), LuFailed> {
     let _clear = ClearVectorState(par);
     let n = k.nrows();
     let mut perm = vec![0usize; n];
@@ -959,7 +1007,12 @@ pub fn lu_solve(k: &mut Mat<C64>, rhs: &mut Mat<C64>, par: Par) -> Result<(), Lu
     let params = Default::default();
     let mut buf = MemBuffer::new(
         lu_in_place_scratch::<usize, C64>(n, n, par, params)
-            .or(solve_in_place_scratch::<usize, C64>(n, rhs.ncols(), par)),
+            .or(solve_in_place_scratch::<usize, C64>(n, rhs.ncols(), par))
+            .or(solve_transpose_in_place_scratch::<usize, C64>(
+                n,
+                rhs.ncols(),
+                par,
+            )),
     );
     let stack = MemStack::new(&mut buf);
     let (_, p) = lu_in_place(k.as_mut(), &mut perm, &mut perm_inv, par, stack, params);
@@ -969,6 +1022,11 @@ pub fn lu_solve(k: &mut Mat<C64>, rhs: &mut Mat<C64>, par: Par) -> Result<(), Lu
             return Err(LuFailed);
         }
     }
-    solve_in_place(k.as_ref(), k.as_ref(), p, rhs.as_mut(), par, stack);
+    match storage {
+        Storage::Direct => solve_in_place(k.as_ref(), k.as_ref(), p, rhs.as_mut(), par, stack),
+        Storage::Transposed => {
+            solve_transpose_in_place(k.as_ref(), k.as_ref(), p, rhs.as_mut(), par, stack)
+        }
+    }
     Ok(())
 }
