@@ -106,12 +106,14 @@ pub struct SolveOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LinearSolver {
     /// GMRES ([`crate::bem::gmres`]) on systems of at least [`GMRES_MIN_UNKNOWNS`]
-    /// unknowns, to the residual the LU's refinement reaches (10⁻¹⁰), falling back to the
-    /// LU when it does not converge within about the cost of the LU (the LU then also
-    /// takes the remaining frequencies of that symmetry class: the higher frequencies
-    /// converge more slowly). The LU ([`Precision`]) on smaller systems. GMRES converges
-    /// in 8–9 iterations on the benchmark hemispheres, in 18–38 on the frigate fixture
-    /// (3000 panels), where the LU is mostly faster.
+    /// unknowns without lid, to the residual the LU's refinement reaches (10⁻¹⁰), falling
+    /// back to the LU when it does not converge within about the cost of the LU (the LU
+    /// then also takes the remaining frequencies of that symmetry class: the higher
+    /// frequencies converge more slowly). The LU ([`Precision`]) on smaller systems and
+    /// on systems with lid rows. Measured: GMRES converges in 8–9 iterations on the
+    /// benchmark hemispheres, in 18–38 on the frigate fixture without lid (3082 panels,
+    /// 1541 unknowns a system, where about 15 break even with the LU), and in 23–55 with
+    /// its lid (2551 unknowns), never paying there.
     Auto,
     /// Always the LU.
     Lu,
@@ -744,8 +746,11 @@ fn solve_systems(
             }
         }
         // small systems: the f64 LU is cheap and the f32 copy gains nothing
-        let tried =
-            linear_solver == LinearSolver::Auto && n >= GMRES_MIN_UNKNOWNS && gmres_allowed[si];
+        // lid rows slow GMRES down too much to pay (module docs of LinearSolver::Auto)
+        let tried = linear_solver == LinearSolver::Auto
+            && n >= GMRES_MIN_UNKNOWNS
+            && nh == n
+            && gmres_allowed[si];
         let iterations = if tried {
             gmres_solve(k_mat, Storage::Transposed, &mut rhs, par).ok()
         } else {

@@ -80,8 +80,8 @@ pub struct HydroArgs {
     #[arg(long, value_name = "MODE", default_value = "auto")]
     symmetry: String,
     /// Linear solver of the BEM systems: `auto` (GMRES on systems of 1000 unknowns or
-    /// more, to the same 1e-10 residual, with the LU as fallback; the LU below) or `lu`
-    /// (always the dense LU).
+    /// more without lid, to the same 1e-10 residual, with the LU as fallback; the LU
+    /// otherwise) or `lu` (always the dense LU).
     #[arg(long, value_name = "SOLVER", value_enum, default_value_t = SolverArg::Auto)]
     solver: SolverArg,
     /// Model only: about this many hull panels (default: sized for the highest --omega,
