@@ -1,6 +1,7 @@
-//! The frequency-domain solve: per frequency one assembly, one dense LU (faer, in place)
-//! per system, all right-hand sides (6 radiation modes, every heading's diffraction) from
-//! that one factorisation; then the forces, `A(∞)`, and the RAOs.
+//! The frequency-domain solve: per frequency one assembly and, per system, one solve of
+//! all right-hand sides (6 radiation modes, every heading's diffraction) at once: a dense
+//! LU (faer, in place), or GMRES on large systems without lid ([`LinearSolver`]); then the
+//! forces, `A(∞)`, and the RAOs.
 //!
 //! ## Problems solved (conventions of lib.rs, `exp(−iωt)`)
 //!
