@@ -148,6 +148,17 @@ pub(crate) fn g3(x: f64) -> f64 {
     }
 }
 
+/// `(sinc x, g3 x)` from one `sin_cos` (the two functions above, same branches).
+#[inline]
+fn sinc_g3(x: f64) -> (f64, f64) {
+    if x.abs() < 0.1 {
+        (sinc(x), g3(x))
+    } else {
+        let (s, c) = x.sin_cos();
+        (s / x, (s - x * c) / (x * x * x))
+    }
+}
+
 /// `∫ y(x) cos(λx) dx` (or `sin`) over the piecewise-linear interpolant of `(x, y)`, exact.
 pub(crate) fn filon_linear(x: &[f64], y: &[f64], lambda: f64, cosine: bool) -> f64 {
     let mut s = 0.0;
@@ -166,6 +177,57 @@ pub(crate) fn filon_linear(x: &[f64], y: &[f64], lambda: f64, cosine: bool) -> f
         }
     }
     s
+}
+
+/// [`filon_linear`] of several ordinates `ys[j]` on the same abscissae at once: the
+/// trigonometric factors of each interval, which are most of the cost, are computed once
+/// for all of them. `out[j]` receives the integral of `ys[j]`; the results are those of
+/// [`filon_linear`] to rounding.
+pub(crate) fn filon_linear_many(
+    x: &[f64],
+    ys: &[Vec<f64>],
+    lambda: f64,
+    cosine: bool,
+    out: &mut [f64],
+) {
+    out.iter_mut().for_each(|o| *o = 0.0);
+    for i in 0..x.len().saturating_sub(1) {
+        let h = x[i + 1] - x[i];
+        let c = 0.5 * h;
+        let m = 0.5 * (x[i] + x[i + 1]);
+        let (sm, cm) = (m * lambda).sin_cos();
+        let (sc, g) = sinc_g3(c * lambda);
+        let odd = 2.0 * c * c * c * lambda * g;
+        let even = h * sc;
+        for (o, y) in out.iter_mut().zip(ys) {
+            let ym = 0.5 * (y[i] + y[i + 1]);
+            let slope = (y[i + 1] - y[i]) / h;
+            *o += if cosine {
+                ym * even * cm - slope * sm * odd
+            } else {
+                ym * even * sm + slope * cm * odd
+            };
+        }
+    }
+}
+
+/// `out[i] = ∫ φ_i(x) cos(λx) dx` for the piecewise-linear hat functions `φ_i` of the
+/// nodes `x` (1 at `x_i`, 0 at the other nodes; half hats at the ends), `out.len() =
+/// x.len()`: each interval's factors computed once for the two hats it carries. Equal to
+/// [`filon_linear`] of `y = e_i` to rounding.
+pub(crate) fn filon_hats_cos(x: &[f64], lambda: f64, out: &mut [f64]) {
+    out.iter_mut().for_each(|o| *o = 0.0);
+    for i in 0..x.len().saturating_sub(1) {
+        let h = x[i + 1] - x[i];
+        let c = 0.5 * h;
+        let (sm, cm) = ((0.5 * (x[i] + x[i + 1])) * lambda).sin_cos();
+        let (sc, g) = sinc_g3(c * lambda);
+        // y from 1 to 0 (hat i) and from 0 to 1 (hat i + 1): ym = ½, slope ∓1/h
+        let even = 0.5 * h * cm * sc;
+        let odd = sm * 2.0 * c * c * c * lambda * g / h;
+        out[i] += even + odd;
+        out[i + 1] += even - odd;
+    }
 }
 
 /// A retardation function K(t) of one coupling, from its damping.
@@ -346,6 +408,34 @@ pub(crate) mod tests {
         assert!((filon_linear(&x, &y, 3.0, false) - PI / 3.0).abs() < 1e-14);
         // small λ: ∫₀^π x dx
         assert!((filon_linear(&x, &y, 1e-9, true) - PI * PI / 2.0).abs() < 1e-12);
+        // the hat functions of the nodes
+        let xs = [0.0, 0.4, 1.1, 2.0, 3.5];
+        for lambda in [0.0, 1e-7, 0.8, 3.0, 40.0] {
+            let mut hats = [0.0; 5];
+            filon_hats_cos(&xs, lambda, &mut hats);
+            for (i, h) in hats.iter().enumerate() {
+                let mut e = [0.0; 5];
+                e[i] = 1.0;
+                let one = filon_linear(&xs, &e, lambda, true);
+                assert!(
+                    (h - one).abs() <= 1e-13 * (1.0 + one.abs()),
+                    "{i} {lambda}: {h} {one}"
+                );
+            }
+        }
+        // several ordinates at once: the same integrals
+        let ys = vec![
+            y.to_vec(),
+            x.iter().map(|v| v * v - 1.0).collect::<Vec<f64>>(),
+        ];
+        for (lambda, cosine) in [(3.0, true), (3.0, false), (0.37, true), (1e-9, false)] {
+            let mut out = [0.0; 2];
+            filon_linear_many(&x, &ys, lambda, cosine, &mut out);
+            for (o, y) in out.iter().zip(&ys) {
+                let one = filon_linear(&x, y, lambda, cosine);
+                assert!((o - one).abs() <= 1e-13 * (1.0 + one.abs()), "{o} {one}");
+            }
+        }
     }
 
     #[test]

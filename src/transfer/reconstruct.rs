@@ -414,22 +414,22 @@ pub fn nodal_radiation_convolution(
     // C[m][j] = ∫ g_mj(τ) ν_j(t − τ) dτ, trapezoid over the samples, τ_k = k Δt
     let two_pi = 2.0 / std::f64::consts::PI;
     let mut conv = vec![[0.0f64; 6]; nw];
+    let mut tail = [0.0f64; 6];
+    let mut hats = vec![0.0f64; grid.len()];
     for k in 0..nh {
         let tau = k as f64 * dt_s;
         let weight = if k == 0 || k == nh - 1 { 0.5 } else { 1.0 } * dt_s;
         let v = &velocity_history[nh - 1 - k];
+        // the six modes' tails share their (~350) intervals: one set of sines for all
+        crate::radiation::retardation::filon_linear_many(&tail_w, &tail_b, tau, true, &mut tail);
+        crate::radiation::retardation::filon_hats_cos(&grid, tau, &mut hats);
         for m in 0..nw {
             // the hat at grid index m + 1 (grid[0] = 0 carries no value)
             let i = m + 1;
-            let hi = (i + 1).min(grid.len() - 1);
-            let xs = &grid[i - 1..=hi];
-            let ys: [f64; 3] = [0.0, 1.0, 0.0];
-            let g = crate::radiation::retardation::filon_linear(xs, &ys[..xs.len()], tau, true);
+            let g = hats[i];
             if i == grid.len() - 1 {
                 for j in 0..6 {
-                    let t =
-                        crate::radiation::retardation::filon_linear(&tail_w, &tail_b[j], tau, true);
-                    conv[m][j] += two_pi * (g + t) * weight * v[j];
+                    conv[m][j] += two_pi * (g + tail[j]) * weight * v[j];
                 }
             } else {
                 let g = two_pi * g * weight;
