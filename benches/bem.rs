@@ -168,6 +168,7 @@ fn breakdown() {
         .build()
         .unwrap();
     pool.install(|| {
+        let mut products = Vec::new();
         for sym in [false, true] {
             let mut mesh = BemMesh::new(hemisphere(30, 100));
             if sym {
@@ -230,6 +231,7 @@ fn breakdown() {
                 let it = seaload::bem::gmres::gmres(kt.transpose(), &mut r, 1e-11, 100, par);
                 tg += t.elapsed().as_secs_f64();
                 println!("GMRES: {it:?}");
+                products.push((n, s.k, kt));
             }
             // the same assembly again after the LUs: equal to the first one when the vector
             // state faer's kernels leave is cleared (bem::solve::ClearVectorState)
@@ -237,6 +239,34 @@ fn breakdown() {
             drop(assemble_into(&geo, Surface::Wave(&green), Some(&cache), &mut mats));
             let ta2 = t.elapsed().as_secs_f64();
             println!("sym {sym}: n {n}: rankine cache {tc:.3} s, assembly {ta:.3} s, LU f64 {tl:.3} s, LU mixed {tm:.3} s, GMRES {tg:.3} s, assembly after the LUs {ta2:.3} s");
+        }
+        // last (faer's product leaves the vector state dirty, and this bench does not
+        // clear it): one product with 7 columns, K column-major against K held row by
+        // row, the cost of a GMRES iteration; best of 10 each
+        for (n, k, kt) in &products {
+            let n = *n;
+            let v = faer::Mat::<C64>::from_fn(n, 7, |i, j| C64::new(i as f64, j as f64));
+            let mut w = faer::Mat::<C64>::zeros(n, 7);
+            let mut best = [f64::INFINITY; 2];
+            for _ in 0..10 {
+                for (b, m) in best.iter_mut().zip([k.as_ref(), kt.transpose()]) {
+                    let t = Instant::now();
+                    faer::linalg::matmul::matmul(
+                        w.as_mut(),
+                        faer::Accum::Replace,
+                        m,
+                        v.as_ref(),
+                        C64::new(1.0, 0.0),
+                        faer::Par::rayon(2),
+                    );
+                    *b = b.min(t.elapsed().as_secs_f64());
+                }
+            }
+            println!(
+                "K times 7 columns: column-major {:.1} ms, row by row {:.1} ms",
+                best[0] * 1e3,
+                best[1] * 1e3
+            );
         }
     });
 }

@@ -879,10 +879,11 @@ fn gmres_solve(
 
 /// How a system matrix is held: `K` itself, or its transpose (column-major `Kᵀ`, i.e.
 /// `K` row by row), which is what the assembly writes. faer's product of a row-major
-/// matrix with a few columns streams it at the memory bandwidth, twice the speed of the
-/// column-major product (3000 × 3000 by 3000 × 7 on this machine: 10.4 ms against
-/// 21.2 ms): it is the cost of a GMRES iteration and of a refinement step. The LU
-/// factorises the storage and solves with its transpose.
+/// matrix with a few columns streams it near the memory bandwidth, 1.5–2× the speed of
+/// the column-major product (3000 × 3000 by 3000 × 7 on this machine: 10–14 ms against
+/// 21 ms, `cargo bench --bench bem -- --breakdown`): it is the cost of a GMRES iteration
+/// and of a refinement step. The LU factorises the storage and solves with its
+/// transpose.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Storage {
     Direct,
