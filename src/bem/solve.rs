@@ -467,7 +467,6 @@ fn solve_all(
             g,
             &options.headings_deg,
             par,
-            options.precision,
             options.linear_solver,
         )?;
         out.solved.iter().for_each(|&x| stats.add(x));
@@ -512,7 +511,6 @@ fn solve_all(
         g,
         &[],
         par,
-        options.precision,
         options.linear_solver,
     )?;
     out.solved.iter().for_each(|&x| stats.add(x));
@@ -669,7 +667,6 @@ fn solve_systems(
     g: f64,
     headings_deg: &[f64],
     par: Par,
-    precision: Precision,
     linear_solver: LinearSolver,
 ) -> Result<SystemOutput, SolveError> {
     let n = geo.len();
@@ -746,35 +743,27 @@ fn solve_systems(
                 rhs[(a, modes.len() + ib)] = if sym { (d[a] + s * im[a]) * 0.5 } else { d[a] };
             }
         }
-        // small systems: the f64 LU is cheap and the f32 copy gains nothing
-        // lid rows slow GMRES down too much to pay (module docs of LinearSolver::Auto)
+        // GMRES where it pays: large systems without lid rows (LinearSolver::Auto); after
+        // a give-up, the LU for the rest of this system's frequencies
         let tried = linear_solver == LinearSolver::Auto
             && n >= GMRES_MIN_UNKNOWNS
             && nh == n
             && gmres_allowed[si];
-        let iterations = if tried {
-            gmres_solve(k_mat, Storage::Transposed, &mut rhs, par).ok()
-        } else {
-            None
-        };
-        if tried && iterations.is_none() {
-            gmres_allowed[si] = false;
-        }
-        let iterative = iterations.is_some();
-        solved.push(match iterations {
-            Some(it) => Solved::Gmres(it),
-            None => Solved::Lu { after_gmres: tried },
-        });
-        let mixed = !iterative
-            && match k32 {
-                Some(k32) if precision == Precision::Mixed => {
+        match tried.then(|| gmres_solve(k_mat, Storage::Transposed, &mut rhs, par).ok()) {
+            Some(Some(it)) => solved.push(Solved::Gmres(it)),
+            gave_up => {
+                gmres_allowed[si] &= gave_up.is_none();
+                // the mixed LU where the workspace has the f32 copy (Precision::Mixed and
+                // not a small system), the f64 LU otherwise or when the refinement fails
+                let mixed = k32.as_mut().is_some_and(|k32| {
                     lu_solve_mixed_with(k_mat, Storage::Transposed, k32, &mut rhs, par).is_ok()
+                });
+                if !mixed {
+                    lu_solve_stored(k_mat, Storage::Transposed, &mut rhs, par)
+                        .map_err(|_| SolveError::Singular { omega })?;
                 }
-                _ => false,
-            };
-        if !iterative && !mixed {
-            lu_solve_stored(k_mat, Storage::Transposed, &mut rhs, par)
-                .map_err(|_| SolveError::Singular { omega })?;
+                solved.push(Solved::Lu { after_gmres: tried });
+            }
         }
         // forces: I_m = factor Σ_b Y_bm σ_b, for the modes of this parity
         for (c, &r) in modes.iter().enumerate() {
