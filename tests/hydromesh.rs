@@ -1139,7 +1139,11 @@ fn omega_rule_bounds_every_panel_and_coarse_meshes_warn() {
     };
     let r = build_mesh(&tri, &level(&f), &opts).unwrap();
     assert!(
-        r.quality.warnings.iter().any(|w| w.contains("too few")),
+        r.quality
+            .warnings
+            .iter()
+            .any(|w| w.kind == seaload::hydromesh::MeshWarningKind::FewPanels
+                && w.message.contains("too few")),
         "{:?}",
         r.quality.warnings
     );

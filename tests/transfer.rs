@@ -23,7 +23,7 @@ use seaload::hydrostatics::{BalanceOptions, FloatingPosition, Surface, TriSurfac
 use seaload::model::mass::mass_model;
 use seaload::transfer::points::nearest;
 use seaload::transfer::storage::{self, Precision, StorageError};
-use seaload::transfer::{ComparisonRow, Transfer, TransferOptions, bem_mesh_without_lid, transfer};
+use seaload::transfer::{ComparisonRow, Transfer, TransferOptions, transfer};
 use serde_json::Value;
 
 // ---------------------------------------------------------------------------------------
@@ -59,7 +59,13 @@ fn setup(fx: &Fixture, quad_order: usize, panels: usize, omegas: &[f64], heading
         },
     )
     .unwrap();
-    let mesh = bem_mesh_without_lid(&built.mesh).unwrap();
+    let mesh = BemMesh::from_hydro_mesh(
+        &built.mesh,
+        false,
+        built.mesh.symmetric_y,
+        &Point3::origin(),
+    )
+    .unwrap();
     let mut cg = position.to_earth(&mass.cg_model);
     if built.mesh.symmetric_y {
         cg.y = 0.0;

@@ -49,6 +49,19 @@ pub enum Warning {
     },
 }
 
+impl Warning {
+    /// A short machine-readable name (`panels_too_large`, ...).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Warning::PanelsTooLarge { .. } => "panels_too_large",
+            Warning::PanelsAboveWater { .. } => "panels_above_water",
+            Warning::NonPositiveVolume { .. } => "non_positive_volume",
+            Warning::InconsistentNormals { .. } => "inconsistent_normals",
+            Warning::NotEnoughMemory { .. } => "not_enough_memory",
+        }
+    }
+}
+
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -13,7 +13,21 @@
 
 use nalgebra::Point3;
 
-use crate::bem::panel::Panel;
+use crate::bem::panel::{Panel, PanelError};
+use crate::hydromesh::HydroMesh;
+
+/// A panel of a hydro mesh that is not a valid BEM panel.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{} panel {} (1-based): {source}", if *lid { "lid" } else { "hull" }, index + 1)]
+pub struct MeshPanelError {
+    /// Index of the panel among the hull (or lid) panels, from 0.
+    pub index: usize,
+    /// Whether it is a lid panel.
+    pub lid: bool,
+    /// Why.
+    #[source]
+    pub source: PanelError,
+}
 
 /// Symmetry of the mesh.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -37,6 +51,62 @@ pub struct BemMesh {
 }
 
 impl BemMesh {
+    /// The solver's mesh of a hydro mesh (earth frame): its wetted hull panels and, with
+    /// `lid`, its lid panels put on z = 0 (where the solver's lid rows are exact, see
+    /// [`crate::bem::assembly`]; their normals stay down). With `symmetry` and the rotation
+    /// centre `center` on y = 0, a stored half stays a half and a whole mesh that is its
+    /// own mirror image becomes one; otherwise the whole body. Fails on a degenerate
+    /// panel, naming it.
+    pub fn from_hydro_mesh(
+        mesh: &HydroMesh,
+        lid: bool,
+        symmetry: bool,
+        center: &Point3<f64>,
+    ) -> Result<BemMesh, MeshPanelError> {
+        let panels = |list: &[[u32; 4]], is_lid: bool| {
+            list.iter()
+                .enumerate()
+                .map(|(index, p)| {
+                    let mut c = mesh.corners(p);
+                    if is_lid {
+                        c.iter_mut().for_each(|x| x.z = 0.0);
+                    }
+                    Panel::new(&c).map_err(|source| MeshPanelError {
+                        index,
+                        lid: is_lid,
+                        source,
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+        };
+        let m = BemMesh {
+            hull: panels(&mesh.panels, false)?,
+            lid: if lid {
+                panels(&mesh.lid_panels, true)?
+            } else {
+                Vec::new()
+            },
+            symmetry: if mesh.symmetric_y {
+                Symmetry::PortStarboard
+            } else {
+                Symmetry::None
+            },
+        };
+        let use_symmetry = symmetry && center.y == 0.0;
+        Ok(match (mesh.symmetric_y, use_symmetry) {
+            (true, true) | (false, false) => m,
+            (true, false) => m.to_full(),
+            (false, true) => {
+                let scale = mesh
+                    .vertices_earth
+                    .iter()
+                    .map(|p| p.coords.norm())
+                    .fold(1.0, f64::max);
+                m.detect_symmetry(1e-9 * scale)
+            }
+        })
+    }
+
     /// A whole-body mesh without lid.
     pub fn new(hull: Vec<Panel>) -> Self {
         BemMesh {

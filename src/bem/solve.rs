@@ -159,6 +159,36 @@ pub struct BodyDynamics {
     pub hydrostatics: Option<Hydrostatics>,
 }
 
+impl BodyDynamics {
+    /// The dynamics of a ship floating at its balanced position, about its CG: the 6×6
+    /// mass matrix of its nodal-mass model turned into earth axes (`diag(R, R) M diag(R,
+    /// R)ᵀ`, R the balanced rotation), the balance's hydrostatic stiffness and
+    /// hydrostatics, no external damping.
+    pub fn floating(
+        masses: &crate::model::mass::MassModel,
+        balance: &crate::hydrostatics::BalanceResult,
+    ) -> BodyDynamics {
+        let cg_model = masses.properties().cg_model;
+        let r = *balance.position.rotation().matrix();
+        let mut t = Matrix6::zeros();
+        t.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+        t.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
+        let m = t * masses.rigid_body_matrix(cg_model) * t.transpose();
+        let h = &balance.hydrostatics;
+        BodyDynamics {
+            mass_matrix: std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])),
+            stiffness: balance.hydrostatic_stiffness,
+            external_damping: [[0.0; 6]; 6],
+            hydrostatics: Some(Hydrostatics {
+                volume: h.volume_m3,
+                cob: h.cob_earth.coords.into(),
+                waterplane_area: h.waterplane_area_m2,
+                stiffness: balance.hydrostatic_stiffness,
+            }),
+        }
+    }
+}
+
 /// What can stop a solve.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolveError {

@@ -152,6 +152,91 @@ pub enum Selection {
     Set(String),
 }
 
+impl std::str::FromStr for Selection {
+    type Err = SelectionError;
+
+    /// Parses `auto`, `pid:LIST` (ids and ranges `a-b`, comma separated) or `set:NAME`.
+    fn from_str(s: &str) -> Result<Selection, SelectionError> {
+        let err = |why: String| SelectionError {
+            text: s.to_string(),
+            why,
+        };
+        if s.trim().eq_ignore_ascii_case("auto") {
+            return Ok(Selection::Auto);
+        }
+        if let Some(list) = s.strip_prefix("pid:") {
+            let mut pids = Vec::new();
+            for part in list.split(',').map(str::trim) {
+                let bad = || err(format!("{part:?} is not a property id or a range a-b"));
+                if let Some((a, b)) = part.split_once('-') {
+                    let (a, b): (Id, Id) = (
+                        a.trim().parse().map_err(|_| bad())?,
+                        b.trim().parse().map_err(|_| bad())?,
+                    );
+                    if a > b || b - a > 1_000_000 {
+                        return Err(bad());
+                    }
+                    pids.extend(a..=b);
+                } else {
+                    pids.push(part.parse().map_err(|_| bad())?);
+                }
+            }
+            pids.sort_unstable();
+            pids.dedup();
+            return Ok(Selection::Pids(pids));
+        }
+        if let Some(name) = s.strip_prefix("set:")
+            && !name.is_empty()
+        {
+            return Ok(Selection::Set(name.to_string()));
+        }
+        Err(err("use auto, pid:1,2,5-9 or set:NAME".into()))
+    }
+}
+
+impl std::fmt::Display for Selection {
+    /// `auto`, `pid:1,2,5-9` (consecutive ids as ranges) or `set:NAME`: text that
+    /// [`Selection::from_str`] reads back to the same selection.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Selection::Auto => f.write_str("auto"),
+            Selection::Set(name) => write!(f, "set:{name}"),
+            Selection::Pids(pids) => {
+                f.write_str("pid:")?;
+                let mut i = 0;
+                let mut first = true;
+                while i < pids.len() {
+                    let mut j = i;
+                    while j + 1 < pids.len() && pids[j + 1] == pids[j] + 1 {
+                        j += 1;
+                    }
+                    if !first {
+                        f.write_str(",")?;
+                    }
+                    first = false;
+                    if j > i {
+                        write!(f, "{}-{}", pids[i], pids[j])?;
+                    } else {
+                        write!(f, "{}", pids[i])?;
+                    }
+                    i = j + 1;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// A selection that does not parse.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("selection {text:?}: {why}")]
+pub struct SelectionError {
+    /// What was given.
+    pub text: String,
+    /// Why it does not parse.
+    pub why: String,
+}
+
 /// Options of [`extract_hull`].
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct HullOptions {
@@ -161,6 +246,20 @@ pub struct HullOptions {
     pub quad_order: usize,
     /// Gauss points on triangles (1, 3, 6 or 7; default 3).
     pub tri_points: usize,
+}
+
+impl HullOptions {
+    /// `selection` with `order` Gauss points per direction on quadrilaterals (1 to 5,
+    /// exact to polynomial degree 2·order − 1) and on triangles 1, 3, 6, 7, 7 points
+    /// (exact to degree 1, 2, 4, 5, 5): the one rule every command (`hydro --gauss`,
+    /// `run`'s `model.gauss_order`) turns a Gauss order into.
+    pub fn with_gauss_order(selection: Selection, order: usize) -> HullOptions {
+        HullOptions {
+            selection,
+            quad_order: order,
+            tri_points: [1, 3, 6, 7, 7][order.clamp(1, 5) - 1],
+        }
+    }
 }
 
 impl Default for HullOptions {

@@ -18,7 +18,7 @@ pub(crate) struct Built {
     pub mesh: HydroMesh,
     pub sections: usize,
     pub knuckles: usize,
-    pub warnings: Vec<String>,
+    pub warnings: Vec<super::MeshWarning>,
 }
 
 /// One station ready for meshing.
@@ -490,8 +490,9 @@ pub(crate) fn build(
                 }
             }
             None => {
-                warnings.push(format!(
-                    "no wetted section at x = {x:.3} m (model): skipped"
+                warnings.push(super::MeshWarning::new(
+                    super::MeshWarningKind::MissingSection,
+                    format!("no wetted section at x = {x:.3} m (model): skipped"),
                 ));
                 continue;
             }
@@ -502,9 +503,12 @@ pub(crate) fn build(
         st.push(Station { sec, res, ids, tie });
     }
     if dropped > 0 {
-        warnings.push(format!(
-            "{dropped} wetted pieces of sections apart from the main one were left out \
-             (appendages or a second hull?)"
+        warnings.push(super::MeshWarning::new(
+            super::MeshWarningKind::DroppedPieces,
+            format!(
+                "{dropped} wetted pieces of sections apart from the main one were left out \
+                 (appendages or a second hull?)"
+            ),
         ));
     }
     if st.len() < 2 {

@@ -421,7 +421,67 @@ pub struct MeshQuality {
     /// Depth of the lid below the calm water (m), when there is one.
     pub lid_depth: Option<f64>,
     /// Things worth the user's attention.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<MeshWarning>,
+}
+
+/// What the mesher warns of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MeshWarningKind {
+    /// A station has no wetted section: skipped.
+    MissingSection,
+    /// Wetted pieces of sections apart from the main one were left out.
+    DroppedPieces,
+    /// The largest panel is above λ_min/8.
+    PanelSize,
+    /// The mesh's volume is more than 1 % off the FEM hull's.
+    VolumeError,
+    /// Too few panels for a hydrodynamic solution.
+    FewPanels,
+    /// The FEM hull is open below the water.
+    OpenBelowWater,
+}
+
+impl MeshWarningKind {
+    /// The name used in JSON output (`volume_error`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            MeshWarningKind::MissingSection => "missing_section",
+            MeshWarningKind::DroppedPieces => "dropped_pieces",
+            MeshWarningKind::PanelSize => "panel_size",
+            MeshWarningKind::VolumeError => "volume_error",
+            MeshWarningKind::FewPanels => "few_panels",
+            MeshWarningKind::OpenBelowWater => "open_below_water",
+        }
+    }
+}
+
+/// A warning of the mesher: its kind, the FEM elements it is about, a sentence.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeshWarning {
+    /// What it is.
+    pub kind: MeshWarningKind,
+    /// FEM elements concerned (may be empty).
+    pub element_ids: Vec<crate::model::Id>,
+    /// A sentence for the user.
+    pub message: String,
+}
+
+impl MeshWarning {
+    /// A warning without elements.
+    pub fn new(kind: MeshWarningKind, message: String) -> MeshWarning {
+        MeshWarning {
+            kind,
+            element_ids: Vec::new(),
+            message,
+        }
+    }
+}
+
+impl std::fmt::Display for MeshWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
 }
 
 /// A mesh and its figures.
@@ -551,30 +611,41 @@ pub fn build_mesh(
     if let PanelSize::OmegaMax { .. } = options.size
         && max_size > rule
     {
-        warnings.push(format!(
-            "the largest panel ({max_size:.3} m) is above λ_min/8 = {rule:.3} m"
+        warnings.push(MeshWarning::new(
+            MeshWarningKind::PanelSize,
+            format!("the largest panel ({max_size:.3} m) is above λ_min/8 = {rule:.3} m"),
         ));
     }
     let volume_error = (volume - hs.volume_m3) / hs.volume_m3;
     if volume_error.abs() > 0.01 {
-        warnings.push(format!(
-            "the mesh's volume is {:+.2} % off the FEM hull's: the panels are too large for \
+        warnings.push(MeshWarning::new(
+            MeshWarningKind::VolumeError,
+            format!(
+                "the mesh's volume is {:+.2} % off the FEM hull's: the panels are too large for \
              this hull (ask for more panels)",
-            100.0 * volume_error
+                100.0 * volume_error
+            ),
         ));
     }
     if mesh.panels.len() * if half { 2 } else { 1 } < 100 {
-        warnings.push(format!(
-            "only {} panels: too few for a hydrodynamic solution",
-            mesh.panels.len() * if half { 2 } else { 1 }
+        warnings.push(MeshWarning::new(
+            MeshWarningKind::FewPanels,
+            format!(
+                "only {} panels: too few for a hydrodynamic solution",
+                mesh.panels.len() * if half { 2 } else { 1 }
+            ),
         ));
     }
     if let Some(leak) = hs.leak {
-        warnings.push(format!(
-            "the FEM hull is open below the water ({} edges, down to {:.3} m, element {}): \
+        warnings.push(MeshWarning {
+            kind: MeshWarningKind::OpenBelowWater,
+            element_ids: vec![leak.element],
+            message: format!(
+                "the FEM hull is open below the water ({} edges, down to {:.3} m, element {}): \
              its volume is not that of a closed body",
-            leak.edges, leak.depth_m, leak.element
-        ));
+                leak.edges, leak.depth_m, leak.element
+            ),
+        });
     }
     let quality = MeshQuality {
         panels: mesh.panels.len(),

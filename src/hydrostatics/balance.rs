@@ -66,6 +66,31 @@ pub enum BalanceWarning {
     },
 }
 
+impl BalanceWarning {
+    /// A short machine-readable name.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            BalanceWarning::NegativeGmT { .. } => "negative_gm_t",
+            BalanceWarning::NegativeGmL { .. } => "negative_gm_l",
+        }
+    }
+}
+
+impl std::fmt::Display for BalanceWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            BalanceWarning::NegativeGmT { gm_t_m } => write!(
+                f,
+                "GM_T = {gm_t_m:.4} m is negative: the equilibrium found is unstable in roll"
+            ),
+            BalanceWarning::NegativeGmL { gm_l_m } => write!(
+                f,
+                "GM_L = {gm_l_m:.4} m is negative: the equilibrium found is unstable in pitch"
+            ),
+        }
+    }
+}
+
 /// The still-water equilibrium. Serialised (for `seaload balance --json`) with exactly
 /// the fields below that are not marked "not serialised".
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -798,3 +798,150 @@ fn read_inp_cases(path: &Path, model: &Model) -> Result<DeckCases, LoadsError> {
     }
     Ok(out)
 }
+
+// ---------------------------------------------------------------------------------------
+// The report of `seaload check`
+
+/// A support reaction of a checked case.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ReactionReport {
+    /// The grid.
+    pub node: Id,
+    /// Its component (1–3, basic frame).
+    pub dof: u8,
+    /// The reaction (N).
+    pub value: f64,
+}
+
+/// One checked load case.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CaseReport {
+    /// Load case id.
+    pub id: Id,
+    /// Its name.
+    pub name: String,
+    /// Resultant of the applied loads and gravity (N, model frame).
+    pub applied_force: [f64; 3],
+    /// Their moment about the CG (N·m, model frame).
+    pub applied_moment: [f64; 3],
+    /// The scale the ratios are relative to (N).
+    pub load_magnitude: f64,
+    /// |resultant force| / magnitude.
+    pub force_imbalance_ratio: f64,
+    /// |resultant moment| / (magnitude × length).
+    pub moment_imbalance_ratio: f64,
+    /// The larger of the two.
+    pub imbalance_ratio: f64,
+    /// The reactions of the support.
+    pub reactions: Vec<ReactionReport>,
+    /// Largest |reaction| / magnitude.
+    pub max_reaction_ratio: f64,
+    /// Both ratios within the tolerance.
+    pub pass: bool,
+}
+
+/// The support a check used.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SupportReport {
+    /// `deck`, `automatic` or `--support`.
+    pub source: String,
+    /// (grid, component 1–3).
+    pub constraints: Vec<(Id, u8)>,
+    /// Condition number of the reaction system.
+    pub condition_number: f64,
+}
+
+/// The check of every load case of a deck: the JSON of `seaload check` (DESIGN.md §4).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CheckReport {
+    /// The model as named.
+    pub model: String,
+    /// The load deck as named.
+    pub loads: String,
+    /// Largest ratio that passes.
+    pub tolerance: f64,
+    /// About what the moments are taken.
+    pub moment_reference: &'static str,
+    /// The model's length (m), the lever of the moment ratio.
+    pub length: f64,
+    /// The support.
+    pub support: SupportReport,
+    /// Per case.
+    pub load_cases: Vec<CaseReport>,
+    /// What was read and how.
+    pub notes: Vec<String>,
+    /// Every case passes.
+    pub pass: bool,
+}
+
+impl CheckReport {
+    /// Checks `cases` on `model` with `support` (from `source`), each ratio against
+    /// `tolerance`; `names` are (model, loads) as shown.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        model: &Model,
+        mass: &MassModel,
+        cases: &[LoadCase],
+        support: &Support,
+        source: &str,
+        tolerance: f64,
+        names: (&str, &str),
+        notes: Vec<String>,
+    ) -> Result<CheckReport, LoadsError> {
+        let length = model_length_m(model);
+        let mut out = Vec::new();
+        for case in cases {
+            let c = check_case(model, mass, case, support, length)?;
+            let pass = c.imbalance_ratio <= tolerance && c.max_reaction_ratio <= tolerance;
+            out.push(CaseReport {
+                id: c.id,
+                name: c.name.clone(),
+                applied_force: c.totals.force_model_n.into(),
+                applied_moment: c.totals.moment_cg_model_nm.into(),
+                load_magnitude: c.totals.load_magnitude_n,
+                force_imbalance_ratio: c.force_imbalance_ratio,
+                moment_imbalance_ratio: c.moment_imbalance_ratio,
+                imbalance_ratio: c.imbalance_ratio,
+                reactions: c
+                    .reactions
+                    .iter()
+                    .map(|r| ReactionReport {
+                        node: r.node,
+                        dof: r.dof,
+                        value: r.value_n,
+                    })
+                    .collect(),
+                max_reaction_ratio: c.max_reaction_ratio,
+                pass,
+            });
+        }
+        let pass = out.iter().all(|c| c.pass);
+        Ok(CheckReport {
+            model: names.0.to_string(),
+            loads: names.1.to_string(),
+            tolerance,
+            moment_reference: "centre of gravity of the mass model",
+            length,
+            support: SupportReport {
+                source: source.to_string(),
+                constraints: support
+                    .constraints
+                    .iter()
+                    .map(|c| (c.node, c.dof))
+                    .collect(),
+                condition_number: support.condition_number,
+            },
+            load_cases: out,
+            notes,
+            pass,
+        })
+    }
+
+    /// The worst ratio of any case (imbalance or reaction).
+    pub fn worst_ratio(&self) -> f64 {
+        self.load_cases
+            .iter()
+            .map(|c| c.imbalance_ratio.max(c.max_reaction_ratio))
+            .fold(0.0f64, f64::max)
+    }
+}

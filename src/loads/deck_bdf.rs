@@ -1,9 +1,9 @@
 //! The Nastran load deck: SOL 101, one SUBCASE per load case, the model included or
 //! copied, FORCE*/MOMENT* in large field, GRAV*, LOAD* and SPC1 (`formats/loads.md`).
 
-use std::io::{self, Write};
+use std::io::Write;
 
-use super::{LoadCase, LoadsError, Support, in_node_frame, real16, validate_case};
+use super::{DeckWriteError, LoadCase, LoadsError, Support, in_node_frame, real16, validate_case};
 use crate::model::{Id, LoadCard, Model};
 
 /// Where the deck gets the model's bulk data.
@@ -63,8 +63,8 @@ pub fn write_bdf_deck(
     support: Option<&Support>,
     opts: &BdfDeckOptions,
     out: &mut impl Write,
-) -> Result<BdfDeckSets, io::Error> {
-    let invalid = |e: LoadsError| io::Error::new(io::ErrorKind::InvalidInput, e.to_string());
+) -> Result<BdfDeckSets, DeckWriteError> {
+    let invalid = DeckWriteError::Invalid;
     for c in cases {
         validate_case(model, c).map_err(invalid)?;
     }

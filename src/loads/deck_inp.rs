@@ -4,9 +4,11 @@
 //! (`formats/loads.md`).
 
 use std::collections::BTreeMap;
-use std::io::{self, Write};
+use std::io::Write;
 
-use super::{LoadCase, LoadsError, Support, in_node_frame, real_inp, validate_case};
+use super::{
+    DeckWriteError, LoadCase, LoadsError, Support, in_node_frame, real_inp, validate_case,
+};
 use crate::inp::InpOptions;
 use crate::model::{CoordKind, Id, Model};
 
@@ -48,8 +50,8 @@ pub fn write_inp_deck(
     support: &Support,
     opts: &InpDeckOptions,
     out: &mut impl Write,
-) -> Result<GroundNodes, io::Error> {
-    let invalid = |e: LoadsError| io::Error::new(io::ErrorKind::InvalidInput, e.to_string());
+) -> Result<GroundNodes, DeckWriteError> {
+    let invalid = DeckWriteError::Invalid;
     for c in cases {
         validate_case(model, c).map_err(invalid)?;
     }

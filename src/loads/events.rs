@@ -189,6 +189,22 @@ impl EventSpec {
     }
 }
 
+impl std::fmt::Display for EventSpec {
+    /// The text [`EventSpec::parse`] reads back: `max:vbm@0.5`, `min:heave*3`, `time:120`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (kind, quantity, count) = match self {
+            EventSpec::Time(t) => return write!(f, "time:{t}"),
+            EventSpec::Max { quantity, count } => ("max", quantity, *count),
+            EventSpec::Min { quantity, count } => ("min", quantity, *count),
+        };
+        write!(f, "{kind}:{}", quantity.label())?;
+        if count != 1 {
+            write!(f, "*{count}")?;
+        }
+        Ok(())
+    }
+}
+
 /// Options of [`select_events`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EventOptions {

@@ -38,7 +38,8 @@ mod support;
 use nalgebra::{Matrix3, Point3, Vector3, Vector6};
 
 pub use check::{
-    CheckedCase, DeckCases, Reaction, Totals, check_case, model_length_m, read_load_cases, totals,
+    CaseReport, CheckReport, CheckedCase, DeckCases, Reaction, ReactionReport, SupportReport,
+    Totals, check_case, model_length_m, read_load_cases, totals,
 };
 pub use deck_bdf::{BdfDeckOptions, BdfDeckSets, BulkData, has_control_section, write_bdf_deck};
 pub use deck_inp::{
@@ -150,6 +151,18 @@ pub enum LoadsError {
         /// Which value.
         what: String,
     },
+}
+
+/// Why a load deck could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum DeckWriteError {
+    /// A case does not fit the model (a missing grid or frame, a value that is not
+    /// finite, no support).
+    #[error(transparent)]
+    Invalid(#[from] LoadsError),
+    /// Writing failed.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
 }
 
 /// The d'Alembert loads `−m a` of every mass of `mass` under the rigid-body `motion`,

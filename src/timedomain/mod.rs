@@ -73,7 +73,8 @@ pub mod surface;
 pub use hydro::LinearHydro;
 pub use output::{ForceSample, RunStats, Sample, TimeSeries};
 pub use sim::{
-    Constraint, FroudeKrylov, Progress, RadiationMethod, Ship, SimulationParams, simulate,
+    Constraint, FroudeKrylov, Progress, RadiationMethod, Ship, SimulationParams, check_mass_matrix,
+    simulate,
 };
 pub use surface::{HeadMethod, IntegrationSurface, PressureForces, PressureIntegrator};
 
@@ -100,4 +101,40 @@ pub enum TimeDomainError {
     /// The radiation memory could not be built.
     #[error(transparent)]
     Radiation(#[from] crate::radiation::RadiationError),
+    /// The motion blew up: a state became NaN or infinite, or a motion left every
+    /// physical bound (a heave of more than 100 ship lengths, a rotation of more than 10
+    /// turns), so that the rest of the run would be meaningless.
+    #[error(
+        "the simulation diverged at t = {t_s} s: {what} (time step too long for the system, \
+         or a sea or a mass that the linear model cannot carry)"
+    )]
+    Diverged {
+        /// Time of the first bad step (s).
+        t_s: f64,
+        /// What went wrong (`heave = NaN`, `roll = 1.2e4 rad`).
+        what: String,
+    },
+    /// The rigid-body system `M + A∞` cannot be solved for the accelerations.
+    #[error(
+        "the rigid-body system M + A∞ is {what} (smallest eigenvalue of its symmetric part \
+         {eigenvalue:.3e} against the largest {largest:.3e}, along {dofs}): check the masses \
+         and inertias of the model"
+    )]
+    MassMatrix {
+        /// `singular` or `indefinite`.
+        what: &'static str,
+        /// The smallest eigenvalue of the symmetric part (kg, kg·m²).
+        eigenvalue: f64,
+        /// The largest.
+        largest: f64,
+        /// The dofs its eigenvector lives on (`heave, pitch`).
+        dofs: String,
+    },
+}
+
+impl TimeDomainError {
+    /// Whether the run diverged (a result that does not pass, rather than bad input).
+    pub fn is_divergence(&self) -> bool {
+        matches!(self, TimeDomainError::Diverged { .. })
+    }
 }

@@ -64,14 +64,35 @@ pub enum RadiationMethod {
     StateSpace(FitParams),
 }
 
-/// How the Froude–Krylov and hydrostatic forces are computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How the Froude–Krylov and hydrostatic forces are computed (`simulation.froude_krylov`
+/// of a run: `linear`, `nonlinear`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
 pub enum FroudeKrylov {
     /// Linear: buoyancy at rest − C ξ, and `LinearHydro::froude_krylov` at the ship's
     /// position.
     Linear,
     /// Incident pressure on the instantaneous wetted integration surface.
     Nonlinear,
+}
+
+impl FroudeKrylov {
+    /// `linear` or `nonlinear`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FroudeKrylov::Linear => "linear",
+            FroudeKrylov::Nonlinear => "nonlinear",
+        }
+    }
+
+    /// The other mode.
+    pub fn other(self) -> FroudeKrylov {
+        match self {
+            FroudeKrylov::Linear => FroudeKrylov::Nonlinear,
+            FroudeKrylov::Nonlinear => FroudeKrylov::Linear,
+        }
+    }
 }
 
 /// Treatment of a horizontal mode (surge, sway, yaw).
@@ -494,6 +515,52 @@ fn still_water(
     f
 }
 
+/// Checks that `m` (the rigid-body mass matrix plus A∞, at rest) can be solved for the
+/// accelerations: the symmetric part positive definite, its smallest eigenvalue above
+/// 1e-10 of the largest.
+pub fn check_mass_matrix(m: &Matrix6<f64>) -> Result<(), TimeDomainError> {
+    const NAMES: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+    if m.iter().any(|x| !x.is_finite()) {
+        return Err(TimeDomainError::MassMatrix {
+            what: "not finite",
+            eigenvalue: f64::NAN,
+            largest: f64::NAN,
+            dofs: "every dof".into(),
+        });
+    }
+    let sym = (m + m.transpose()) * 0.5;
+    let eig = sym.symmetric_eigen();
+    let (k, low) =
+        eig.eigenvalues
+            .iter()
+            .copied()
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |a, (i, v)| if v < a.1 { (i, v) } else { a },
+            );
+    let largest = eig.eigenvalues.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    if low > 1e-10 * largest {
+        return Ok(());
+    }
+    let v = eig.eigenvectors.column(k);
+    let peak = v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let dofs: Vec<&str> = (0..6)
+        .filter(|&i| v[i].abs() >= 0.1 * peak)
+        .map(|i| NAMES[i])
+        .collect();
+    Err(TimeDomainError::MassMatrix {
+        what: if low < -1e-10 * largest {
+            "indefinite"
+        } else {
+            "singular"
+        },
+        eigenvalue: low,
+        largest,
+        dofs: dofs.join(", "),
+    })
+}
+
 /// Runs the time-domain simulation of `ship` in `field` (module docs of [`super`]).
 /// `surface` is needed in the nonlinear mode. `progress` is called every
 /// `params.progress_every` steps.
@@ -532,6 +599,7 @@ pub fn simulate(
 
     // excitation per wave component
     let mass6 = ship.mass_matrix();
+    check_mass_matrix(&(mass6 + hydro.added_mass_inf))?;
     let mut exc = Excitation {
         c: Vec::new(),
         omega: Vec::new(),

@@ -32,7 +32,7 @@
 //! the [`NodalCoefficients`], the rigid-body coefficients integrated over the FEM mesh
 //! ("struct") beside the solution's own ("hydro"), and the projection figures
 //! ([`points`]). [`storage`] writes and reads the coefficients as a binary file
-//! (`formats/transfer.md`); [`write_projection_vtu`] draws the projection for ParaView.
+//! (`formats/transfer.md`); [`crate::report::vtu::write_projection_vtu`] draws the projection for ParaView.
 //!
 //! ```no_run
 //! # fn f(hull: &seaload::hull::Hull, position: &seaload::hydrostatics::FloatingPosition,
@@ -52,43 +52,14 @@ pub mod coefficients;
 pub mod points;
 pub mod reconstruct;
 pub mod storage;
-mod vtu;
 
 pub use coefficients::{
     ComparisonRow, RigidCoefficients, Transfer, TransferError, TransferOptions, compare, transfer,
 };
 pub use points::{ProjectionStats, WetPoint};
-pub use vtu::write_projection_vtu;
 
 /// Complex amplitude type of the crate.
 pub use crate::bem::kernel::C64;
-
-use crate::bem::mesh::{BemMesh, Symmetry};
-use crate::bem::panel::{Panel, PanelError};
-use crate::hydromesh::HydroMesh;
-
-/// The solver's mesh of a hydro mesh's wetted hull panels, without lid (the default of
-/// `seaload hydro`), a stored half kept as a half with port/starboard symmetry: the mesh
-/// to give [`crate::bem::solve::solve`] and then [`transfer()`] (which projects the
-/// Gauss points onto its whole-body hull, [`BemMesh::full_hull`]). Fails on a degenerate
-/// panel, with its index.
-pub fn bem_mesh_without_lid(mesh: &HydroMesh) -> Result<BemMesh, (usize, PanelError)> {
-    let hull = mesh
-        .panels
-        .iter()
-        .enumerate()
-        .map(|(k, p)| Panel::new(&mesh.corners(p)).map_err(|e| (k, e)))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(BemMesh {
-        hull,
-        lid: Vec::new(),
-        symmetry: if mesh.symmetric_y {
-            Symmetry::PortStarboard
-        } else {
-            Symmetry::None
-        },
-    })
-}
 
 use crate::bem::results::ComplexArray;
 use crate::model::Id;
