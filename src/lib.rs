@@ -29,9 +29,8 @@
 //! load cases, chooses a determinate support, writes load decks and checks any deck's
 //! equilibrium; [`report`] writes files for viewing (`hull.vtu`, `mesh.vtu`). Modules
 //! depend one way: [`units`], [`source`] → [`model`] → ([`bdf`], [`inp`]) → [`hull`] →
-//! [`hydrostatics`] → [`hydromesh`] → [`bem`] → [`transfer`] → [`timedomain`] → [`loads`] → [`report`]
-//! → `cli` (in the
-//! binary). Nothing in the library prints.
+//! [`hydrostatics`] → [`hydromesh`] → [`bem`] → [`transfer`] → [`timedomain`] → [`loads`] →
+//! [`report`] → [`pipeline`] → `cli` (in the binary). Nothing in the library prints.
 //!
 //! For the time domain: [`waves`] holds spectra, wave trains and the incident-wave
 //! elevation, pressure and kinematics (with phase recurrences for many points and steps);
@@ -49,6 +48,27 @@
 //! [`transfer::NodalCoefficients`] ([`transfer::reconstruct`]), the d'Alembert loads of
 //! the solved rigid-body acceleration and gravity; [`loads::sections`] gives the shear
 //! forces and bending and torsional moments along the hull.
+//!
+//! The whole job is [`pipeline`]: a [`pipeline::Job`] (a configuration checked in
+//! full) run by [`pipeline::Pipeline::run`] up to any [`pipeline::Stage`], each stage's
+//! output a typed value in the [`pipeline::RunOutcome`], the files into an
+//! [`pipeline::OutputSink`] (a folder, memory, nowhere), the BEM database and the transfer
+//! in a [`pipeline::Cache`] by content hash, progress and warnings to a
+//! [`pipeline::Reporter`]. `seaload run`, `simulate` and `loads` are this call:
+//!
+//! ```no_run
+//! use seaload::pipeline::{Job, MemorySink, Pipeline, RunContext, Silent, Stage};
+//!
+//! let job = Job::builtin(RunContext::from_process());
+//! let mut pipeline = Pipeline::new(MemorySink::default());
+//! let outcome = pipeline.run(&job, Stage::Check, &mut Silent)?;
+//! for case in &outcome.check.as_ref().expect("ran to the check").cases {
+//!     println!("{} case {}: imbalance {:.1e}", case.deck, case.id, case.imbalance);
+//! }
+//! # Ok::<(), seaload::pipeline::PipelineError>(())
+//! ```
+//!
+//! `examples/barge_loads.rs` runs the barge fixture this way.
 //!
 //! ## Conventions (used everywhere in seaload)
 //!
@@ -88,6 +108,7 @@ pub mod hydrostatics;
 pub mod inp;
 pub mod loads;
 pub mod model;
+pub mod pipeline;
 pub mod radiation;
 pub mod report;
 pub mod source;

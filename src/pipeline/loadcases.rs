@@ -1,0 +1,490 @@
+//! Stages `events`, `loads` and `check`: the extreme instants as balanced load cases,
+//! the decks with their support, and the decks read back and checked.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use super::config::{DeckKind, GravityOutput};
+use super::summary::{
+    AgreementFigure, CheckFigures, ComponentFigure, DecksFigures, EventFigure, EventsFigures,
+};
+use super::{ErrorKind, PipelineError, Run, ShipModel, Stage, TimeDomainOutput};
+use crate::hydrostatics::BalanceResult;
+use crate::loads::events::{Event, EventOptions, EventSpec, select_events};
+use crate::loads::hydro_case::{EventContext, EventDiagnostics, event_load_case};
+use crate::loads::sections::{
+    SectionLoads, sectional_loads, sections_json, stations_at, write_sections_csv,
+};
+use crate::loads::{
+    BdfDeckOptions, BulkData, CheckReport, InpDeckOptions, InpModelData, LoadCase, Support,
+    choose_support, write_bdf_deck, write_inp_deck,
+};
+use crate::model::{DeckFormat, Id};
+use crate::transfer::NodalCoefficients;
+
+/// Stations of the sectional loads: every 5 % of the hull's length.
+pub const STATION_FRACTIONS: [f64; 19] = [
+    0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85,
+    0.9, 0.95,
+];
+
+/// The tolerance of the check: largest imbalance and reaction ratio that pass.
+pub const CHECK_TOLERANCE: f64 = 1e-6;
+
+/// A load case at an event, with its sectional loads and how it compares with the
+/// simulation.
+#[derive(Debug, Clone)]
+pub struct EventCase {
+    /// The instant.
+    pub event: Event,
+    /// Its balanced load case (model frame).
+    pub case: LoadCase,
+    /// Its nodal loads against the simulation's forces.
+    pub diagnostics: EventDiagnostics,
+    /// Sectional loads at [`STATION_FRACTIONS`] of the hull's length.
+    pub sections: Vec<SectionLoads>,
+}
+
+/// Stage `events`' output.
+#[derive(Debug, Clone)]
+pub struct EventsOutput {
+    /// The run the events were taken from.
+    pub run: String,
+    /// The load cases, in event order.
+    pub cases: Vec<EventCase>,
+    /// (t (s), hydrodynamic wrench summed over the nodes, N and N·m, body axes about the
+    /// CG) at about 100 instants of the run.
+    pub fem: Vec<(f64, [f64; 6])>,
+}
+
+/// A load deck as written.
+#[derive(Debug, Clone)]
+pub struct DeckFile {
+    /// `loads.bdf` or `loads.inp`.
+    pub name: String,
+    /// Its bytes.
+    pub bytes: Vec<u8>,
+}
+
+/// Stage `loads`' output.
+#[derive(Debug, Clone)]
+pub struct DecksOutput {
+    /// The 3-2-1 support.
+    pub support: Support,
+    /// The cases as written (gravity as nodal forces with `output.gravity = "nodal"`).
+    pub cases: Vec<LoadCase>,
+    /// The decks.
+    pub files: Vec<DeckFile>,
+}
+
+/// One load case of one deck as `seaload loads --json` prints it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CaseLine {
+    /// The deck.
+    pub deck: String,
+    /// Load case id.
+    pub id: Id,
+    /// Its name.
+    pub name: String,
+    /// Its event's time (s).
+    pub time: Option<f64>,
+    /// Imbalance ratio.
+    pub imbalance: f64,
+    /// Largest reaction ratio.
+    pub max_reaction_ratio: f64,
+}
+
+/// Stage `check`'s output.
+#[derive(Debug, Clone)]
+pub struct CheckOutput {
+    /// Per deck its report (`check.json` holds them).
+    pub reports: Vec<CheckReport>,
+    /// Per case of every deck.
+    pub cases: Vec<CaseLine>,
+    /// Every case of every deck balances.
+    pub pass: bool,
+}
+
+impl CheckOutput {
+    /// What `seaload loads --json` prints: `{"load_cases": [...], "pass": ...}`.
+    pub fn cases_json(&self) -> serde_json::Value {
+        serde_json::json!({"load_cases": self.cases, "pass": self.pass})
+    }
+}
+
+/// Stage `events`: the instants, their load cases and sectional loads, `sections.csv`,
+/// `sections.json`.
+pub(super) fn events(
+    run: &mut Run<'_>,
+    ship: &ShipModel,
+    balance: &BalanceResult,
+    td: &TimeDomainOutput,
+    nodal: &NodalCoefficients,
+) -> Result<EventsOutput, PipelineError> {
+    run.begin(
+        Stage::Events,
+        "extreme instants and their balanced load cases",
+    )?;
+    let c = run.job.config();
+    let bad = |e: crate::loads::LoadsError| PipelineError::new(Stage::Events, "", e);
+    // the events are taken from the main run on the FEM shell (its Gauss points are the
+    // ones the nodal loads are integrated on)
+    let from = td.struct_run(c.simulation.froude_krylov).ok_or_else(|| {
+        PipelineError::new(
+            Stage::Events,
+            "",
+            ErrorKind::Input("no run on the FEM shell (simulation.surface)".into()),
+        )
+    })?;
+    let mut specs: Vec<EventSpec> = c.events.select.clone();
+    specs.extend(c.events.times.iter().map(|t| EventSpec::Time(*t)));
+    let duration = c.simulation.duration;
+    let ctx = EventContext {
+        model: &ship.model,
+        mass: &ship.masses,
+        hull: &ship.hull,
+        pose: &balance.position,
+        field: &td.field,
+        nodal: Some(nodal),
+        // the memory of the simulation's convolution, so that the nodal radiation memory
+        // is its own
+        radiation_window_s: c.simulation.memory.min(duration),
+    };
+    let options = EventOptions {
+        min_spacing_s: c.events.min_spacing,
+        // past the ramp and a little more, unless the run is too short for that
+        after_s: (c.sea.ramp + 10.0).min(0.5 * duration),
+        stride: 4,
+    };
+    let picked = select_events(&from.series, &specs, &options, Some(&ctx)).map_err(bad)?;
+    if picked.is_empty() {
+        return Err(PipelineError::new(
+            Stage::Events,
+            "",
+            ErrorKind::Input(
+                "no instant selected (events.select and events.times are empty, or nothing \
+                 lies after the ramp)"
+                    .into(),
+            ),
+        ));
+    }
+    let stations = stations_at(&ship.hull, &STATION_FRACTIONS).map_err(bad)?;
+    let cg = ship.mass.cg_model;
+    let mut cases = Vec::new();
+    for (k, e) in picked.into_iter().enumerate() {
+        let name = format!("{} at t = {:.2} s", e.label, e.time_s);
+        let (case, diagnostics) =
+            event_load_case(&ctx, &from.series, e.index, k as u32 + 1, &name).map_err(bad)?;
+        let sections = sectional_loads(&ship.model, &ship.masses, &case, &stations, [cg.y, cg.z])
+            .map_err(bad)?;
+        cases.push(EventCase {
+            event: e,
+            case,
+            diagnostics,
+            sections,
+        });
+    }
+    // the summed nodal loads ("struct FEM") at about 100 instants of the run, for the
+    // plots against the simulations' own forces
+    let n = from.series.samples.len();
+    let step = (n / 100).max(1);
+    let mut fem = Vec::new();
+    for i in (0..n).step_by(step) {
+        let (_, d) = event_load_case(&ctx, &from.series, i, 1, "fem").map_err(bad)?;
+        if let Some(c) = d.components.iter().find(|c| c.name == "hydrodynamic") {
+            fem.push((d.time_s, c.nodal));
+        }
+    }
+    let rows: Vec<(&LoadCase, &[SectionLoads])> = cases
+        .iter()
+        .map(|e| (&e.case, e.sections.as_slice()))
+        .collect();
+    run.write(
+        Stage::Events,
+        "sections.csv",
+        Box::new(|mut w| write_sections_csv(&rows, &mut w)),
+    )?;
+    let sj = sections_json(&rows);
+    run.write(Stage::Events, "sections.json", json_writer(&sj))?;
+    let figures: Vec<EventFigure> = cases
+        .iter()
+        .map(|e| {
+            let d = &e.diagnostics;
+            EventFigure {
+                case: e.case.id,
+                label: e.event.label.clone(),
+                time_s: e.event.time_s,
+                value: e.event.value,
+                wetted_points: d.wetted_points,
+                nodal_against_simulation: d
+                    .components
+                    .iter()
+                    .map(|c| {
+                        let (force_rel, moment_rel) = c.relative();
+                        ComponentFigure {
+                            component: c.name.to_string(),
+                            force_rel,
+                            moment_rel,
+                            nodal: c.nodal,
+                            simulation: c.simulation,
+                        }
+                    })
+                    .collect(),
+                hydrodynamic_agreement: d.hydrodynamic_agreement().map(|(f, m)| AgreementFigure {
+                    force_rel: f,
+                    moment_rel_to_components: m,
+                }),
+                acceleration: d.acceleration,
+                simulation_acceleration: d.simulation_acceleration,
+                midship_vbm_nm: e.sections[9].vertical_bending_nm,
+            }
+        })
+        .collect();
+    let line = format!(
+        "{} events from the {} run ({}) -> sections.csv, sections.json",
+        cases.len(),
+        from.label,
+        cases
+            .iter()
+            .map(|e| format!("{} t = {:.1} s", e.event.label, e.event.time_s))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    run.summary.events = Some(EventsFigures {
+        run: from.label.clone(),
+        with_nodal_coefficients: true,
+        events: figures,
+    });
+    run.end(&line)?;
+    Ok(EventsOutput {
+        run: from.label.clone(),
+        cases,
+        fem,
+    })
+}
+
+/// Pretty JSON with sorted keys and a final newline.
+fn json_writer(value: &serde_json::Value) -> super::sink::FileWriter<'_> {
+    Box::new(move |w| {
+        serde_json::to_writer_pretty(&mut *w, value)?;
+        writeln!(w)
+    })
+}
+
+/// Stage `loads`: the load decks with a 3-2-1 support.
+pub(super) fn decks(
+    run: &mut Run<'_>,
+    ship: &ShipModel,
+    events: &EventsOutput,
+) -> Result<DecksOutput, PipelineError> {
+    run.begin(Stage::Decks, "load decks with a 3-2-1 support")?;
+    let c = run.job.config();
+    let support =
+        choose_support(&ship.model).map_err(|e| PipelineError::new(Stage::Decks, "support", e))?;
+    let cases: Vec<LoadCase> = match c.output.gravity {
+        GravityOutput::Nodal => events
+            .cases
+            .iter()
+            .map(|e| crate::loads::gravity_as_nodal_forces(&ship.model, &ship.masses, &e.case))
+            .collect::<Result<_, _>>()
+            .map_err(|e| PipelineError::new(Stage::Decks, "gravity as nodal forces", e))?,
+        GravityOutput::Grav => events.cases.iter().map(|e| e.case.clone()).collect(),
+    };
+    let model_path = c
+        .model
+        .path
+        .as_ref()
+        .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()));
+    let format = model_path.as_deref().and_then(crate::deck::format_of);
+    let include = |want: DeckFormat| match (&model_path, format) {
+        (Some(p), Some(f)) if f == want => Some(p.display().to_string()),
+        _ => None,
+    };
+    let mut files = Vec::new();
+    for kind in &c.output.decks {
+        let name = kind.file_name();
+        let mut bytes = Vec::new();
+        let written = match kind {
+            DeckKind::Bdf => {
+                let include = include(DeckFormat::Bdf);
+                let opts = BdfDeckOptions {
+                    bulk: match &include {
+                        Some(p) => BulkData::Include(p),
+                        None => BulkData::Copy,
+                    },
+                    inertia_relief: false,
+                    title: "seaload event load cases",
+                    moments_as_forces: true,
+                };
+                write_bdf_deck(&ship.model, &cases, Some(&support), &opts, &mut bytes).map(|_| ())
+            }
+            DeckKind::Inp => {
+                let include = include(DeckFormat::Inp);
+                let opts = InpDeckOptions {
+                    model: match &include {
+                        Some(p) => InpModelData::Include(p),
+                        None => InpModelData::Whole(crate::inp::InpOptions {
+                            nsm_as_density: true,
+                            calculix: true,
+                        }),
+                    },
+                    moments_as_forces: true,
+                };
+                write_inp_deck(&ship.model, &cases, &support, &opts, &mut bytes).map(|_| ())
+            }
+        };
+        written.map_err(|e| PipelineError::new(Stage::Decks, name, e))?;
+        run.sink
+            .write_bytes(name, &bytes)
+            .map_err(|e| PipelineError::new(Stage::Decks, "", e))?;
+        files.push(DeckFile {
+            name: name.to_string(),
+            bytes,
+        });
+    }
+    let line = format!(
+        "{} load cases, support {} -> {}",
+        cases.len(),
+        support.describe(),
+        files
+            .iter()
+            .map(|f| f.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    run.summary.loads = Some(DecksFigures {
+        cases: cases.len(),
+        support: support
+            .constraints
+            .iter()
+            .map(|c| (c.node, c.dof))
+            .collect(),
+        support_condition_number: support.condition_number,
+        files: files.iter().map(|f| f.name.clone()).collect(),
+    });
+    run.end(&line)?;
+    Ok(DecksOutput {
+        support,
+        cases,
+        files,
+    })
+}
+
+/// A deck on disk for reading back: where the sink wrote it, or a temporary copy
+/// (removed on drop) when the sink keeps no folder.
+struct OnDisk {
+    path: PathBuf,
+    temporary: Option<PathBuf>,
+}
+
+impl Drop for OnDisk {
+    fn drop(&mut self) {
+        if let Some(dir) = &self.temporary {
+            let _ = std::fs::remove_dir_all(dir);
+        }
+    }
+}
+
+fn on_disk(run: &Run<'_>, deck: &DeckFile, k: usize) -> std::io::Result<OnDisk> {
+    if let Some(p) = run.sink.local_path(&deck.name).filter(|p| p.is_file()) {
+        return Ok(OnDisk {
+            path: p,
+            temporary: None,
+        });
+    }
+    let dir = std::env::temp_dir().join(format!(
+        "seaload-check-{}-{}-{k}",
+        std::process::id(),
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos())
+    ));
+    std::fs::create_dir_all(&dir)?;
+    let path = dir.join(&deck.name);
+    std::fs::write(&path, &deck.bytes)?;
+    Ok(OnDisk {
+        path,
+        temporary: Some(dir),
+    })
+}
+
+/// Stage `check`: every deck read back as `seaload check` reads it, every case checked,
+/// `check.json`.
+pub(super) fn check(
+    run: &mut Run<'_>,
+    ship: &ShipModel,
+    decks: &DecksOutput,
+    events: &EventsOutput,
+) -> Result<CheckOutput, PipelineError> {
+    run.begin(Stage::Check, "equilibrium of the written load cases")?;
+    let times: HashMap<Id, f64> = events
+        .cases
+        .iter()
+        .map(|c| (c.case.id, c.event.time_s))
+        .collect();
+    let tolerance = CHECK_TOLERANCE;
+    let mut reports = Vec::new();
+    let mut lines = Vec::new();
+    let mut pass = true;
+    let mut cases = Vec::new();
+    for (k, deck) in decks.files.iter().enumerate() {
+        let file = on_disk(run, deck, k).map_err(|e| {
+            PipelineError::new(
+                Stage::Check,
+                deck.name.clone(),
+                ErrorKind::Input(e.to_string()),
+            )
+        })?;
+        let opts = crate::bdf::ReadOptions {
+            units: ship.model.units,
+            symbols: run.job.context().symbols.clone().into_iter().collect(),
+            ..Default::default()
+        };
+        let read = crate::loads::read_load_cases(&file.path, &ship.model, &opts)
+            .map_err(|e| PipelineError::new(Stage::Check, file.path.display().to_string(), e))?;
+        let report = CheckReport::new(
+            &ship.model,
+            &ship.masses,
+            &read.cases,
+            &decks.support,
+            "automatic",
+            tolerance,
+            (&ship.name, &deck.name),
+            read.notes.clone(),
+        )
+        .map_err(|e| PipelineError::new(Stage::Check, deck.name.clone(), e))?;
+        lines.push(format!(
+            "{}: {} cases, worst ratio {:.2e} ({})",
+            deck.name,
+            report.load_cases.len(),
+            report.worst_ratio(),
+            if report.pass { "pass" } else { "FAIL" }
+        ));
+        pass &= report.pass;
+        for c in &report.load_cases {
+            cases.push(CaseLine {
+                deck: deck.name.clone(),
+                id: c.id,
+                name: c.name.clone(),
+                time: times.get(&c.id).copied(),
+                imbalance: c.imbalance_ratio,
+                max_reaction_ratio: c.max_reaction_ratio,
+            });
+        }
+        reports.push(report);
+    }
+    let value = serde_json::json!({"tolerance": tolerance, "decks": reports, "pass": pass});
+    run.write(Stage::Check, "check.json", json_writer(&value))?;
+    run.summary.check = Some(CheckFigures {
+        pass,
+        file: "check.json".into(),
+    });
+    run.end(&lines.join("; "))?;
+    Ok(CheckOutput {
+        reports,
+        cases,
+        pass,
+    })
+}

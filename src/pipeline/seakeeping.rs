@@ -1,0 +1,260 @@
+//! Stage `timedomain`: seakeeping in the extreme sea, the main run and the comparisons
+//! asked for.
+
+use std::collections::BTreeMap;
+
+use nalgebra::Matrix6;
+
+use super::config::{Horizontal, RadiationChoice, SeaKind, SurfaceChoice};
+use super::summary::{MinMax, RunFigures, TimeDomainFigures};
+use super::{ErrorKind, MeshOutput, PipelineError, Progress, Run, ShipModel, Stage};
+use crate::bem::results::HydroResults;
+use crate::hydrostatics::BalanceResult;
+use crate::timedomain::{
+    Constraint, FroudeKrylov, IntegrationSurface, LinearHydro, RadiationMethod, Ship,
+    SimulationParams, TimeSeries, simulate,
+};
+use crate::transfer::NodalCoefficients;
+use crate::waves::{DiscretisationParams, Ramp, Water, WaveField, irregular, regular};
+
+/// One time-domain run and what it was.
+#[derive(Debug, Clone)]
+pub struct TdRun {
+    /// `struct nonlinear`, `struct linear`, `hydro nonlinear`, ...
+    pub label: String,
+    /// Its surface.
+    pub surface: SurfaceChoice,
+    /// Its Froude–Krylov and hydrostatic forces.
+    pub froude_krylov: FroudeKrylov,
+    /// The CSV file it went to.
+    pub file: String,
+    /// The samples.
+    pub series: TimeSeries,
+}
+
+/// Stage `timedomain`'s output: the runs (the main one first) and the sea.
+#[derive(Debug, Clone)]
+pub struct TimeDomainOutput {
+    /// The runs, the main one first.
+    pub runs: Vec<TdRun>,
+    /// The sea, with its ramp.
+    pub field: WaveField,
+}
+
+impl TimeDomainOutput {
+    /// The run on the FEM shell that the events are taken from: the one with the main
+    /// Froude–Krylov choice, else any on the shell.
+    pub fn struct_run(&self, froude_krylov: FroudeKrylov) -> Option<&TdRun> {
+        let on_struct = |r: &&TdRun| r.surface == SurfaceChoice::Struct;
+        self.runs
+            .iter()
+            .filter(on_struct)
+            .find(|r| r.froude_krylov == froude_krylov)
+            .or_else(|| self.runs.iter().find(on_struct))
+    }
+}
+
+fn mat6(a: &[[f64; 6]; 6]) -> Matrix6<f64> {
+    Matrix6::from_fn(|i, j| a[i][j])
+}
+
+/// Stage `timedomain`: the runs, `timeseries*.csv`.
+pub(super) fn time_domain(
+    run: &mut Run<'_>,
+    ship: &ShipModel,
+    balance: &BalanceResult,
+    mesh: &MeshOutput,
+    results: &HydroResults,
+    nodal: &NodalCoefficients,
+) -> Result<TimeDomainOutput, PipelineError> {
+    run.begin(Stage::TimeDomain, "seakeeping in the extreme sea")?;
+    let c = run.job.config();
+    let sim = &c.simulation;
+    let sea = &c.sea;
+    let err = |what: &str, e: ErrorKind| PipelineError::new(Stage::TimeDomain, what, e);
+    let stiffness = mat6(&balance.hydrostatic_stiffness);
+    let hydro = LinearHydro::from_results(results, &stiffness)
+        .map_err(|e| err("hydro database", e.into()))?;
+    let pose = &balance.position;
+    // a run on the FEM shell takes the linear forces its nodal loads sum to: the
+    // coefficients integrated over the FEM mesh (the transfer's), so that the event load
+    // cases reproduce the simulation's forces; a run on the hydro mesh takes the BEM's
+    let struct_hydro = LinearHydro::from_rigid(&nodal.integrated(pose), &stiffness)
+        .map_err(|e| err("transfer coefficients", e.into()))?;
+    let body = Ship::from_mass(&ship.mass, pose);
+    let heading = sea.heading_deg.to_radians();
+    let train = match run.job.spectrum() {
+        None => regular(sea.hs, sea.tp, heading, 0.0).map_err(|e| err("sea", e.into()))?,
+        Some(spectrum) => {
+            debug_assert!(sea.kind != SeaKind::Regular);
+            let w_max = results.omega.last().copied().unwrap_or(2.0);
+            let wp = spectrum.omega_peak();
+            irregular(
+                &spectrum,
+                heading,
+                &DiscretisationParams {
+                    count: sea.components,
+                    omega_min: Some((0.5 * wp).max(results.omega[0])),
+                    omega_max: Some((3.5 * wp).min(w_max)),
+                    seed: sea.seed,
+                    ..DiscretisationParams::default()
+                },
+            )
+            .map_err(|e| err("sea", e.into()))?
+        }
+    };
+    let water = Water {
+        rho_kg_m3: c.environment.rho,
+        g_m_s2: c.environment.g,
+    };
+    let mut field = WaveField::new(train.components.clone(), water);
+    if sea.ramp > 0.0 {
+        field = field.with_ramp(Ramp {
+            duration_s: sea.ramp,
+        });
+    }
+    let on_struct = IntegrationSurface::from_hull(&ship.hull, pose, &ship.mass.cg_model);
+    let on_hydro = (sim.surface == SurfaceChoice::Hydro || sim.compare_surfaces).then(|| {
+        IntegrationSurface::from_hydro_mesh(
+            &mesh.mesh,
+            &ship.cg_earth(balance, mesh.mesh.symmetric_y),
+            2,
+        )
+    });
+    let radiation = match sim.radiation {
+        RadiationChoice::StateSpace => RadiationMethod::StateSpace(Default::default()),
+        RadiationChoice::Convolution => RadiationMethod::Convolution {
+            memory_s: sim.memory,
+        },
+    };
+    let mut plan = vec![(sim.surface, sim.froude_krylov)];
+    if sim.compare_linear {
+        plan.push((sim.surface, sim.froude_krylov.other()));
+    }
+    if sim.compare_surfaces {
+        plan.push((sim.surface.other(), sim.froude_krylov));
+    }
+    let mut runs: Vec<TdRun> = Vec::new();
+    let mut figures = BTreeMap::new();
+    for (k, (surface_choice, fk)) in plan.into_iter().enumerate() {
+        if k > 0 && run.reporter.cancelled() {
+            return Err(err("", ErrorKind::Cancelled));
+        }
+        let label = format!("{} {}", surface_choice.name(), fk.name());
+        let (surface, coefficients, coefficients_name) = match (surface_choice, &on_hydro) {
+            (SurfaceChoice::Hydro, Some(h)) => (h, &hydro, "hydro mesh (BEM)"),
+            _ => (&on_struct, &struct_hydro, "FEM mesh (transfer)"),
+        };
+        let params = SimulationParams {
+            dt_s: sim.dt,
+            duration_s: sim.duration,
+            radiation: radiation.clone(),
+            froude_krylov: fk,
+            roll_damping_linear: sim.roll_damping_linear,
+            roll_damping_quadratic: sim.roll_damping_quadratic,
+            horizontal: match sim.horizontal {
+                Horizontal::Free => [Constraint::Free; 3],
+                Horizontal::Prescribed => [Constraint::Prescribed; 3],
+            },
+            ..SimulationParams::default()
+        };
+        let reporter = &mut *run.reporter;
+        let mut progress = |p: &crate::timedomain::Progress| {
+            let speed = if p.wall_s > 0.0 {
+                p.t_s / p.wall_s
+            } else {
+                0.0
+            };
+            reporter.progress(
+                Stage::TimeDomain,
+                &Progress {
+                    done: (p.t_s * 10.0).round() as u64,
+                    total: (p.duration_s * 10.0).round() as u64,
+                    unit: "0.1 s simulated",
+                    message: format!(
+                        "timedomain ({label}): t = {:.1} / {:.0} s, {speed:.1}× real time",
+                        p.t_s, p.duration_s
+                    ),
+                },
+            );
+        };
+        let series = simulate(
+            &body,
+            coefficients,
+            &field,
+            Some(surface),
+            &params,
+            &mut progress,
+        )
+        .map_err(|e| err(&format!("{label} run"), e.into()))?;
+        let stat = |dof: usize| {
+            let v = series.column(|s| s.motion[dof]);
+            let (min, max) = v
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                    (a.min(*x), b.max(*x))
+                });
+            MinMax { min, max }
+        };
+        let file = if k == 0 {
+            "timeseries.csv".to_string()
+        } else {
+            format!("timeseries-{}.csv", label.replace(' ', "-"))
+        };
+        run.write(
+            Stage::TimeDomain,
+            &file,
+            Box::new(|mut w| series.write_csv(&mut w)),
+        )?;
+        figures.insert(
+            label.clone(),
+            RunFigures {
+                file: file.clone(),
+                linear_coefficients: coefficients_name.into(),
+                radiation_tail_exponents: series.stats.tail_exponents,
+                convolution_couplings: series.stats.convolution_couplings.clone(),
+                steps: series.stats.steps,
+                points: series.stats.points,
+                equilibrium_offset: series.stats.equilibrium_offset,
+                heave_m: stat(2),
+                roll_rad: stat(3),
+                pitch_rad: stat(4),
+            },
+        );
+        run.summary.timings_s.stages.insert(
+            format!("timedomain {label} (x real time)"),
+            super::round3(series.stats.speed),
+        );
+        runs.push(TdRun {
+            label,
+            surface: surface_choice,
+            froude_krylov: fk,
+            file,
+            series,
+        });
+    }
+    run.summary.timedomain = Some(TimeDomainFigures {
+        runs: figures,
+        main: runs[0].label.clone(),
+        wave_components: train.components.len(),
+        nominal_repeat_period_s: train
+            .nominal_repeat_period_s
+            .is_finite()
+            .then_some(train.nominal_repeat_period_s),
+    });
+    let line = format!(
+        "{} run(s) of {} s at dt {} s, {} wave components, {} Gauss points, main run {:.1}× real time -> {}",
+        runs.len(),
+        sim.duration,
+        sim.dt,
+        train.components.len(),
+        on_struct.len(),
+        runs[0].series.stats.speed,
+        runs.iter()
+            .map(|r| r.file.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    run.end(&line)?;
+    Ok(TimeDomainOutput { runs, field })
+}
