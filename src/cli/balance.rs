@@ -5,11 +5,8 @@ use std::io::Write;
 
 use super::hull::{parse_selection, warning_line};
 use super::{Cli, CliError, DeckArgs, Exit, write_json};
-use seaload::hull::{HullOptions, extract_hull};
-use seaload::hydrostatics::{
-    BalanceError, BalanceOptions, BalanceWarning, Surface, TriSurface, balance,
-};
-use seaload::model::mass::mass_model;
+use seaload::hull::HullOptions;
+use seaload::hydrostatics::{BalanceError, BalanceOptions, balance};
 
 /// Arguments of `balance`.
 #[derive(Debug, clap::Args)]
@@ -34,17 +31,6 @@ pub struct BalanceArgs {
     json: bool,
 }
 
-fn warning_text(w: &BalanceWarning) -> String {
-    match w {
-        BalanceWarning::NegativeGmT { gm_t_m } => {
-            format!("GM_T = {gm_t_m:.4} m is negative: the equilibrium found is unstable in roll")
-        }
-        BalanceWarning::NegativeGmL { gm_l_m } => {
-            format!("GM_L = {gm_l_m:.4} m is negative: the equilibrium found is unstable in pitch")
-        }
-    }
-}
-
 /// Runs `balance`.
 pub fn run(args: &BalanceArgs, cli: &Cli) -> Result<Exit, CliError> {
     let selection =
@@ -61,22 +47,12 @@ pub fn run(args: &BalanceArgs, cli: &Cli) -> Result<Exit, CliError> {
             "error: --max-iterations must be at least 1",
         ));
     }
-    let model = args.deck.read()?;
     let file = args.deck.model.display();
-    let hull = extract_hull(
-        &model,
-        &HullOptions {
-            selection,
-            ..HullOptions::default()
-        },
-    )
-    .map_err(|e| CliError::input(format!("error: {file}: {e}")))?;
-    let mass = mass_model(&model)
-        .map_err(|e| CliError::input(format!("error: {file}: {e}")))?
-        .properties();
-    let surface = Surface::from_hull(&hull)
-        .and_then(|s| TriSurface::new(&s))
-        .map_err(|e| CliError::input(format!("error: {file}: outer shell: {e}")))?;
+    let ship = args.deck.ship(&HullOptions {
+        selection,
+        ..HullOptions::default()
+    })?;
+    let (hull, mass, surface) = (&ship.hull, &ship.mass, &ship.surface);
     let options = BalanceOptions {
         rho_water_kg_m3: args.rho,
         g_m_s2: args.g,
@@ -92,7 +68,7 @@ pub fn run(args: &BalanceArgs, cli: &Cli) -> Result<Exit, CliError> {
     }
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    let (result, exit) = match balance(&surface, &mass, &options) {
+    let (result, exit) = match balance(surface, mass, &options) {
         Ok(r) => (r, Exit::Ok),
         Err(BalanceError::NoEquilibrium {
             iterations,
@@ -124,7 +100,7 @@ pub fn run(args: &BalanceArgs, cli: &Cli) -> Result<Exit, CliError> {
     };
     if !cli.quiet {
         for w in &result.warnings {
-            writeln!(err, "warning: {}", warning_text(w))?;
+            writeln!(err, "warning: {}", w)?;
         }
     }
     if args.json {

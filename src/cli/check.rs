@@ -3,75 +3,11 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use serde::Serialize;
-
 use super::{Cli, CliError, DeckArgs, Exit, write_json};
 use seaload::loads::{
-    Support, check_case, choose_support, model_length_m, read_load_cases, support_from_constraints,
-    support_on,
+    CheckReport, Support, choose_support, read_load_cases, support_from_constraints, support_on,
 };
 use seaload::model::mass::mass_model;
-
-/// The check of `cases` on `model` with `support` (and where it came from), as the JSON
-/// of `seaload check` (DESIGN.md §4); `names` are (model, loads) as shown.
-pub(super) fn check_report(
-    model: &seaload::model::Model,
-    mass: &seaload::model::mass::MassModel,
-    cases_in: &[seaload::loads::LoadCase],
-    (support, source): (&Support, String),
-    tolerance: f64,
-    names: (&str, &str),
-    notes: Vec<String>,
-) -> Result<CheckJson, CliError> {
-    let length = model_length_m(model);
-    let mut cases = Vec::new();
-    for case in cases_in {
-        let c = check_case(model, mass, case, support, length)
-            .map_err(|e| CliError::input(format!("error: {}: {e}", names.1)))?;
-        let pass = c.imbalance_ratio <= tolerance && c.max_reaction_ratio <= tolerance;
-        cases.push(CaseJson {
-            id: c.id,
-            name: c.name.clone(),
-            applied_force: c.totals.force_model_n.into(),
-            applied_moment: c.totals.moment_cg_model_nm.into(),
-            load_magnitude: c.totals.load_magnitude_n,
-            force_imbalance_ratio: c.force_imbalance_ratio,
-            moment_imbalance_ratio: c.moment_imbalance_ratio,
-            imbalance_ratio: c.imbalance_ratio,
-            reactions: c
-                .reactions
-                .iter()
-                .map(|r| ReactionJson {
-                    node: r.node,
-                    dof: r.dof,
-                    value: r.value_n,
-                })
-                .collect(),
-            max_reaction_ratio: c.max_reaction_ratio,
-            pass,
-        });
-    }
-    let pass = cases.iter().all(|c| c.pass);
-    Ok(CheckJson {
-        model: names.0.to_string(),
-        loads: names.1.to_string(),
-        tolerance,
-        moment_reference: "centre of gravity of the mass model",
-        length,
-        support: SupportJson {
-            source,
-            constraints: support
-                .constraints
-                .iter()
-                .map(|c| (c.node, c.dof))
-                .collect(),
-            condition_number: support.condition_number,
-        },
-        load_cases: cases,
-        notes,
-        pass,
-    })
-}
 
 /// Arguments of `check`.
 #[derive(Debug, clap::Args)]
@@ -92,48 +28,6 @@ pub struct CheckArgs {
     /// formats/loads.md) instead of the deck's own determinate set or the automatic choice.
     #[arg(long, value_name = "A,B,C")]
     support: Option<String>,
-}
-
-#[derive(Serialize)]
-pub(super) struct ReactionJson {
-    pub(super) node: u32,
-    pub(super) dof: u8,
-    pub(super) value: f64,
-}
-
-#[derive(Serialize)]
-pub(super) struct CaseJson {
-    pub(super) id: u32,
-    pub(super) name: String,
-    pub(super) applied_force: [f64; 3],
-    pub(super) applied_moment: [f64; 3],
-    pub(super) load_magnitude: f64,
-    pub(super) force_imbalance_ratio: f64,
-    pub(super) moment_imbalance_ratio: f64,
-    pub(super) imbalance_ratio: f64,
-    pub(super) reactions: Vec<ReactionJson>,
-    pub(super) max_reaction_ratio: f64,
-    pub(super) pass: bool,
-}
-
-#[derive(Serialize)]
-pub(super) struct SupportJson {
-    pub(super) source: String,
-    pub(super) constraints: Vec<(u32, u8)>,
-    pub(super) condition_number: f64,
-}
-
-#[derive(Serialize)]
-pub(super) struct CheckJson {
-    pub(super) model: String,
-    pub(super) loads: String,
-    pub(super) tolerance: f64,
-    pub(super) moment_reference: &'static str,
-    pub(super) length: f64,
-    pub(super) support: SupportJson,
-    pub(super) load_cases: Vec<CaseJson>,
-    pub(super) notes: Vec<String>,
-    pub(super) pass: bool,
 }
 
 fn parse_support(text: &str) -> Result<[u32; 3], CliError> {
@@ -203,18 +97,20 @@ pub fn run(args: &CheckArgs, cli: &Cli) -> Result<Exit, CliError> {
             args.loads.display()
         )));
     }
-    let report = check_report(
+    let report = CheckReport::new(
         &model,
         &mass,
         &read.cases,
-        (&support, source),
+        &support,
+        &source,
         args.tolerance,
         (
             &args.deck.model.display().to_string(),
             &args.loads.display().to_string(),
         ),
         notes,
-    )?;
+    )
+    .map_err(|e| CliError::input(format!("error: {}: {e}", args.loads.display())))?;
     let pass = report.pass;
     let exit = if pass { Exit::Ok } else { Exit::CheckFailed };
     let stdout = std::io::stdout();

@@ -59,8 +59,8 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
                 calculix: args.calculix,
             };
             let mut report = None;
-            write_atomically(&args.out, |w| {
-                report = Some(write_inp_with(&model, w, opts)?);
+            write_atomically(&args.out, |mut w| {
+                report = Some(write_inp_with(&model, &mut w, opts)?);
                 Ok(())
             })?;
             lost = report.map(|r| r.lost).unwrap_or_default();
@@ -71,7 +71,7 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
             } else {
                 FieldWidth::Large
             };
-            write_atomically(&args.out, |w| write_bdf(&model, w, width))?;
+            write_atomically(&args.out, |mut w| write_bdf(&model, &mut w, width))?;
             let bare: usize = model
                 .elements
                 .iter()

@@ -1,6 +1,5 @@
 //! `seaload fixture NAME -o FILE`: write a parametric ship deck.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::{Cli, CliError, Exit, write_atomically};

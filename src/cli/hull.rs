@@ -133,7 +133,9 @@ pub fn run(args: &HullArgs, cli: &Cli) -> Result<Exit, CliError> {
     let hull = extract_hull(&model, &options)
         .map_err(|e| CliError::input(format!("error: {}: {e}", args.deck.model.display())))?;
     if let Some(out) = &args.output {
-        write_atomically(out, |w| seaload::report::vtu::write_hull_vtu(&hull, w))?;
+        write_atomically(out, |mut w| {
+            seaload::report::vtu::write_hull_vtu(&hull, &mut w)
+        })?;
     }
     let mut by_pid: BTreeMap<Id, PidJson> = BTreeMap::new();
     for f in &hull.faces {

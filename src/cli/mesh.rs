@@ -8,14 +8,11 @@ use serde::Serialize;
 
 use super::hull::{parse_selection, warning_line};
 use super::{Cli, CliError, DeckArgs, Exit, FileWriter, write_all_atomically, write_json};
-use seaload::hull::{HullOptions, extract_hull};
+use seaload::hull::HullOptions;
 use seaload::hydromesh::{
     MeshFormat, MeshOptions, MeshQuality, PanelSize, Symmetry, build_mesh, write_mesh,
 };
-use seaload::hydrostatics::{
-    BalanceError, BalanceOptions, FloatingPosition, Surface, TriSurface, balance,
-};
-use seaload::model::mass::mass_model;
+use seaload::hydrostatics::{BalanceError, FloatingPosition};
 
 /// Arguments of `mesh`.
 #[derive(Debug, clap::Args)]
@@ -203,22 +200,12 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
         )));
     }
 
-    let model = args.deck.read()?;
     let file = args.deck.model.display();
-    let hull = extract_hull(
-        &model,
-        &HullOptions {
-            selection,
-            ..HullOptions::default()
-        },
-    )
-    .map_err(|e| CliError::input(format!("error: {file}: {e}")))?;
-    let mass = mass_model(&model)
-        .map_err(|e| CliError::input(format!("error: {file}: {e}")))?
-        .properties();
-    let surface = Surface::from_hull(&hull)
-        .and_then(|s| TriSurface::new(&s))
-        .map_err(|e| CliError::input(format!("error: {file}: outer shell: {e}")))?;
+    let ship = args.deck.ship(&HullOptions {
+        selection,
+        ..HullOptions::default()
+    })?;
+    let (hull, surface) = (&ship.hull, &ship.surface);
     let mut err = std::io::stderr().lock();
     if !cli.quiet {
         for w in &hull.warnings {
@@ -226,21 +213,12 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
             writeln!(err, "warning: outer shell: {line}")?;
         }
     }
-    let balanced = balance(
-        &surface,
-        &mass,
-        &BalanceOptions {
-            rho_water_kg_m3: args.rho,
-            g_m_s2: args.g,
-            ..BalanceOptions::default()
-        },
-    )
-    .map_err(|e| {
-        let exit = match e {
-            BalanceError::BadInput { .. } => Exit::BadInput,
+    let balanced = ship.balance(args.rho, args.g).map_err(|e| {
+        let exit = match e.kind {
+            seaload::pipeline::ErrorKind::Balance(BalanceError::BadInput { .. }) => Exit::BadInput,
             _ => Exit::CheckFailed,
         };
-        CliError::new(format!("error: {file}: balance: {e}"), exit)
+        CliError::new(format!("error: {file}: balance: {}", e.kind), exit)
     })?;
     let options = MeshOptions {
         size,
@@ -252,7 +230,7 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
         above_waterline: args.above_waterline,
         smooth: args.smooth,
     };
-    let result = build_mesh(&surface, &balanced.position, &options)
+    let result = build_mesh(surface, &balanced.position, &options)
         .map_err(|e| CliError::input(format!("error: {file}: mesh: {e}")))?;
     let title = format!(
         "seaload mesh of {}: earth frame, z = 0 calm water",
@@ -267,20 +245,20 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
     match out_kind {
         Out::Vtu => files.push((
             &args.output,
-            Box::new(|w| seaload::report::vtu::write_mesh_vtu(&result.mesh, w)),
+            Box::new(|mut w| seaload::report::vtu::write_mesh_vtu(&result.mesh, &mut w)),
         )),
         Out::File(format) => {
             let (title, mesh) = (&title, &result.mesh);
             files.push((
                 &args.output,
-                Box::new(move |w| write_mesh(mesh, format, title, args.g, w)),
+                Box::new(move |mut w| write_mesh(mesh, format, title, args.g, &mut w)),
             ));
             if let Some(lp) = &lid_file {
                 let lid = result.mesh.lid_only();
                 files.push((
                     lp,
-                    Box::new(move |w| {
-                        write_mesh(&lid, format, &format!("{title} (lid)"), args.g, w)
+                    Box::new(move |mut w| {
+                        write_mesh(&lid, format, &format!("{title} (lid)"), args.g, &mut w)
                     }),
                 ));
             }
@@ -288,13 +266,13 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
                 let dry = result.mesh.dry_only();
                 files.push((
                     dp,
-                    Box::new(move |w| {
+                    Box::new(move |mut w| {
                         write_mesh(
                             &dry,
                             format,
                             &format!("{title} (above the waterline)"),
                             args.g,
-                            w,
+                            &mut w,
                         )
                     }),
                 ));

@@ -3,7 +3,6 @@
 
 mod balance;
 mod check;
-mod config;
 mod convert;
 mod fixture;
 mod hull;
@@ -208,9 +207,9 @@ pub fn run() -> Result<Exit, CliError> {
         Command::Mesh(args) => mesh::run(args, &cli),
         Command::Hydro(args) => hydro::run(args, &cli),
         Command::Check(args) => check::run(args, &cli),
-        Command::Run(args) => run::run(args, &cli),
-        Command::Simulate(args) => run::execute(args, &cli, run::Scope::Simulate),
-        Command::Loads(args) => run::execute(args, &cli, run::Scope::Loads),
+        Command::Run(args) => run::execute(args, &cli, seaload::pipeline::Stage::Plots),
+        Command::Simulate(args) => run::execute(args, &cli, seaload::pipeline::Stage::TimeDomain),
+        Command::Loads(args) => run::execute(args, &cli, seaload::pipeline::Stage::Check),
         Command::Completions { shell } => {
             let mut cmd = command();
             clap_complete::generate(*shell, &mut cmd, "seaload", &mut std::io::stdout());
@@ -238,74 +237,26 @@ fn man(dir: &std::path::Path) -> Result<Exit, CliError> {
     Ok(Exit::Ok)
 }
 
-/// Writes through a temporary file next to `path`, renamed into place once complete, so
-/// that no half-written file is left behind.
+/// [`seaload::pipeline::sink::write_atomically`], its error as the command line shows it.
 pub fn write_atomically(
     path: &std::path::Path,
-    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<(), CliError> {
-    write_all_atomically(vec![(path, Box::new(write))])
+    seaload::pipeline::sink::write_atomically(path, write)
+        .map_err(|e| CliError::input(format!("error: {e}")))
 }
 
-/// Writes one file of a set given to [`write_all_atomically`].
-pub type FileWriter<'a> =
-    Box<dyn FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()> + 'a>;
+pub use seaload::pipeline::sink::FileWriter;
 
-/// Writes a set of files that belong together (a mesh and its lid): each through a
-/// temporary file next to it; only when every one is complete are they renamed into
-/// place, so that a failure leaves none of them new (the old files, if any, stay as they
-/// were). A failure of a rename itself (after the writes succeeded) can still leave the
-/// set partly renamed: the error names the file.
+/// [`seaload::pipeline::sink::write_all_atomically`], its error as the command line shows
+/// it.
 pub fn write_all_atomically(
     files: Vec<(&std::path::Path, FileWriter<'_>)>,
 ) -> Result<(), CliError> {
-    let mut done: Vec<(std::path::PathBuf, &std::path::Path)> = Vec::with_capacity(files.len());
-    let cleanup = |done: &[(std::path::PathBuf, &std::path::Path)]| {
-        for (tmp, _) in done {
-            let _ = std::fs::remove_file(tmp);
-        }
-    };
-    for (k, (path, write)) in files.into_iter().enumerate() {
-        let dir = path
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(std::path::Path::new("."));
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        if path.is_dir() {
-            cleanup(&done);
-            return Err(CliError::input(format!(
-                "error: {}: is a directory",
-                path.display()
-            )));
-        }
-        let tmp = dir.join(format!(".{name}.seaload-{}-{k}.tmp", std::process::id()));
-        let result = (|| -> std::io::Result<()> {
-            let file = std::fs::File::create(&tmp)?;
-            let mut w = std::io::BufWriter::new(file);
-            write(&mut w)?;
-            w.flush()?;
-            w.into_inner().map_err(|e| e.into_error())?.sync_all()
-        })();
-        if let Err(e) = result {
-            let _ = std::fs::remove_file(&tmp);
-            cleanup(&done);
-            return Err(CliError::input(format!("error: {}: {e}", path.display())));
-        }
-        done.push((tmp, path));
-    }
-    for (i, (tmp, path)) in done.iter().enumerate() {
-        if let Err(e) = std::fs::rename(tmp, path) {
-            cleanup(&done[i..]);
-            return Err(CliError::input(format!("error: {}: {e}", path.display())));
-        }
-    }
-    Ok(())
+    seaload::pipeline::sink::write_all_atomically(files)
+        .map_err(|e| CliError::input(format!("error: {e}")))
 }
 
-/// Options shared by every command that reads a deck.
 #[derive(Debug, Clone, clap::Args)]
 pub struct DeckArgs {
     /// The deck: Nastran (.bdf, .dat, .nas, .bulk, .blk) or Abaqus (.inp).
@@ -335,6 +286,18 @@ impl DeckArgs {
         };
         seaload::deck::read_deck(&self.model, &opts)
             .map_err(|e| CliError::input(render_read_error(&e)))
+    }
+}
+
+impl DeckArgs {
+    /// Reads the deck and makes the ship of its outer shell (`hull_options`) and masses.
+    pub fn ship(
+        &self,
+        hull_options: &seaload::hull::HullOptions,
+    ) -> Result<seaload::pipeline::ShipModel, CliError> {
+        let model = self.read()?;
+        seaload::pipeline::ShipModel::new(model, self.model.display().to_string(), hull_options)
+            .map_err(|e| CliError::input(format!("error: {}", e.message())))
     }
 }
 
