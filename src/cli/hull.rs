@@ -65,38 +65,11 @@ struct HullJson {
     output: Option<String>,
 }
 
-/// Parses `auto`, `pid:LIST` or `set:NAME`.
+/// Parses `auto`, `pid:LIST` or `set:NAME` (`Selection`'s `FromStr`), the message naming
+/// `--select`.
 pub(super) fn parse_selection(s: &str) -> Result<Selection, String> {
-    if s.eq_ignore_ascii_case("auto") {
-        return Ok(Selection::Auto);
-    }
-    if let Some(list) = s.strip_prefix("pid:") {
-        let mut pids = Vec::new();
-        for part in list.split(',').map(str::trim) {
-            let bad = || format!("--select {s}: {part:?} is not a property id or a range a-b");
-            if let Some((a, b)) = part.split_once('-') {
-                let (a, b): (Id, Id) = (
-                    a.trim().parse().map_err(|_| bad())?,
-                    b.trim().parse().map_err(|_| bad())?,
-                );
-                if a > b || b - a > 1_000_000 {
-                    return Err(bad());
-                }
-                pids.extend(a..=b);
-            } else {
-                pids.push(part.parse().map_err(|_| bad())?);
-            }
-        }
-        pids.sort_unstable();
-        pids.dedup();
-        return Ok(Selection::Pids(pids));
-    }
-    if let Some(name) = s.strip_prefix("set:")
-        && !name.is_empty()
-    {
-        return Ok(Selection::Set(name.to_string()));
-    }
-    Err(format!("--select {s}: use auto, pid:1,2,5-9 or set:NAME"))
+    s.parse()
+        .map_err(|e: seaload::hull::SelectionError| format!("--select {}: {}", e.text, e.why))
 }
 
 /// Runs `hull`.

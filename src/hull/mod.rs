@@ -196,7 +196,7 @@ impl std::str::FromStr for Selection {
 
 impl std::fmt::Display for Selection {
     /// `auto`, `pid:1,2,5-9` (consecutive ids as ranges) or `set:NAME`: text that
-    /// [`Selection::from_str`] reads back to the same selection.
+    /// [`std::str::FromStr`] reads back to the same selection.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Selection::Auto => f.write_str("auto"),

@@ -202,9 +202,9 @@ mod tests {
         // a changed byte is found
         std::fs::write(dir.join("a.json"), b"{\"x\": 2}").unwrap();
         assert!(matches!(c.load("a.json"), Lookup::Corrupt(m) if m.contains("checksum")));
-        // so is a missing checksum
+        // an entry without its checksum (an earlier version's) is not used, quietly
         std::fs::remove_file(dir.join("a.json.fnv")).unwrap();
-        assert!(matches!(c.load("a.json"), Lookup::Corrupt(_)));
+        assert_eq!(c.load("a.json"), Lookup::Miss);
         // a stale temporary of a dead process goes, a live one's stays
         let dead = dir.join(".b.json.seaload-4000000000-0.tmp");
         let live = dir.join(format!(".b.json.seaload-{}-0.tmp", std::process::id()));

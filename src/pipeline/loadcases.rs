@@ -43,7 +43,7 @@ pub struct EventCase {
     pub case: LoadCase,
     /// Its nodal loads against the simulation's forces.
     pub diagnostics: EventDiagnostics,
-    /// Sectional loads at [`STATION_FRACTIONS`] of the hull's length.
+    /// Sectional loads at every 5 % of the hull's length (19 stations).
     pub sections: Vec<SectionLoads>,
 }
 

@@ -86,7 +86,7 @@ pub enum StorageError {
     Inconsistent(String),
 }
 
-/// Size in bytes of the file [`write`] produces, header included.
+/// Size in bytes of the file [`write()`] produces, header included.
 pub fn file_size(c: &NodalCoefficients, precision: Precision) -> u64 {
     header_bytes(c, precision).len() as u64 + 28 + data_bytes(c, precision)
 }
@@ -261,7 +261,7 @@ fn take<const N: usize>(
     Ok(b)
 }
 
-/// Read a file written by [`write`]. Values stored in f32 come back as the nearest f64.
+/// Read a file written by [`write()`]. Values stored in f32 come back as the nearest f64.
 pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
     let h = read_header(input)?;
     let n = h.nodes;
