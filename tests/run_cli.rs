@@ -220,6 +220,12 @@ fn configuration_errors_name_file_line_and_key() {
         ("[sea]\nkind = \"tsunami\"\n", "", "sea.kind"),
         ("[simulation]\nduration = -5\n", "", "simulation.duration"),
         ("[events]\ntimes = [1.0, -2.0]\n", "", "events.times"),
+        // a deck that is not there: refused before anything runs, at its value
+        (
+            "[model]\npath = \"no-such-ship.bdf\"\n",
+            "2:8",
+            "model.path",
+        ),
     ];
     for (k, (text, at, key)) in cases.iter().enumerate() {
         let p = dir.join(format!("bad{k}.toml"));
@@ -234,4 +240,177 @@ fn configuration_errors_name_file_line_and_key() {
     let out = run(&dir, &["run", "missing.toml"]);
     assert_eq!(out.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The outputs of the small barge run as the command line wrote them before the run
+/// became `seaload::pipeline` (commit c65332a), committed in tests/reference/run-barge:
+/// the text files whole, the larger ones as fingerprints (fingerprint.py there). The run
+/// must write the same: every word the same, every number within 1e-6 of its value or
+/// 1e-9 of the file's largest (the last digits of a solve may differ between CPUs);
+/// `timings_s`, the version and the cache key (a hash of the bits of the inputs) are
+/// left out of the summary.
+#[test]
+fn run_writes_the_outputs_of_the_reference_run() {
+    let dir = temp_dir("reference");
+    let cfg = small_config(&dir, 6.0);
+    let out = run(&dir, &["--quiet", "run", cfg.to_str().unwrap(), "-o", "r"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let new = dir.join("r");
+    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/run-barge");
+    for name in [
+        "check.json",
+        "hydro-mesh.gdf",
+        "hydro.1",
+        "hydro.3",
+        "hydro.4",
+        "hydro.json",
+        "sections.csv",
+        "sections.json",
+        "summary.json",
+        "timeseries.csv",
+    ] {
+        let read = |d: &Path| {
+            let text = std::fs::read_to_string(d.join(name)).unwrap();
+            if name == "summary.json" {
+                let mut v: Value = serde_json::from_str(&text).unwrap();
+                let o = v.as_object_mut().unwrap();
+                o.remove("timings_s");
+                o.remove("seaload_version");
+                v["hydro"]["cache"]["key"] = Value::Null;
+                serde_json::to_string_pretty(&v).unwrap()
+            } else {
+                text
+            }
+        };
+        same_text(name, &read(&reference), &read(&new));
+    }
+    let prints: Value = serde_json::from_str(
+        &std::fs::read_to_string(reference.join("fingerprints.json")).unwrap(),
+    )
+    .unwrap();
+    for (name, want) in prints.as_object().unwrap() {
+        let got = fingerprint(&std::fs::read_to_string(new.join(name)).unwrap());
+        for key in ["lines", "numbers", "text_fnv1a"] {
+            assert_eq!(got[key], want[key], "{name}: {key}");
+        }
+        let (a, b) = (
+            got["abs_sum"].as_f64().unwrap(),
+            want["abs_sum"].as_f64().unwrap(),
+        );
+        assert!(
+            (a - b).abs() <= 1e-7 * b.abs(),
+            "{name}: sum {a} against {b}"
+        );
+    }
+    // the plots are there (their pixels are not compared)
+    for p in ["heave-force-components", "rao-heading-0", "sections-vbm"] {
+        assert!(new.join(format!("plots/{p}.png")).is_file(), "{p}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+const SEPARATORS: &[char] = &[
+    ' ', '\t', '\r', '\n', ',', '"', '<', '>', '=', '(', ')', '[', ']', '{', '}', ':', ';',
+];
+
+/// A number as fingerprint.py reads it: decimal, with an E exponent or Nastran's bare
+/// signed one (`1.25-3`).
+fn number(t: &str) -> Option<f64> {
+    let b = t.as_bytes();
+    let mut i = usize::from(matches!(b.first(), Some(b'+' | b'-')));
+    let digits = |i: &mut usize| {
+        let s = *i;
+        while *i < b.len() && b[*i].is_ascii_digit() {
+            *i += 1;
+        }
+        *i - s
+    };
+    let int = digits(&mut i);
+    let mut frac = 0;
+    if i < b.len() && b[i] == b'.' {
+        i += 1;
+        frac = digits(&mut i);
+    }
+    if int == 0 && frac == 0 {
+        return None;
+    }
+    let mantissa: f64 = t[..i].parse().ok()?;
+    if i == b.len() {
+        return Some(mantissa);
+    }
+    let e_start = if matches!(b[i], b'e' | b'E') {
+        i + 1
+    } else {
+        i
+    };
+    let mut j = e_start + usize::from(matches!(b.get(e_start), Some(b'+' | b'-')));
+    if e_start == i && j == e_start {
+        return None; // Nastran's form needs its sign
+    }
+    if digits(&mut j) == 0 || j != b.len() {
+        return None;
+    }
+    let e: i32 = t[e_start..].parse().ok()?;
+    Some(mantissa * 10f64.powi(e))
+}
+
+fn fingerprint(text: &str) -> Value {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let (mut count, mut sum) = (0u64, 0.0f64);
+    for t in text.split(SEPARATORS).filter(|t| !t.is_empty()) {
+        match number(t) {
+            Some(x) => {
+                count += 1;
+                sum += x.abs();
+            }
+            None => {
+                for &c in t.as_bytes().iter().chain(b"\n") {
+                    h ^= c as u64;
+                    h = h.wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+        }
+    }
+    serde_json::json!({
+        "lines": text.matches('\n').count(),
+        "text_fnv1a": format!("{h:016x}"),
+        "numbers": count,
+        "abs_sum": sum,
+    })
+}
+
+/// The same words in the same order and the same numbers to 1e-6 (or 1e-9 of the
+/// file's largest).
+fn same_text(name: &str, want: &str, got: &str) {
+    let split = |s: &str| -> Vec<String> {
+        s.split(SEPARATORS)
+            .filter(|t| !t.is_empty())
+            .map(String::from)
+            .collect()
+    };
+    let (a, b) = (split(want), split(got));
+    assert_eq!(
+        a.len(),
+        b.len(),
+        "{name}: {} tokens against {}",
+        b.len(),
+        a.len()
+    );
+    let largest = a
+        .iter()
+        .filter_map(|t| number(t))
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        match (number(x), number(y)) {
+            (Some(p), Some(q)) => assert!(
+                (p - q).abs() <= 1e-6 * p.abs().max(q.abs()) + 1e-9 * largest,
+                "{name}: token {k}: {y} against {x}"
+            ),
+            _ => assert_eq!(x, y, "{name}: token {k}"),
+        }
+    }
 }

@@ -1,0 +1,331 @@
+//! `seaload::pipeline` as a library: the barge through every stage to the checked decks
+//! in memory, a stop after a given stage, the cache (a hit reproduces the solve's
+//! outputs, a corrupt entry is a warning and a new solve), cancellation, the
+//! configuration's errors with their positions, and the M + A∞ check of the time domain.
+
+use seaload::pipeline::{
+    Cache, ConfigSource, DirCache, ErrorKind, Job, MemorySink, NoCache, NullSink, Pipeline,
+    Reporter, RunConfig, RunContext, Silent, Stage, Status, Warning,
+};
+
+/// The barge with few panels and frequencies and 20 s of simulation (as tests/run_cli.rs).
+const SMALL: &str = r#"[model]
+fixture = "barge"
+
+[hydro]
+omega = { min = 0.2, max = 1.8, count = 8 }
+panels = 300
+
+[sea]
+hs = 6.0
+tp = 10.0
+components = 40
+
+[simulation]
+duration = 20.0
+dt = 0.1
+"#;
+
+fn job(text: &str) -> Job {
+    let source = ConfigSource {
+        name: "small.toml".into(),
+        text: text.into(),
+        base: ".".into(),
+    };
+    let config = RunConfig::parse(text, "small.toml").unwrap();
+    Job::new(config, &source, RunContext::default()).unwrap()
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("seaload-pipeline-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Counts the stages and keeps the warnings.
+#[derive(Default)]
+struct Recorder {
+    started: Vec<(Stage, usize, usize)>,
+    finished: Vec<Stage>,
+    warnings: Vec<Warning>,
+    progress_calls: usize,
+    cancel_after: Option<Stage>,
+}
+
+impl Reporter for Recorder {
+    fn stage_started(&mut self, stage: Stage, index: usize, total: usize, _what: &str) {
+        self.started.push((stage, index, total));
+    }
+    fn progress(&mut self, _stage: Stage, _p: &seaload::pipeline::Progress) {
+        self.progress_calls += 1;
+    }
+    fn stage_finished(&mut self, stage: Stage, _line: &str, _seconds: f64) {
+        self.finished.push(stage);
+    }
+    fn warning(&mut self, w: &Warning) {
+        self.warnings.push(w.clone());
+    }
+    fn cancelled(&mut self) -> bool {
+        self.cancel_after
+            .is_some_and(|s| self.finished.last() == Some(&s))
+    }
+}
+
+#[test]
+fn the_barge_runs_to_its_checked_decks_in_memory() {
+    let job = job(SMALL);
+    let mut pipeline = Pipeline::new(MemorySink::default()).with_cache(NoCache);
+    let mut rec = Recorder::default();
+    let out = pipeline.run(&job, Stage::Check, &mut rec).unwrap();
+    // every stage up to the check, in order, numbered 1..=9 of 9
+    let order: Vec<Stage> = rec.started.iter().map(|s| s.0).collect();
+    assert_eq!(order, Stage::ALL[..9].to_vec());
+    assert!(
+        rec.started
+            .iter()
+            .enumerate()
+            .all(|(i, s)| s.1 == i + 1 && s.2 == 9)
+    );
+    assert_eq!(rec.finished, order);
+    assert!(rec.progress_calls > 0, "no progress reported");
+
+    assert!(out.passed());
+    let check = out.check.as_ref().unwrap();
+    assert!(check.pass);
+    let events = out.events.as_ref().unwrap();
+    let decks = out.decks.as_ref().unwrap();
+    assert!(!events.cases.is_empty());
+    assert_eq!(decks.cases.len(), events.cases.len());
+    // both decks (bdf and inp by default) read back hold the cases written, and every
+    // case balances to 1e-6
+    assert_eq!(decks.files.len(), 2);
+    assert_eq!(check.cases.len(), 2 * events.cases.len());
+    assert_eq!(check.reports.len(), 2);
+    for c in &check.cases {
+        assert!(c.imbalance <= 1e-6 && c.max_reaction_ratio <= 1e-6, "{c:?}");
+        assert!(c.time.is_some());
+    }
+    // the summary is the typed one, complete
+    let s = &out.summary;
+    assert_eq!(s.status, Status::Complete);
+    assert_eq!(s.command, "loads");
+    assert!(s.plots.is_none() && out.plots.is_none());
+    assert_eq!(
+        s.hydro.as_ref().unwrap().frequencies,
+        out.hydro.as_ref().unwrap().results.omega.len()
+    );
+    // the files went to the sink, the summary last as the outcome's
+    let files = &pipeline.sink().files;
+    for f in [
+        "summary.json",
+        "hull.vtu",
+        "hydro-mesh.gdf",
+        "hydro.json",
+        "transfer.bin",
+        "transfer-projection.vtu",
+        "timeseries.csv",
+        "sections.csv",
+        "loads.bdf",
+        "check.json",
+    ] {
+        assert!(files.contains_key(f), "{f} missing: {:?}", files.keys());
+    }
+    assert_eq!(files["summary.json"], s.to_bytes());
+    assert_eq!(files["loads.bdf"], decks.files[0].bytes);
+    // the barge floats level: its balance has no heel
+    assert!(out.balance.as_ref().unwrap().heel_deg.abs() < 1e-6);
+}
+
+#[test]
+fn a_run_stops_after_the_stage_asked_for() {
+    let job = job(SMALL);
+    let mut pipeline = Pipeline::new(NullSink).with_cache(NoCache);
+    let out = pipeline.run(&job, Stage::Mesh, &mut Silent).unwrap();
+    assert!(out.ship.is_some() && out.balance.is_some() && out.mesh.is_some());
+    assert!(out.hydro.is_none() && out.timedomain.is_none() && out.check.is_none());
+    assert_eq!(out.summary.command, "until:mesh");
+    assert_eq!(out.summary.status, Status::Complete);
+    assert!(out.summary.mesh.is_some() && out.summary.hydro.is_none());
+}
+
+#[test]
+fn a_cancelled_run_names_its_stage_and_leaves_a_summary() {
+    let job = job(SMALL);
+    let mut pipeline = Pipeline::new(MemorySink::default()).with_cache(NoCache);
+    let mut rec = Recorder {
+        cancel_after: Some(Stage::Balance),
+        ..Recorder::default()
+    };
+    let e = pipeline.run(&job, Stage::Check, &mut rec).unwrap_err();
+    assert_eq!(e.stage, Stage::Mesh);
+    assert!(matches!(e.kind, ErrorKind::Cancelled), "{e}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&pipeline.sink().files["summary.json"]).unwrap();
+    assert_eq!(summary["status"]["failed_stage"], "mesh");
+    assert!(summary["balance"].is_object() && summary.get("mesh").is_none());
+}
+
+#[test]
+fn the_cache_reproduces_the_solve_and_a_corrupt_entry_is_solved_again() {
+    let dir = temp_dir("cache");
+    let cache_dir = dir.join("cache");
+    let job = job(SMALL);
+    let run = |cache: DirCache| {
+        let mut p = Pipeline::new(MemorySink::default()).with_cache(cache);
+        let mut rec = Recorder::default();
+        let out = p.run(&job, Stage::Transfer, &mut rec).unwrap();
+        (out, p.into_sink().files, rec.warnings)
+    };
+    let (first, files1, _) = run(DirCache::new(&cache_dir));
+    assert!(!first.hydro.as_ref().unwrap().from_cache);
+    let (second, files2, warnings2) = run(DirCache::new(&cache_dir));
+    assert!(second.hydro.as_ref().unwrap().from_cache);
+    assert!(warnings2.iter().all(|w| w.kind != "cache_corrupt"));
+    // a hit writes the same files as the solve (the f32 transfer file from the f64
+    // cache entry), apart from the summary (cache hit flags, timings)
+    for (name, bytes) in &files1 {
+        if name != "summary.json" {
+            assert!(
+                files2.get(name) == Some(bytes),
+                "{name} differs on a cache hit"
+            );
+        }
+    }
+    let s1 = first.summary.transfer.as_ref().unwrap();
+    let s2 = second.summary.transfer.as_ref().unwrap();
+    assert_eq!(s1.core, s2.core);
+    assert!(!s1.cache.hit && s2.cache.hit);
+
+    // flip a byte of the database: the entry no longer matches its checksum
+    let key = &first.hydro.as_ref().unwrap().cache_key;
+    let path = cache_dir.join(key);
+    let mut bytes = std::fs::read(&path).unwrap();
+    let i = bytes.len() / 2;
+    bytes[i] ^= 0x01;
+    std::fs::write(&path, &bytes).unwrap();
+    let cache = DirCache::new(&cache_dir);
+    assert!(matches!(
+        cache.load(key),
+        seaload::pipeline::Lookup::Corrupt(_)
+    ));
+    let (third, files3, warnings3) = run(cache);
+    assert!(!third.hydro.as_ref().unwrap().from_cache);
+    assert!(
+        warnings3
+            .iter()
+            .any(|w| w.kind == "cache_corrupt" && w.stage == Stage::Hydro),
+        "{warnings3:?}"
+    );
+    // the same database again (to round-off: the threads' shares of a solve's sums vary)
+    close_json(&files1["hydro.json"], &files3["hydro.json"], 1e-9);
+    // and the new solve repaired the entry
+    assert!(matches!(
+        DirCache::new(&cache_dir).load(key),
+        seaload::pipeline::Lookup::Hit(_)
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn configuration_problems_are_all_reported_with_their_positions() {
+    let text = "[sea]\nkind = \"jonswap\"\nhs = -1.0\n\n[hydro]\npanels = 0\n";
+    let config = RunConfig::parse(text, "bad.toml").unwrap();
+    let source = ConfigSource {
+        name: "bad.toml".into(),
+        text: text.into(),
+        base: ".".into(),
+    };
+    let e = Job::new(config, &source, RunContext::default()).unwrap_err();
+    let keys: Vec<&str> = e.problems.iter().map(|p| p.key.as_str()).collect();
+    assert_eq!(keys, ["sea.hs", "hydro.panels"], "{e}");
+    assert_eq!(e.problems[0].position, Some((3, 6)));
+    assert_eq!(e.problems[1].position, Some((6, 10)));
+    // a closed choice is an enum: a wrong word is refused at parse time, at its value
+    let e = RunConfig::parse("[sea]\nkind = \"jonswapp\"\n", "bad.toml").unwrap_err();
+    assert_eq!(e.problems[0].key, "sea.kind");
+    assert_eq!(e.problems[0].position, Some((2, 8)));
+    // a deck that is not there is refused before anything runs, at model.path
+    let text = "[model]\npath = \"/no/such/ship.bdf\"\n";
+    let config = RunConfig::parse(text, "bad.toml").unwrap();
+    let source = ConfigSource {
+        name: "bad.toml".into(),
+        text: text.into(),
+        base: ".".into(),
+    };
+    let e = Job::new(config, &source, RunContext::default()).unwrap_err();
+    assert_eq!(e.problems[0].key, "model.path");
+    assert_eq!(e.problems[0].position, Some((2, 8)));
+    assert!(e.to_string().contains("no such file"), "{e}");
+}
+
+#[test]
+fn a_singular_rigid_body_system_is_refused_naming_its_dofs() {
+    use nalgebra::Matrix6;
+    use seaload::timedomain::{TimeDomainError, check_mass_matrix};
+    let mut m = Matrix6::from_diagonal(&nalgebra::Vector6::new(1e6, 1e6, 1e6, 1e8, 1e9, 1e9));
+    assert!(check_mass_matrix(&m).is_ok());
+    // no pitch inertia and no added inertia in pitch: singular along pitch
+    m[(4, 4)] = 0.0;
+    match check_mass_matrix(&m) {
+        Err(TimeDomainError::MassMatrix { what, dofs, .. }) => {
+            assert_eq!(what, "singular");
+            assert_eq!(dofs, "pitch");
+        }
+        other => panic!("{other:?}"),
+    }
+    // a negative heave mass: indefinite along heave
+    m[(4, 4)] = 1e9;
+    m[(2, 2)] = -1e3;
+    match check_mass_matrix(&m) {
+        Err(TimeDomainError::MassMatrix { what, dofs, .. }) => {
+            assert_eq!(what, "indefinite");
+            assert_eq!(dofs, "heave");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Two JSON files with the same structure and strings and numbers within `rel` of the
+/// file's largest magnitude.
+fn close_json(a: &[u8], b: &[u8], rel: f64) {
+    use serde_json::Value;
+    fn largest(v: &Value) -> f64 {
+        match v {
+            Value::Number(n) => n.as_f64().unwrap_or(0.0).abs(),
+            Value::Array(a) => a.iter().map(largest).fold(0.0, f64::max),
+            Value::Object(o) => o.values().map(largest).fold(0.0, f64::max),
+            _ => 0.0,
+        }
+    }
+    fn walk(x: &Value, y: &Value, tol: f64, path: &str) {
+        match (x, y) {
+            (Value::Number(p), Value::Number(q)) => {
+                let (p, q) = (p.as_f64().unwrap(), q.as_f64().unwrap());
+                assert!((p - q).abs() <= tol, "{path}: {p} against {q}");
+            }
+            (Value::Array(p), Value::Array(q)) => {
+                assert_eq!(p.len(), q.len(), "{path}");
+                for (i, (p, q)) in p.iter().zip(q).enumerate() {
+                    walk(p, q, tol, &format!("{path}[{i}]"));
+                }
+            }
+            (Value::Object(p), Value::Object(q)) => {
+                assert_eq!(
+                    p.keys().collect::<Vec<_>>(),
+                    q.keys().collect::<Vec<_>>(),
+                    "{path}"
+                );
+                for (k, v) in p {
+                    walk(v, &q[k], tol, &format!("{path}.{k}"));
+                }
+            }
+            _ => assert_eq!(x, y, "{path}"),
+        }
+    }
+    let (x, y): (Value, Value) = (
+        serde_json::from_slice(a).unwrap(),
+        serde_json::from_slice(b).unwrap(),
+    );
+    walk(&x, &y, rel * largest(&x), "");
+}
