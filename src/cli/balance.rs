@@ -4,7 +4,7 @@
 use std::io::Write;
 
 use super::hull::{parse_selection, warning_line};
-use super::{Cli, CliError, DeckArgs, Exit, write_json};
+use super::{Cli, CliError, DeckArgs, Exit, WaterArgs, write_json};
 use seaload::hull::HullOptions;
 use seaload::hydrostatics::{BalanceError, BalanceOptions, balance};
 
@@ -17,12 +17,8 @@ pub struct BalanceArgs {
     /// `seaload hull`.
     #[arg(long, value_name = "SEL", default_value = "auto")]
     select: String,
-    /// Water density (kg/m³).
-    #[arg(long, value_name = "KG_M3", default_value_t = 1025.0)]
-    rho: f64,
-    /// Acceleration of gravity (m/s²).
-    #[arg(long, value_name = "M_S2", default_value_t = 9.81)]
-    g: f64,
+    #[command(flatten)]
+    water: WaterArgs,
     /// Newton iterations at most.
     #[arg(long, value_name = "N", default_value_t = 50)]
     max_iterations: usize,
@@ -35,13 +31,7 @@ pub struct BalanceArgs {
 pub fn run(args: &BalanceArgs, cli: &Cli) -> Result<Exit, CliError> {
     let selection =
         parse_selection(&args.select).map_err(|e| CliError::input(format!("error: {e}")))?;
-    for (flag, value) in [("--rho", args.rho), ("--g", args.g)] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(CliError::input(format!(
-                "error: {flag} {value}: must be a positive number"
-            )));
-        }
-    }
+    args.water.check()?;
     if args.max_iterations == 0 {
         return Err(CliError::input(
             "error: --max-iterations must be at least 1",
@@ -54,8 +44,8 @@ pub fn run(args: &BalanceArgs, cli: &Cli) -> Result<Exit, CliError> {
     })?;
     let (hull, mass, surface) = (&ship.hull, &ship.mass, &ship.surface);
     let options = BalanceOptions {
-        rho_water_kg_m3: args.rho,
-        g_m_s2: args.g,
+        rho_water_kg_m3: args.water.rho,
+        g_m_s2: args.water.g,
         max_iterations: args.max_iterations,
         ..BalanceOptions::default()
     };
@@ -109,8 +99,8 @@ pub fn run(args: &BalanceArgs, cli: &Cli) -> Result<Exit, CliError> {
         writeln!(
             out,
             "{file}: still-water balance (rho {} kg/m3, g {} m/s2; outer shell {} elements, {})",
-            args.rho,
-            args.g,
+            args.water.rho,
+            args.water.g,
             hull.faces.len(),
             if hull.closed { "closed" } else { "open" }
         )?;

@@ -6,7 +6,7 @@
 //! builds the [`Job`]; [`run`] reads, floats, meshes, solves and writes.
 
 use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::Point3;
 
@@ -113,18 +113,6 @@ fn prepare_model(
     })
 }
 
-fn lid_sibling(path: &Path) -> PathBuf {
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let ext = path
-        .extension()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!("{stem}_lid.{ext}"))
-}
-
 fn prepare_mesh(path: &Path, job: &Job) -> Result<Prepared, CliError> {
     let name = path.display().to_string();
     let mut mesh = read_mesh(path).map_err(|e| CliError::input(format!("error: {e}")))?;
@@ -132,7 +120,7 @@ fn prepare_mesh(path: &Path, job: &Job) -> Result<Prepared, CliError> {
     if !job.lid {
         mesh.lid_panels.clear();
     } else {
-        let sibling = lid_sibling(path);
+        let sibling = super::side_path(path, "lid");
         if mesh.lid_panels.is_empty() && sibling.is_file() {
             let lid = read_mesh(&sibling).map_err(|e| CliError::input(format!("error: {e}")))?;
             if lid.symmetric_y != mesh.symmetric_y {

@@ -7,7 +7,10 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::hull::{parse_selection, warning_line};
-use super::{Cli, CliError, DeckArgs, Exit, FileWriter, write_all_atomically, write_json};
+use super::{
+    Cli, CliError, DeckArgs, Exit, FileWriter, WaterArgs, side_path, write_all_atomically,
+    write_json,
+};
 use seaload::hull::HullOptions;
 use seaload::hydromesh::{
     MeshFormat, MeshOptions, MeshQuality, PanelSize, Symmetry, build_mesh, write_mesh,
@@ -63,12 +66,8 @@ pub struct MeshArgs {
     /// The outer shell: `auto`, `pid:1,2,5-9` or `set:NAME`, as for `seaload hull`.
     #[arg(long, value_name = "SEL", default_value = "auto")]
     select: String,
-    /// Water density (kg/m³) for the balance.
-    #[arg(long, value_name = "KG_M3", default_value_t = 1025.0)]
-    rho: f64,
-    /// Acceleration of gravity (m/s²), for the balance, the ω rule and GDF's GRAV.
-    #[arg(long, value_name = "M_S2", default_value_t = 9.81)]
-    g: f64,
+    #[command(flatten)]
+    water: WaterArgs,
     /// Print the figures as JSON (SI units) on stdout.
     #[arg(long)]
     json: bool,
@@ -89,19 +88,6 @@ struct MeshJson<'a> {
 enum Out {
     File(MeshFormat),
     Vtu,
-}
-
-/// `FILE_<what>.EXT` next to `path`.
-fn side_path(path: &Path, what: &str) -> PathBuf {
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let ext = path
-        .extension()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!("{stem}_{what}.{ext}"))
 }
 
 fn same_file(a: &Path, b: &Path) -> bool {
@@ -153,19 +139,13 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
     }
     let selection =
         parse_selection(&args.select).map_err(|e| CliError::input(format!("error: {e}")))?;
-    for (flag, value) in [("--rho", args.rho), ("--g", args.g)] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(CliError::input(format!(
-                "error: {flag} {value}: must be a positive number"
-            )));
-        }
-    }
+    args.water.check()?;
     let size = match (args.panels, args.omega_max) {
         (Some(0), _) => return Err(CliError::input("error: --panels must be at least 1")),
         (Some(n), _) => PanelSize::Panels(n),
         (None, Some(w)) if w.is_finite() && w > 0.0 => PanelSize::OmegaMax {
             omega_rad_s: w,
-            g_m_s2: args.g,
+            g_m_s2: args.water.g,
         },
         (None, Some(w)) => {
             return Err(CliError::input(format!(
@@ -213,7 +193,7 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
             writeln!(err, "warning: outer shell: {line}")?;
         }
     }
-    let balanced = ship.balance(args.rho, args.g).map_err(|e| {
+    let balanced = ship.balance(args.water.rho, args.water.g).map_err(|e| {
         let exit = match e.kind {
             seaload::pipeline::ErrorKind::Balance(BalanceError::BadInput { .. }) => Exit::BadInput,
             _ => Exit::CheckFailed,
@@ -251,14 +231,20 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
             let (title, mesh) = (&title, &result.mesh);
             files.push((
                 &args.output,
-                Box::new(move |mut w| write_mesh(mesh, format, title, args.g, &mut w)),
+                Box::new(move |mut w| write_mesh(mesh, format, title, args.water.g, &mut w)),
             ));
             if let Some(lp) = &lid_file {
                 let lid = result.mesh.lid_only();
                 files.push((
                     lp,
                     Box::new(move |mut w| {
-                        write_mesh(&lid, format, &format!("{title} (lid)"), args.g, &mut w)
+                        write_mesh(
+                            &lid,
+                            format,
+                            &format!("{title} (lid)"),
+                            args.water.g,
+                            &mut w,
+                        )
                     }),
                 ));
             }
@@ -271,7 +257,7 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
                             &dry,
                             format,
                             &format!("{title} (above the waterline)"),
-                            args.g,
+                            args.water.g,
                             &mut w,
                         )
                     }),

@@ -289,6 +289,44 @@ impl DeckArgs {
     }
 }
 
+/// `--rho` and `--g`: the water and gravity of a command that floats the ship.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct WaterArgs {
+    /// Water density (kg/m³).
+    #[arg(long, value_name = "KG_M3", default_value_t = 1025.0)]
+    pub rho: f64,
+    /// Acceleration of gravity (m/s²).
+    #[arg(long, value_name = "M_S2", default_value_t = 9.81)]
+    pub g: f64,
+}
+
+impl WaterArgs {
+    /// Both positive and finite.
+    pub fn check(&self) -> Result<(), CliError> {
+        for (flag, value) in [("--rho", self.rho), ("--g", self.g)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(CliError::input(format!(
+                    "error: {flag} {value}: must be a positive number"
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `FILE_<what>.EXT` next to `path` (a mesh's lid, its dry part).
+pub fn side_path(path: &std::path::Path, what: &str) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = path
+        .extension()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!("{stem}_{what}.{ext}"))
+}
+
 impl DeckArgs {
     /// Reads the deck and makes the ship of its outer shell (`hull_options`) and masses.
     pub fn ship(

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Point3;
 
 use super::super::hull::parse_selection;
-use super::super::{CliError, DeckArgs};
+use super::super::{CliError, DeckArgs, WaterArgs};
 use seaload::bem::solve::LinearSolver;
 use seaload::bem::wamit;
 use seaload::hull::Selection;
@@ -42,12 +42,8 @@ pub struct HydroArgs {
         allow_hyphen_values = true
     )]
     heading: String,
-    /// Water density (kg/m³).
-    #[arg(long, value_name = "KG_M3", default_value_t = 1025.0)]
-    rho: f64,
-    /// Acceleration of gravity (m/s²).
-    #[arg(long, value_name = "M_S2", default_value_t = 9.81)]
-    g: f64,
+    #[command(flatten)]
+    water: WaterArgs,
     /// Water depth (m) or `infinite` (the default). The body must lie above the sea bed;
     /// with a depth, --omega 0 is not available.
     #[arg(long, value_name = "M")]
@@ -239,11 +235,7 @@ fn same_file(a: &Path, b: &Path) -> bool {
 }
 
 pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
-    for (flag, value) in [("--rho", args.rho), ("--g", args.g)] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(bad(flag, &value.to_string(), "must be a positive number"));
-        }
-    }
+    args.water.check()?;
     let omegas = parse_list("--omega", &args.omega)?;
     if let Some(w) = omegas.iter().find(|w| **w < 0.0) {
         return Err(bad(
@@ -308,7 +300,7 @@ pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
                 (Some(n), _) => PanelSize::Panels(n),
                 (None, Some(w)) if w.is_finite() && w > 0.0 => PanelSize::OmegaMax {
                     omega_rad_s: w,
-                    g_m_s2: args.g,
+                    g_m_s2: args.water.g,
                 },
                 (None, Some(w)) => {
                     return Err(bad(
@@ -319,7 +311,7 @@ pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
                 }
                 (None, None) if w_max > 0.0 => PanelSize::OmegaMax {
                     omega_rad_s: w_max,
-                    g_m_s2: args.g,
+                    g_m_s2: args.water.g,
                 },
                 (None, None) => PanelSize::Panels(2000),
             };
@@ -384,8 +376,8 @@ pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         source,
         omegas,
         headings_deg,
-        rho: args.rho,
-        g: args.g,
+        rho: args.water.rho,
+        g: args.water.g,
         rotation_center,
         depth,
         lid,
