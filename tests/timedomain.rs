@@ -142,6 +142,35 @@ fn crossing_period(ts: &TimeSeries, dof: usize) -> f64 {
     (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64
 }
 
+/// A time step far beyond RK4's stability limit (ω dt ≈ 4.5 for heave, the limit is
+/// 2.8): the heave grows by about 13 per step, and the run stops with `Diverged` naming
+/// the time and the motion instead of writing NaN for the rest of it.
+#[test]
+fn a_diverging_run_stops_with_a_typed_error() {
+    let (ship, c) = synthetic_ship();
+    let m6 = ship.mass_matrix();
+    let bx = Box6::new(L, B, T, &m6, &c, 0.02);
+    let hydro = bx.hydro(&ship.cg_rest_earth, &c, &[PI]);
+    let mut p = linear_params(300.0);
+    p.dt_s = 3.0;
+    p.initial_motion[2] = 0.3;
+    match simulate(&ship, &hydro, &calm(), None, &p, &mut |_| {}) {
+        Err(e @ seaload::timedomain::TimeDomainError::Diverged { .. }) => {
+            assert!(e.is_divergence());
+            let seaload::timedomain::TimeDomainError::Diverged { t_s, what } = &e else {
+                unreachable!()
+            };
+            assert!(*t_s > 0.0 && *t_s < 300.0, "{e}");
+            assert!(what.contains('='), "{e}");
+        }
+        other => panic!("expected a divergence, got {other:?}"),
+    }
+    // the same system with a stable step runs to the end
+    p.dt_s = 0.1;
+    p.duration_s = 20.0;
+    assert!(simulate(&ship, &hydro, &calm(), None, &p, &mut |_| {}).is_ok());
+}
+
 #[test]
 fn free_decay_periods_equal_the_natural_periods() {
     let (ship, c) = synthetic_ship();

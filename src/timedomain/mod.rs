@@ -102,8 +102,8 @@ pub enum TimeDomainError {
     #[error(transparent)]
     Radiation(#[from] crate::radiation::RadiationError),
     /// The motion blew up: a state became NaN or infinite, or a motion left every
-    /// physical bound (a heave of more than 100 ship lengths, a rotation of more than 10
-    /// turns), so that the rest of the run would be meaningless.
+    /// physical bound (a translation of more than 1000 km, an Euler angle of more than 10
+    /// turns), so that the rest of the run would be meaningless. The run stops there.
     #[error(
         "the simulation diverged at t = {t_s} s: {what} (time step too long for the system, \
          or a sea or a mass that the linear model cannot carry)"

@@ -515,6 +515,31 @@ fn still_water(
     f
 }
 
+/// Largest translation (m) and Euler angle (rad) a run may reach before it counts as
+/// diverged: far past anything physical, so that only a blow-up trips them.
+const DIVERGED_TRANSLATION_M: f64 = 1e6;
+const DIVERGED_ANGLE_RAD: f64 = 20.0 * std::f64::consts::PI;
+
+/// Why the state `y` (motions first) is no longer a motion: a value that is not finite,
+/// or a translation or angle past [`DIVERGED_TRANSLATION_M`] / [`DIVERGED_ANGLE_RAD`].
+fn diverged(y: &[f64]) -> Option<String> {
+    const NAMES: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+    if let Some(i) = y.iter().position(|x| !x.is_finite()) {
+        return Some(match NAMES.get(i) {
+            Some(name) => format!("{name} = {}", y[i]),
+            None => format!("state {i} (a velocity or a radiation state) = {}", y[i]),
+        });
+    }
+    (0..6).find_map(|d| {
+        let (limit, unit) = if d < 3 {
+            (DIVERGED_TRANSLATION_M, "m")
+        } else {
+            (DIVERGED_ANGLE_RAD, "rad")
+        };
+        (y[d].abs() > limit).then(|| format!("{} = {:.3e} {unit}", NAMES[d], y[d]))
+    })
+}
+
 /// Checks that `m` (the rigid-body mass matrix plus A∞, at rest) can be solved for the
 /// accelerations: the symmetric part positive definite, its smallest eigenvalue above
 /// 1e-10 of the largest.
@@ -820,6 +845,9 @@ pub fn simulate(
         rhs.eval(te, Stage::End, &tmp, &reference, &mut k4, None);
         for i in 0..n {
             y[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+        if let Some(what) = diverged(&y) {
+            return Err(TimeDomainError::Diverged { t_s: te, what });
         }
         if let Some(c) = &mut rhs.rad.conv {
             c.push(&nu_of(&y));
