@@ -230,6 +230,10 @@ fn wrap_heading(heading: f64, grid: &[f64]) -> f64 {
     let tau = std::f64::consts::TAU;
     let lo = grid[0];
     let mut h = heading;
+    // far away in turns: one remainder first (a loop of turns would not end for 1e20)
+    if (h - lo).abs() > 100.0 * tau {
+        h = lo + (h - lo).rem_euclid(tau);
+    }
     while h < lo - 1e-12 {
         h += tau;
     }
@@ -237,4 +241,24 @@ fn wrap_heading(heading: f64, grid: &[f64]) -> f64 {
         h -= tau;
     }
     h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap_heading;
+    use std::f64::consts::{PI, TAU};
+
+    #[test]
+    fn headings_wrap_into_the_grid_and_far_ones_do_not_hang() {
+        let grid = [PI];
+        assert_eq!(wrap_heading(PI, &grid), PI);
+        assert_eq!(wrap_heading(-PI, &grid), PI);
+        assert_eq!(wrap_heading(3.0 * PI, &grid), PI);
+        // 1e20 rad: adding 2π no longer changes it, the old loop never ended
+        let h = wrap_heading(1e20, &grid);
+        assert!((PI - 1e-12..PI + TAU).contains(&h), "{h}");
+        let h = wrap_heading(-1e300, &grid);
+        assert!((PI - 1e-12..PI + TAU).contains(&h), "{h}");
+        assert!(wrap_heading(f64::INFINITY, &grid).is_nan());
+    }
 }
