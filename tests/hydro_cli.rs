@@ -320,3 +320,50 @@ fn bad_flags_exit_2_naming_flag_and_value() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such.gdf"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--threads 2000` starts no more threads than the machine has cores: the solve
+/// finishes and gives the database of the default (it ran for ever before).
+#[test]
+fn many_more_threads_than_cores_are_not_started() {
+    let dir = temp_dir("threads");
+    let gdf = dir.join("hemi.gdf");
+    hemisphere_gdf(&gdf, 4, 8);
+    let solve = |threads: Option<&str>| {
+        let mut args = vec!["--no-progress", "--quiet"];
+        if let Some(t) = threads {
+            args.extend(["--threads", t]);
+        }
+        args.extend([
+            "hydro",
+            "--mesh",
+            gdf.to_str().unwrap(),
+            "--omega",
+            "0.8",
+            "--json",
+        ]);
+        let out = run(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["added_mass"].clone()
+    };
+    fn numbers(v: &serde_json::Value, out: &mut Vec<f64>) {
+        match v {
+            serde_json::Value::Number(n) => out.push(n.as_f64().unwrap()),
+            serde_json::Value::Array(a) => a.iter().for_each(|x| numbers(x, out)),
+            _ => {}
+        }
+    }
+    let (mut many, mut default) = (Vec::new(), Vec::new());
+    numbers(&solve(Some("2000")), &mut many);
+    numbers(&solve(None), &mut default);
+    assert!(!many.is_empty() && many.len() == default.len());
+    let scale = default.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for (a, b) in many.iter().zip(&default) {
+        assert!((a - b).abs() <= 1e-12 * scale, "{a} against {b}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

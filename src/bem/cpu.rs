@@ -1,6 +1,14 @@
-//! CPU state that the dense kernels leave behind.
+//! CPU state that the dense kernels leave behind, and how many worker threads to start.
 
 use faer::Par;
+
+/// The worker threads to start for `asked` (0: one per core): never more than the
+/// machine's cores, since the work is CPU-bound; thousands of threads had made a 0.3 s
+/// solve run for ever.
+pub fn worker_threads(asked: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if asked == 0 { cores } else { asked.min(cores) }
+}
 
 /// Clears the upper halves of the vector registers of every thread that may have run
 /// faer's kernels, when dropped.

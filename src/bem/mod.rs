@@ -24,7 +24,7 @@
 
 pub mod assembly;
 pub mod checks;
-mod cpu;
+pub mod cpu;
 pub mod database;
 pub mod field;
 pub mod gmres;

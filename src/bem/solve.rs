@@ -382,7 +382,7 @@ pub fn solve(
     }
     let mut pool = rayon::ThreadPoolBuilder::new();
     if options.threads > 0 {
-        pool = pool.num_threads(options.threads);
+        pool = pool.num_threads(crate::bem::cpu::worker_threads(options.threads));
     }
     let pool = pool
         .build()

@@ -111,7 +111,7 @@ pub struct Cli {
     /// Do not show progress bars.
     #[arg(long, global = true)]
     pub no_progress: bool,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores; more than the cores are not started).
     #[arg(long, global = true, value_name = "N")]
     pub threads: Option<usize>,
     /// More detail (repeat for more).
@@ -194,7 +194,7 @@ pub fn run() -> Result<Exit, CliError> {
     };
     if let Some(n) = cli.threads {
         rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
+            .num_threads(seaload::bem::cpu::worker_threads(n))
             .build_global()
             .map_err(|e| CliError::input(format!("error: --threads: {e}")))?;
     }

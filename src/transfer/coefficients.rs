@@ -346,7 +346,7 @@ pub fn transfer(
     }
     let mut pool = rayon::ThreadPoolBuilder::new();
     if options.threads > 0 {
-        pool = pool.num_threads(options.threads);
+        pool = pool.num_threads(crate::bem::cpu::worker_threads(options.threads));
     }
     let pool = pool
         .build()
