@@ -245,6 +245,19 @@ fn configuration_problems_are_all_reported_with_their_positions() {
     let e = RunConfig::parse("[sea]\nkind = \"jonswapp\"\n", "bad.toml").unwrap_err();
     assert_eq!(e.problems[0].key, "sea.kind");
     assert_eq!(e.problems[0].position, Some((2, 8)));
+    // a sea heading the database does not hold is refused at the sea's key (it was
+    // taken at the nearest database heading before)
+    let text = "[sea]\nheading_deg = 0.0\n";
+    let config = RunConfig::parse(text, "bad.toml").unwrap();
+    let source = ConfigSource {
+        name: "bad.toml".into(),
+        text: text.into(),
+        base: ".".into(),
+    };
+    let e = Job::new(config, &source, RunContext::default()).unwrap_err();
+    assert_eq!(e.problems[0].key, "sea.heading_deg", "{e}");
+    assert_eq!(e.problems[0].position, Some((2, 15)));
+    assert!(e.to_string().contains("[180.0]"), "{e}");
     // a deck that is not there is refused before anything runs, at model.path
     let text = "[model]\npath = \"/no/such/ship.bdf\"\n";
     let config = RunConfig::parse(text, "bad.toml").unwrap();

@@ -171,6 +171,36 @@ fn a_diverging_run_stops_with_a_typed_error() {
     assert!(simulate(&ship, &hydro, &calm(), None, &p, &mut |_| {}).is_ok());
 }
 
+/// A sea whose heading the database does not cover is refused, naming both: the
+/// database of head seas (180°) was used for following seas (0°) before.
+#[test]
+fn a_heading_outside_the_database_is_refused() {
+    let (ship, c) = synthetic_ship();
+    let m6 = ship.mass_matrix();
+    let bx = Box6::new(L, B, T, &m6, &c, 0.02);
+    let hydro = bx.hydro(&ship.cg_rest_earth, &c, &[PI]);
+    let p = linear_params(5.0);
+    let field = |heading: f64| {
+        WaveField::new(
+            regular(1.0, 8.0, heading, 0.0).unwrap().components,
+            Water::default(),
+        )
+    };
+    match simulate(&ship, &hydro, &field(0.0), None, &p, &mut |_| {}) {
+        Err(seaload::timedomain::TimeDomainError::HeadingOutsideDatabase {
+            heading_deg,
+            headings_deg,
+        }) => {
+            assert_eq!(heading_deg, 0.0);
+            assert_eq!(headings_deg, vec![180.0]);
+        }
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+    // 180° and -180° are the database's heading
+    assert!(simulate(&ship, &hydro, &field(PI), None, &p, &mut |_| {}).is_ok());
+    assert!(simulate(&ship, &hydro, &field(-PI), None, &p, &mut |_| {}).is_ok());
+}
+
 #[test]
 fn free_decay_periods_equal_the_natural_periods() {
     let (ship, c) = synthetic_ship();

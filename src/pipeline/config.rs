@@ -1023,6 +1023,21 @@ fn validate(c: &RunConfig, set: &dyn Fn(&str) -> bool) -> Vec<(String, String)> 
                 s.heading_deg
             ),
         );
+    } else if !h.headings_deg.is_empty() && h.headings_deg.iter().all(|b| b.is_finite()) {
+        // the database is interpolated between its headings, never extrapolated
+        let mut grid: Vec<f64> = h.headings_deg.iter().map(|b| b.to_radians()).collect();
+        grid.sort_by(f64::total_cmp);
+        if !crate::waves::heading::heading_covered(s.heading_deg.to_radians(), &grid) {
+            bad(
+                pick(&["sea.heading_deg", "hydro.headings_deg"]),
+                format!(
+                    "the sea's heading {}° lies outside the database's headings {:?} (deg, \
+                     hydro.headings_deg), which are interpolated, not extrapolated: add it to \
+                     hydro.headings_deg",
+                    s.heading_deg, h.headings_deg
+                ),
+            );
+        }
     }
     if !non_negative(s.ramp) {
         bad(

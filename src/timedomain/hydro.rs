@@ -159,7 +159,7 @@ impl LinearHydro {
         heading: f64,
     ) -> [C64; 6] {
         let (iw, fw) = bracket(grid_w, omega);
-        let hb = wrap_heading(heading, grid_b);
+        let hb = crate::waves::heading::wrap_heading(heading, grid_b);
         let (ib, fb) = bracket(grid_b, hb);
         let mut out = [C64::new(0.0, 0.0); 6];
         for d in 0..6 {
@@ -223,42 +223,4 @@ pub(crate) fn bracket(grid: &[f64], x: f64) -> (usize, f64) {
     }
     let i = grid.partition_point(|&g| g <= x) - 1;
     (i, (x - grid[i]) / (grid[i + 1] - grid[i]))
-}
-
-/// `heading` shifted by multiples of 2π into the range of `grid` when possible.
-fn wrap_heading(heading: f64, grid: &[f64]) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let lo = grid[0];
-    let mut h = heading;
-    // far away in turns: one remainder first (a loop of turns would not end for 1e20)
-    if (h - lo).abs() > 100.0 * tau {
-        h = lo + (h - lo).rem_euclid(tau);
-    }
-    while h < lo - 1e-12 {
-        h += tau;
-    }
-    while h - tau >= lo - 1e-12 {
-        h -= tau;
-    }
-    h
-}
-
-#[cfg(test)]
-mod tests {
-    use super::wrap_heading;
-    use std::f64::consts::{PI, TAU};
-
-    #[test]
-    fn headings_wrap_into_the_grid_and_far_ones_do_not_hang() {
-        let grid = [PI];
-        assert_eq!(wrap_heading(PI, &grid), PI);
-        assert_eq!(wrap_heading(-PI, &grid), PI);
-        assert_eq!(wrap_heading(3.0 * PI, &grid), PI);
-        // 1e20 rad: adding 2π no longer changes it, the old loop never ended
-        let h = wrap_heading(1e20, &grid);
-        assert!((PI - 1e-12..PI + TAU).contains(&h), "{h}");
-        let h = wrap_heading(-1e300, &grid);
-        assert!((PI - 1e-12..PI + TAU).contains(&h), "{h}");
-        assert!(wrap_heading(f64::INFINITY, &grid).is_nan());
-    }
 }

@@ -114,6 +114,18 @@ pub enum TimeDomainError {
         /// What went wrong (`heave = NaN`, `roll = 1.2e4 rad`).
         what: String,
     },
+    /// A wave's heading lies outside the database's headings (which are interpolated,
+    /// never extrapolated).
+    #[error(
+        "a wave heading of {heading_deg}° lies outside the database's headings {headings_deg:?} \
+         (deg): add it to the database"
+    )]
+    HeadingOutsideDatabase {
+        /// The wave's heading (deg).
+        heading_deg: f64,
+        /// The database's headings (deg, sorted).
+        headings_deg: Vec<f64>,
+    },
     /// The rigid-body system `M + A∞` cannot be solved for the accelerations.
     #[error(
         "the rigid-body system M + A∞ is {what} (smallest eigenvalue of its symmetric part \

@@ -635,6 +635,16 @@ pub fn simulate(
         rao: Vec::new(),
     };
     let need_rao = params.horizontal.contains(&Constraint::Prescribed);
+    if let Some(c) = field
+        .components()
+        .iter()
+        .find(|c| !crate::waves::heading::heading_covered(c.heading_rad, &hydro.heading_rad))
+    {
+        return Err(TimeDomainError::HeadingOutsideDatabase {
+            heading_deg: c.heading_rad.to_degrees(),
+            headings_deg: hydro.heading_rad.iter().map(|b| b.to_degrees()).collect(),
+        });
+    }
     for (j, c) in field.components().iter().enumerate() {
         let k = field.wavenumbers()[j];
         exc.c.push(Complex::from_polar(c.amplitude_m, c.phase_rad));

@@ -83,6 +83,17 @@ pub enum ReconstructError {
         /// The length expected.
         expected: usize,
     },
+    /// A wave's heading lies outside the coefficients' headings (interpolated, never
+    /// extrapolated).
+    #[error(
+        "a wave heading of {heading_deg}° lies outside the coefficients' headings {headings_deg:?} (deg)"
+    )]
+    HeadingOutside {
+        /// The wave's heading (deg).
+        heading_deg: f64,
+        /// The coefficients' headings (deg, sorted).
+        headings_deg: Vec<f64>,
+    },
     /// Frequencies not increasing, a heading repeated, a value not finite.
     #[error("{what}: {value}")]
     BadValue {
@@ -181,20 +192,6 @@ fn sorted_headings(c: &NodalCoefficients) -> Result<(Vec<f64>, Vec<usize>), Reco
     Ok((rad, order))
 }
 
-/// `heading` shifted by multiples of 2π into the range of `grid` where possible.
-fn wrap_heading(heading: f64, grid: &[f64]) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let lo = grid[0];
-    let mut h = heading;
-    while h < lo - 1e-12 {
-        h += tau;
-    }
-    while h - tau >= lo - 1e-12 {
-        h -= tau;
-    }
-    h
-}
-
 /// The nodal excitation force (N, model frame, in the order of
 /// [`NodalCoefficients::nodes`]) of the wave `terms` at time `t_s` (s), with the ramp
 /// factor `ramp` and the CG's horizontal displacement `displacement_earth_m` (m) from its
@@ -221,8 +218,17 @@ pub fn nodal_excitation(
     let nw = c.omega_rad_s.len();
     let nb = grid_b.len();
     for t in terms {
+        if !crate::waves::heading::heading_covered(t.heading_rad, &grid_b) {
+            return Err(ReconstructError::HeadingOutside {
+                heading_deg: t.heading_rad.to_degrees(),
+                headings_deg: grid_b.iter().map(|b| b.to_degrees()).collect(),
+            });
+        }
         let (iw, fw) = bracket(&c.omega_rad_s, t.omega_rad_s);
-        let (ib, fb) = bracket(&grid_b, wrap_heading(t.heading_rad, &grid_b));
+        let (ib, fb) = bracket(
+            &grid_b,
+            crate::waves::heading::wrap_heading(t.heading_rad, &grid_b),
+        );
         let w1 = (iw + 1).min(nw - 1);
         let b1 = (ib + 1).min(nb - 1);
         let phase = t.wavenumber_rad_m

@@ -12,6 +12,7 @@
 //! `k = ω²/g`, SI units.
 
 pub mod field;
+pub mod heading;
 pub mod rng;
 pub mod spectrum;
 pub mod train;
