@@ -1006,6 +1006,37 @@ fn file_errors_name_line_and_column() {
             "expected",
         ),
         ("bad.obj", "", "unknown mesh extension"),
+        // a panel given twice counted twice in every integral (3x the added mass with
+        // exit 0 for a file of triplicated panels): refused at the second one's line
+        (
+            "dup.gdf",
+            "title\n1.0 9.81\n0 0\n2\n0 0 -1\n1 0 -1\n1 1 -1\n0 1 -1\n\
+             0 0 -1 1 0 -1 1 1 -1 0 1 -1\n",
+            ":9:1: panel 2 has the corners of panel 1 (line 5)",
+        ),
+        (
+            "flat.gdf",
+            "title\n1.0 9.81\n0 0\n1\n0 0 -1\n1 0 -1\n2 0 -1\n3 0 -1\n",
+            ":5:1: panel 1 has zero area",
+        ),
+        (
+            "two.gdf",
+            "title\n1.0 9.81\n0 0\n1\n0 0 -1\n0 0 -1\n1 0 -1\n1 0 -1\n",
+            "panel 1 has fewer than three distinct corners",
+        ),
+        // a 0 among a panel's nodes had silently ended the panel list
+        (
+            "zero.dat",
+            "2 0\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n0 0 0 0\n1 2 3 4\n1 2 0 4\n0 0 0 0\n",
+            ":8:5: node 0 in a panel",
+        ),
+        (
+            "dup.stl",
+            "solid hull\n facet normal 0 0 1\n outer loop\n vertex 0 0 0\n vertex 1 0 0\n \
+             vertex 0 1 0\n endloop\n endfacet\n facet normal 0 0 1\n outer loop\n \
+             vertex 1 0 0\n vertex 0 1 0\n vertex 0 0 0\n endloop\n endfacet\nendsolid\n",
+            "panel 2 has the corners of panel 1",
+        ),
     ];
     for (name, text, want) in cases {
         let p = tmp(name);

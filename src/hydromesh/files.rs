@@ -337,6 +337,72 @@ impl Welder {
     }
 }
 
+/// Panels as read, each with the line and column (1-based) it starts at, checked by
+/// [`PanelList::finish`]: a panel with fewer than three distinct corners, one of zero area
+/// or one that repeats another's corners is an error at its line (a duplicated panel
+/// counts twice in every integral: twice the added mass, silently).
+#[derive(Default)]
+struct PanelList {
+    panels: Vec<[u32; 4]>,
+    lines: Vec<(usize, usize)>,
+}
+
+impl PanelList {
+    /// Adds the panel of corners `c` read from `at` (line, column).
+    fn push(&mut self, r: &Reader, c: [u32; 4], at: (usize, usize)) -> Result<(), MeshFileError> {
+        let p = panel(c).ok_or_else(|| {
+            r.err(
+                at.0,
+                at.1,
+                format!(
+                    "panel {} has fewer than three distinct corners",
+                    self.panels.len() + 1
+                ),
+            )
+        })?;
+        self.panels.push(p);
+        self.lines.push(at);
+        Ok(())
+    }
+
+    /// The panels, every one of positive area and none repeated.
+    fn finish(self, r: &Reader, vertices: &[Point3<f64>]) -> Result<Vec<[u32; 4]>, MeshFileError> {
+        let scale = vertices
+            .iter()
+            .map(|p| p.coords.norm())
+            .fold(1.0f64, f64::max);
+        let mut seen: HashMap<Vec<u32>, usize> = HashMap::new();
+        for (k, p) in self.panels.iter().enumerate() {
+            let c = p.map(|i| vertices[i as usize]);
+            let area = 0.5 * (c[2] - c[0]).cross(&(c[3] - c[1])).norm();
+            if area.is_nan() || area <= 1e-14 * scale * scale {
+                return Err(r.err(
+                    self.lines[k].0,
+                    self.lines[k].1,
+                    format!("panel {} has zero area (its corners are on a line)", k + 1),
+                ));
+            }
+            let mut key: Vec<u32> = p.to_vec();
+            key.sort_unstable();
+            key.dedup();
+            if let Some(first) = seen.insert(key, k) {
+                return Err(r.err(
+                    self.lines[k].0,
+                    self.lines[k].1,
+                    format!(
+                        "panel {} has the corners of panel {} (line {}): a panel given twice \
+                         counts twice in every integral",
+                        k + 1,
+                        first + 1,
+                        self.lines[first].0
+                    ),
+                ));
+            }
+        }
+        Ok(self.panels)
+    }
+}
+
 /// A panel from its corner ids: four distinct corners, or a triangle (one corner
 /// repeated, stored last); `None` when fewer than three corners are distinct.
 fn panel(c: [u32; 4]) -> Option<[u32; 4]> {
@@ -435,8 +501,9 @@ fn read_gdf(r: &mut Reader) -> Result<HydroMesh, MeshFileError> {
     }
     r.tokenize_from(4);
     let mut w = Welder::default();
-    let mut panels = Vec::with_capacity(npan as usize);
+    let mut panels = PanelList::default();
     for k in 0..npan as usize {
+        let at = r.toks.get(r.pos).map_or((0, 0), |t| (t.line, t.col));
         let mut c = [0u32; 4];
         for (j, slot) in c.iter_mut().enumerate() {
             let what = format!("panel {} vertex {} ", k + 1, j + 1);
@@ -445,10 +512,9 @@ fn read_gdf(r: &mut Reader) -> Result<HydroMesh, MeshFileError> {
             let z = r.number(&format!("{what}z"))?;
             *slot = w.id(Point3::new(x * ulen, y * ulen, z * ulen));
         }
-        if let Some(p) = panel(c) {
-            panels.push(p);
-        }
+        panels.push(r, c, at)?;
     }
+    let panels = panels.finish(r, &w.vertices)?;
     if let Some(t) = r.toks.get(r.pos) {
         return Err(r.err(
             t.line,
@@ -517,31 +583,32 @@ fn read_nemoh(r: &mut Reader) -> Result<HydroMesh, MeshFileError> {
         }
         vertices.push(Point3::new(x, y, z));
     }
-    let mut panels = Vec::new();
+    let mut panels = PanelList::default();
     loop {
+        let mut read = [(0i64, 0usize, 0usize); 4];
+        for slot in read.iter_mut() {
+            *slot = r.integer("a panel's node number (0 0 0 0 ends the panels)")?;
+        }
+        if read.iter().all(|t| t.0 == 0) {
+            break;
+        }
         let mut c = [0u32; 4];
-        let mut end = false;
-        for slot in c.iter_mut() {
-            let (id, line, col) = r.integer("a panel's node number (0 0 0 0 ends the panels)")?;
-            if id == 0 {
-                end = true;
-                continue;
-            }
+        for (slot, &(id, line, col)) in c.iter_mut().zip(&read) {
             *slot = *ids.get(&id).ok_or_else(|| {
                 r.err(
                     line,
                     col,
-                    format!("panel names node {id}, which is not defined"),
+                    if id == 0 {
+                        "node 0 in a panel: only 0 0 0 0 ends the panels".to_string()
+                    } else {
+                        format!("panel names node {id}, which is not defined")
+                    },
                 )
             })?;
         }
-        if end {
-            break;
-        }
-        if let Some(p) = panel(c) {
-            panels.push(p);
-        }
+        panels.push(r, c, (read[0].1, read[0].2))?;
     }
+    let panels = panels.finish(r, &vertices)?;
     Ok(HydroMesh {
         vertices_earth: vertices,
         panels,
@@ -554,9 +621,9 @@ fn read_nemoh(r: &mut Reader) -> Result<HydroMesh, MeshFileError> {
 fn read_stl(r: &mut Reader) -> Result<HydroMesh, MeshFileError> {
     r.tokenize_from(0);
     let mut w = Welder::default();
-    let mut hull = Vec::new();
-    let mut lid = Vec::new();
-    let mut dry = Vec::new();
+    let mut hull = PanelList::default();
+    let mut lid = PanelList::default();
+    let mut dry = PanelList::default();
     let expect = |r: &mut Reader, word: &str| -> Result<(), MeshFileError> {
         match r.toks.get(r.pos) {
             Some(t) if t.text.eq_ignore_ascii_case(word) => {
@@ -597,6 +664,7 @@ fn read_stl(r: &mut Reader) -> Result<HydroMesh, MeshFileError> {
                 Some(_) => {}
                 None => return Err(r.eof_err("\"endsolid\"")),
             }
+            let facet_at = r.toks.get(r.pos).map_or((0, 0), |t| (t.line, t.col));
             expect(r, "facet")?;
             expect(r, "normal")?;
             for _ in 0..3 {
@@ -615,17 +683,21 @@ fn read_stl(r: &mut Reader) -> Result<HydroMesh, MeshFileError> {
             c[3] = c[2];
             expect(r, "endloop")?;
             expect(r, "endfacet")?;
-            if let Some(p) = panel(c) {
-                if is_lid {
-                    lid.push(p)
-                } else if is_dry {
-                    dry.push(p)
-                } else {
-                    hull.push(p)
-                }
-            }
+            let list = if is_lid {
+                &mut lid
+            } else if is_dry {
+                &mut dry
+            } else {
+                &mut hull
+            };
+            list.push(r, c, facet_at)?;
         }
     }
+    let (hull, lid, dry) = (
+        hull.finish(r, &w.vertices)?,
+        lid.finish(r, &w.vertices)?,
+        dry.finish(r, &w.vertices)?,
+    );
     Ok(HydroMesh {
         vertices_earth: w.vertices,
         panels: hull,
