@@ -335,6 +335,9 @@ pub struct HydroConfig {
     /// Cache folder of solved databases (default: the caller's, see
     /// [`RunContext::default_cache_dir`]); `""` turns caching off.
     pub cache: Option<PathBuf>,
+    /// Largest relative difference of the hydro mesh's volume from the FEM hull's that
+    /// is accepted; a mesh further off stops the run at the mesh stage.
+    pub max_volume_error: f64,
 }
 
 impl Default for HydroConfig {
@@ -345,6 +348,7 @@ impl Default for HydroConfig {
             panels: 2000,
             lid: true,
             cache: None,
+            max_volume_error: 0.01,
         }
     }
 }
@@ -998,6 +1002,15 @@ fn validate(c: &RunConfig, set: &dyn Fn(&str) -> bool) -> Vec<(String, String)> 
             format!("{b}: headings are degrees between -720 and 720"),
         );
     }
+    if h.max_volume_error.is_nan() || h.max_volume_error < 0.0 {
+        bad(
+            "hydro.max_volume_error",
+            format!(
+                "{}: must be zero or positive (relative; a large value accepts any mesh)",
+                h.max_volume_error
+            ),
+        );
+    }
     if h.panels < 50 {
         bad(
             "hydro.panels",
@@ -1023,7 +1036,11 @@ fn validate(c: &RunConfig, set: &dyn Fn(&str) -> bool) -> Vec<(String, String)> 
                 s.heading_deg
             ),
         );
-    } else if !h.headings_deg.is_empty() && h.headings_deg.iter().all(|b| b.is_finite()) {
+    } else if !h.headings_deg.is_empty()
+        && h.headings_deg
+            .iter()
+            .all(|b| b.is_finite() && b.abs() <= 720.0)
+    {
         // the database is interpolated between its headings, never extrapolated
         let mut grid: Vec<f64> = h.headings_deg.iter().map(|b| b.to_radians()).collect();
         grid.sort_by(f64::total_cmp);

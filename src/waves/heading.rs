@@ -17,11 +17,20 @@ pub fn wrap_heading(heading: f64, grid: &[f64]) -> f64 {
     if (h - lo).abs() > 100.0 * TAU {
         h = lo + (h - lo).rem_euclid(TAU);
     }
-    while h < lo - 1e-12 {
-        h += TAU;
+    // at most about 100 turns each way now; bounded, since a huge `lo` absorbs a turn
+    for _ in 0..256 {
+        if h < lo - 1e-12 {
+            h += TAU;
+        } else {
+            break;
+        }
     }
-    while h - TAU >= lo - 1e-12 {
-        h -= TAU;
+    for _ in 0..256 {
+        if h - TAU >= lo - 1e-12 {
+            h -= TAU;
+        } else {
+            break;
+        }
     }
     h
 }
@@ -55,6 +64,8 @@ mod tests {
         let h = wrap_heading(-1e300, &grid);
         assert!((PI - 1e-12..PI + TAU).contains(&h), "{h}");
         assert!(wrap_heading(f64::INFINITY, &grid).is_nan());
+        // a grid at 1e300 rad: adding a turn changes nothing there either
+        assert!(wrap_heading(0.0, &[1e300]).is_finite());
 
         assert!(heading_covered(PI, &grid));
         assert!(heading_covered(-PI, &grid));
