@@ -57,6 +57,8 @@ fn main() {
         let opts = MeshOptions {
             size: PanelSize::Panels(n),
             lid,
+            // timed at every size, coarse ones too
+            max_volume_error_rel: f64::INFINITY,
             ..MeshOptions::default()
         };
         let mut best = f64::INFINITY;

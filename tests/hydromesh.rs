@@ -25,9 +25,11 @@ fn surface(f: &Fixture) -> TriSurface {
     TriSurface::new(&Surface::from_shell_pids(&f.model, &pids(f)).unwrap()).unwrap()
 }
 
+/// About `n` panels, whatever the volume error (the convergence studies here measure it).
 fn panels(n: usize) -> MeshOptions {
     MeshOptions {
         size: PanelSize::Panels(n),
+        max_volume_error_rel: f64::INFINITY,
         ..MeshOptions::default()
     }
 }
@@ -1143,39 +1145,90 @@ fn volumes_agree_with_capytaine() {
     }
 }
 
+/// The FEM hull's wetted area (m²) at the level position of `f`.
+fn tri_wetted_area(f: &Fixture) -> f64 {
+    let tri = surface(f);
+    seaload::hydrostatics::hydrostatics_at(&tri, &level(f), &nalgebra::Point3::origin())
+        .wetted_area_m2
+}
+
 #[test]
-fn omega_rule_bounds_every_panel_and_coarse_meshes_warn() {
+fn omega_rule_bounds_every_panel_and_coarse_meshes_are_refused() {
+    use seaload::hydromesh::{MIN_PANELS_FOR_OMEGA, MeshError, MeshWarningKind};
     let f = coarse_frigate();
     let tri = surface(&f);
-    let (omega, g) = (2.5, 9.81);
-    let lambda = 2.0 * std::f64::consts::PI * g / (omega * omega);
-    let opts = MeshOptions {
-        size: PanelSize::OmegaMax {
-            omega_rad_s: omega,
-            g_m_s2: g,
-        },
-        ..MeshOptions::default()
+    let g = 9.81;
+    let with = |size: PanelSize, limit: f64| {
+        build_mesh(
+            &tri,
+            &level(&f),
+            &MeshOptions {
+                size,
+                max_volume_error_rel: limit,
+                ..MeshOptions::default()
+            },
+        )
     };
-    let r = build_mesh(&tri, &level(&f), &opts).unwrap();
-    assert!((r.quality.target_panel_size - lambda / 8.0).abs() < 1e-12);
-    assert!(r.quality.max_panel_size <= lambda / 8.0, "{:?}", r.quality);
+    let omega = |w: f64| PanelSize::OmegaMax {
+        omega_rad_s: w,
+        g_m_s2: g,
+    };
+    // the size of the default resolution (the coarsest a frequency may ask for): what a
+    // frequency so low that λ/8 is a kilometre gets
+    let floor = with(omega(0.1), 0.01).unwrap().quality.target_panel_size;
+    let area = tri_wetted_area(&f);
+    assert!(
+        (floor - (area / MIN_PANELS_FOR_OMEGA as f64).sqrt()).abs() < 1e-9 * floor,
+        "{floor} against the wetted area {area} m²"
+    );
+    // 2.5 rad/s: λ/8 = 1.23 m, or the floor if finer: every panel within it
+    let eighth = 2.0 * std::f64::consts::PI * g / (2.5 * 2.5) / 8.0;
+    let r = with(omega(2.5), 0.01).unwrap();
+    let want = eighth.min(floor);
+    assert!(
+        (r.quality.target_panel_size - want).abs() < 1e-12,
+        "{:?}",
+        r.quality
+    );
+    assert!(r.quality.max_panel_size <= want, "{:?}", r.quality);
     assert!(r.quality.warnings.is_empty(), "{:?}", r.quality.warnings);
-    // a very low frequency: huge panels, and the figures say so
-    let opts = MeshOptions {
-        size: PanelSize::OmegaMax {
-            omega_rad_s: 0.8,
-            g_m_s2: g,
-        },
-        ..MeshOptions::default()
-    };
-    let r = build_mesh(&tri, &level(&f), &opts).unwrap();
+    // 0.8 rad/s: λ/8 = 12 m would mesh the frigate in a few panels (volume 50 % off);
+    // the hull's resolution sets the size instead
+    let r = with(omega(0.8), 0.01).unwrap();
+    assert!(
+        (r.quality.target_panel_size - floor).abs() < 1e-12,
+        "{:?}",
+        r.quality
+    );
+    assert!(r.quality.volume_error_rel.abs() <= 0.01, "{:?}", r.quality);
+    assert!(
+        !r.quality
+            .warnings
+            .iter()
+            .any(|w| w.kind == MeshWarningKind::FewPanels),
+        "{:?}",
+        r.quality.warnings
+    );
+    // a mesh too coarse for the hull is refused, unless accepted (then it warns)
+    match with(PanelSize::Panels(40), 0.01) {
+        Err(MeshError::VolumeOff {
+            error_rel, limit, ..
+        }) => {
+            assert!(error_rel.abs() > 0.01 && limit == 0.01, "{error_rel}");
+        }
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+    let r = with(PanelSize::Panels(40), f64::INFINITY).unwrap();
     assert!(
         r.quality
             .warnings
             .iter()
-            .any(|w| w.kind == seaload::hydromesh::MeshWarningKind::FewPanels
-                && w.message.contains("too few")),
+            .any(|w| w.kind == MeshWarningKind::VolumeError),
         "{:?}",
         r.quality.warnings
     );
+    assert!(matches!(
+        with(PanelSize::Panels(2000), -1.0),
+        Err(MeshError::BadOption { .. })
+    ));
 }

@@ -342,3 +342,34 @@ fn close_json(a: &[u8], b: &[u8], rel: f64) {
     );
     walk(&x, &y, rel * largest(&x), "");
 }
+
+#[test]
+fn a_hydro_mesh_too_far_off_the_hull_stops_the_run_unless_accepted() {
+    // the Wigley hull in 300 panels: its volume is more than 1 % off the FEM hull's
+    let coarse = "[model]\nfixture = \"wigley\"\n\n[hydro]\npanels = 300\nlid = false\n";
+    let e = Pipeline::new(NullSink)
+        .with_cache(NoCache)
+        .run(&job(coarse), Stage::Mesh, &mut Silent)
+        .unwrap_err();
+    assert_eq!(e.stage, Stage::Mesh, "{e}");
+    match &e.kind {
+        ErrorKind::Mesh(seaload::hydromesh::MeshError::VolumeOff { error_rel, .. }) => {
+            assert!(error_rel.abs() > 0.01, "{e}")
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(e.to_string().contains("hydro.max_volume_error"), "{e}");
+    // accepted: the run goes on and the warning says how far off
+    let accepted = format!("{coarse}max_volume_error = 0.5\n");
+    let out = Pipeline::new(NullSink)
+        .with_cache(NoCache)
+        .run(&job(&accepted), Stage::Mesh, &mut Silent)
+        .unwrap();
+    assert!(
+        out.warnings
+            .iter()
+            .any(|w| w.stage == Stage::Mesh && w.kind == "volume_error"),
+        "{:?}",
+        out.warnings
+    );
+}

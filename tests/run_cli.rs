@@ -261,6 +261,11 @@ fn run_writes_the_outputs_of_the_reference_run() {
     );
     let new = dir.join("r");
     let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/run-barge");
+    let reference_config: Value = serde_json::from_str::<Value>(
+        &std::fs::read_to_string(reference.join("summary.json")).unwrap(),
+    )
+    .unwrap()["config"]
+        .clone();
     for name in [
         "check.json",
         "hydro-mesh.gdf",
@@ -281,6 +286,15 @@ fn run_writes_the_outputs_of_the_reference_run() {
                 o.remove("timings_s");
                 o.remove("seaload_version");
                 v["hydro"]["cache"]["key"] = Value::Null;
+                // configuration keys added since (formats/run.md: keys are added, never
+                // renamed) are left out; every key the reference has must keep its value
+                if d == new.as_path() {
+                    for (section, keys) in reference_config.as_object().unwrap() {
+                        if let Some(m) = v["config"][section].as_object_mut() {
+                            m.retain(|k, _| keys.get(k).is_some());
+                        }
+                    }
+                }
                 serde_json::to_string_pretty(&v).unwrap()
             } else {
                 text

@@ -55,6 +55,8 @@ fn setup(fx: &Fixture, quad_order: usize, panels: usize, omegas: &[f64], heading
         &position,
         &MeshOptions {
             size: PanelSize::Panels(panels),
+            // the convergence study measures its own error
+            max_volume_error_rel: f64::INFINITY,
             ..MeshOptions::default()
         },
     )

@@ -78,6 +78,7 @@ fn prepare_model(
             } else {
                 MeshSymmetry::None
             },
+            max_volume_error_rel: job.max_volume_error,
             ..MeshOptions::default()
         },
     )

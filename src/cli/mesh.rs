@@ -66,6 +66,10 @@ pub struct MeshArgs {
     /// The outer shell: `auto`, `pid:1,2,5-9` or `set:NAME`, as for `seaload hull`.
     #[arg(long, value_name = "SEL", default_value = "auto")]
     select: String,
+    /// Largest relative difference of the mesh's volume from the FEM hull's that is
+    /// accepted (a mesh further off is refused; `inf` accepts any, with a warning).
+    #[arg(long, value_name = "REL", default_value_t = 0.01)]
+    max_volume_error: f64,
     #[command(flatten)]
     water: WaterArgs,
     /// Print the figures as JSON (SI units) on stdout.
@@ -209,6 +213,7 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
         symmetry,
         above_waterline: args.above_waterline,
         smooth: args.smooth,
+        max_volume_error_rel: args.max_volume_error,
     };
     let result = build_mesh(surface, &balanced.position, &options)
         .map_err(|e| CliError::input(format!("error: {file}: mesh: {e}")))?;

@@ -344,7 +344,19 @@ pub struct MeshOptions {
     /// FEM-edge points instead of along the cut polyline (see the module docs). Default
     /// off.
     pub smooth: bool,
+    /// Largest relative difference between the mesh's displaced volume and the FEM
+    /// hull's at the same position that is accepted: a mesh further off is refused
+    /// ([`MeshError::VolumeOff`]), since its forces would be off as much. Default 0.01;
+    /// `f64::INFINITY` accepts any mesh (with a warning above 1 %). Not applied when the
+    /// FEM hull is open below the water (its own volume is then not that of a body).
+    pub max_volume_error_rel: f64,
 }
+
+/// Panels of a mesh at the least when its size comes from a frequency
+/// ([`PanelSize::OmegaMax`]): the default resolution of `seaload run`, so that the hull's
+/// shape is resolved whatever the frequency (λ/8 at 0.8 rad/s is 12 m: a frigate in 8
+/// panels).
+pub const MIN_PANELS_FOR_OMEGA: usize = 2000;
 
 impl Default for MeshOptions {
     fn default() -> Self {
@@ -357,6 +369,7 @@ impl Default for MeshOptions {
             symmetry: Symmetry::Auto,
             above_waterline: false,
             smooth: false,
+            max_volume_error_rel: 0.01,
         }
     }
 }
@@ -367,6 +380,22 @@ pub enum MeshError {
     /// Nothing of the hull is below the calm water at this position.
     #[error("no part of the hull is below the calm water at this position")]
     NotFloating,
+    /// The mesh's displaced volume is further from the FEM hull's than
+    /// [`MeshOptions::max_volume_error_rel`].
+    #[error(
+        "the mesh's volume is {:+.2} % off the FEM hull's ({panels} panels), more than the {:.2} % accepted: \
+         ask for more panels, or accept it (--max-volume-error, hydro.max_volume_error)",
+        100.0 * error_rel,
+        100.0 * limit
+    )]
+    VolumeOff {
+        /// (mesh − hull) / hull volume.
+        error_rel: f64,
+        /// The limit.
+        limit: f64,
+        /// Hull panels of the mesh (whole body).
+        panels: usize,
+    },
     /// An option out of range.
     #[error("{what}: {reason}")]
     BadOption {
@@ -503,6 +532,15 @@ pub fn build_mesh(
     position: &FloatingPosition,
     options: &MeshOptions,
 ) -> Result<MeshResult, MeshError> {
+    if options.max_volume_error_rel.is_nan() || options.max_volume_error_rel < 0.0 {
+        return Err(MeshError::BadOption {
+            what: "largest volume error",
+            reason: format!(
+                "{}: must be zero or positive (relative)",
+                options.max_volume_error_rel
+            ),
+        });
+    }
     if !(options.knuckle_angle_deg > 0.0 && options.knuckle_angle_deg < 90.0) {
         return Err(MeshError::BadOption {
             what: "knuckle angle",
@@ -538,7 +576,9 @@ pub fn build_mesh(
             omega_rad_s,
             g_m_s2,
         } if omega_rad_s > 0.0 && g_m_s2 > 0.0 => {
-            2.0 * std::f64::consts::PI * g_m_s2 / (omega_rad_s * omega_rad_s) / 8.0
+            // λ/8, and no coarser than MIN_PANELS_FOR_OMEGA panels
+            let eighth = 2.0 * std::f64::consts::PI * g_m_s2 / (omega_rad_s * omega_rad_s) / 8.0;
+            eighth.min((hs.wetted_area_m2 / MIN_PANELS_FOR_OMEGA as f64).sqrt())
         }
         PanelSize::Size(h) if h > 0.0 && h.is_finite() => h,
         other => {
@@ -617,6 +657,14 @@ pub fn build_mesh(
         ));
     }
     let volume_error = (volume - hs.volume_m3) / hs.volume_m3;
+    let limit = options.max_volume_error_rel;
+    if hs.leak.is_none() && (volume_error.is_nan() || volume_error.abs() > limit) {
+        return Err(MeshError::VolumeOff {
+            error_rel: volume_error,
+            limit,
+            panels: mesh.panels.len() * if half { 2 } else { 1 },
+        });
+    }
     if volume_error.abs() > 0.01 {
         warnings.push(MeshWarning::new(
             MeshWarningKind::VolumeError,

@@ -82,6 +82,7 @@ pub(super) fn mesh(
             symmetry: Symmetry::Auto,
             above_waterline: c.simulation.surface == SurfaceChoice::Hydro
                 || c.simulation.compare_surfaces,
+            max_volume_error_rel: c.hydro.max_volume_error,
             ..MeshOptions::default()
         },
     )

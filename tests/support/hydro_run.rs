@@ -62,6 +62,8 @@ pub fn head_sea_run(name: &str, duration_s: f64, panels: usize) -> Run {
         &MeshOptions {
             size: PanelSize::Panels(panels),
             lid: false,
+            // coarse on purpose (the decks' balance is the subject, not the mesh)
+            max_volume_error_rel: f64::INFINITY,
             ..MeshOptions::default()
         },
     )

@@ -112,6 +112,10 @@ pub struct HydroArgs {
     /// 1, 3, 6, 7, 7 points) for the transfer.
     #[arg(long, value_name = "N", default_value_t = 2)]
     gauss: usize,
+    /// Model only: largest relative difference of the mesh's volume from the FEM hull's
+    /// that is accepted (a mesh further off is refused; `inf` accepts any).
+    #[arg(long, value_name = "REL", default_value_t = 0.01)]
+    max_volume_error: f64,
 }
 
 /// `--solver`.
@@ -140,6 +144,7 @@ pub(super) struct Job {
     pub(super) wamit: Option<(PathBuf, f64)>,
     pub(super) transfer: Option<TransferJob>,
     pub(super) gauss: usize,
+    pub(super) max_volume_error: f64,
 }
 
 /// What to do with the transfer.
@@ -387,6 +392,7 @@ pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         wamit,
         transfer,
         gauss: args.gauss,
+        max_volume_error: args.max_volume_error,
     })
 }
 
