@@ -428,3 +428,39 @@ fn same_text(name: &str, want: &str, got: &str) {
         }
     }
 }
+
+/// A deck whose INCLUDE lies in the output folder, under the name of an output
+/// (`loads.bdf`): with `--force` the run used to overwrite it. It is refused before
+/// anything is written, and the input stays as it was.
+#[test]
+fn an_include_in_the_output_folder_is_never_overwritten() {
+    let dir = temp_dir("include-out");
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let fixture =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/barge.bdf"))
+            .unwrap();
+    // the bulk data in out/loads.bdf, the main deck beside the folder includes it
+    let bulk: String = fixture
+        .lines()
+        .filter(|l| !l.starts_with("ENDDATA"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(out.join("loads.bdf"), &bulk).unwrap();
+    std::fs::write(dir.join("ship.bdf"), "INCLUDE 'out/loads.bdf'\nENDDATA\n").unwrap();
+    let cfg = dir.join("ship.toml");
+    std::fs::write(&cfg, "[model]\npath = \"ship.bdf\"\n").unwrap();
+    let res = run(
+        &dir,
+        &["run", cfg.to_str().unwrap(), "-o", "out", "--force"],
+    );
+    let err = String::from_utf8_lossy(&res.stderr);
+    assert_eq!(res.status.code(), Some(2), "{err}");
+    assert!(err.contains("lies in the output folder"), "{err}");
+    assert!(err.contains("loads.bdf"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("loads.bdf")).unwrap(),
+        bulk
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

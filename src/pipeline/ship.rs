@@ -121,6 +121,36 @@ impl ShipModel {
 pub(super) fn model(run: &mut Run<'_>) -> Result<ShipModel, PipelineError> {
     run.begin(Stage::Model, "read the deck, select the outer shell")?;
     let ship = ShipModel::of_job(run.job)?;
+    // no output may replace a file the model was read from
+    let inputs: Vec<std::path::PathBuf> = ship
+        .model
+        .sources
+        .files()
+        .iter()
+        .map(|f| f.path.clone())
+        .collect();
+    run.sink.protect(&inputs);
+    // and none may lie in the output folder at all (with --force the folder may hold
+    // anything; the model's own path is checked by the caller, its INCLUDEs here)
+    let out_dir = run
+        .sink
+        .local_path("summary.json")
+        .and_then(|p| p.parent().and_then(|d| std::fs::canonicalize(d).ok()));
+    if let Some(dir) = out_dir
+        && let Some(p) = inputs.iter().find(|p| {
+            std::fs::canonicalize(p).is_ok_and(|c| c.parent().is_some_and(|d| d.starts_with(&dir)))
+        })
+    {
+        return Err(PipelineError::new(
+            Stage::Model,
+            ship.name.clone(),
+            ErrorKind::Input(format!(
+                "{} is read by the run and lies in the output folder {}: choose another folder",
+                p.display(),
+                dir.display()
+            )),
+        ));
+    }
     let hull = &ship.hull;
     run.write(
         Stage::Model,

@@ -39,6 +39,10 @@ pub trait OutputSink {
         None
     }
 
+    /// Files the run read (the deck and its INCLUDEs): a sink that writes into a folder
+    /// must never replace one of them, whatever name it has there.
+    fn protect(&mut self, _inputs: &[PathBuf]) {}
+
     /// Writes the files `files` (name, writer) as one set: all of them or none (for a
     /// mesh and its lid, say).
     fn write_set(&mut self, files: Vec<(&str, FileWriter<'_>)>) -> Result<(), WriteError>;
@@ -58,12 +62,17 @@ pub trait OutputSink {
 #[derive(Debug, Clone)]
 pub struct DirSink {
     dir: PathBuf,
+    /// Canonical paths of the run's inputs ([`OutputSink::protect`]).
+    inputs: Vec<PathBuf>,
 }
 
 impl DirSink {
     /// A sink writing into `dir`, which must exist.
     pub fn new(dir: impl Into<PathBuf>) -> DirSink {
-        DirSink { dir: dir.into() }
+        DirSink {
+            dir: dir.into(),
+            inputs: Vec::new(),
+        }
     }
 
     /// The folder.
@@ -77,10 +86,26 @@ impl OutputSink for DirSink {
         Some(self.dir.join(name))
     }
 
+    fn protect(&mut self, inputs: &[PathBuf]) {
+        self.inputs
+            .extend(inputs.iter().filter_map(|p| std::fs::canonicalize(p).ok()));
+    }
+
     fn write_set(&mut self, files: Vec<(&str, FileWriter<'_>)>) -> Result<(), WriteError> {
         let mut paths = Vec::with_capacity(files.len());
         for (name, _) in &files {
             let path = self.dir.join(name);
+            if let Ok(c) = std::fs::canonicalize(&path)
+                && self.inputs.contains(&c)
+            {
+                return Err(WriteError {
+                    path,
+                    source: io::Error::other(
+                        "is a file the run read (the deck or one of its INCLUDEs): not \
+                         overwritten; choose another output folder",
+                    ),
+                });
+            }
             if let Some(parent) = path.parent() {
                 std::fs::create_dir_all(parent).map_err(|source| WriteError {
                     path: parent.to_path_buf(),
@@ -228,6 +253,25 @@ mod tests {
         let mut mem = MemorySink::default();
         mem.write_bytes("x", b"1").unwrap();
         assert_eq!(mem.files["x"], b"1");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn an_input_is_never_replaced_even_through_a_link() {
+        let dir = std::env::temp_dir().join(format!("seaload-sink-in-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("out")).unwrap();
+        let input = dir.join("ship.bdf");
+        std::fs::write(&input, b"GRID,1\n").unwrap();
+        std::os::unix::fs::symlink(&input, dir.join("out/loads.bdf")).unwrap();
+        let mut sink = DirSink::new(dir.join("out"));
+        sink.protect(std::slice::from_ref(&input));
+        let e = sink.write_bytes("loads.bdf", b"new").unwrap_err();
+        assert!(e.to_string().contains("the run read"), "{e}");
+        assert_eq!(std::fs::read(&input).unwrap(), b"GRID,1\n");
+        // other names are written as ever
+        sink.write_bytes("check.json", b"{}").unwrap();
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
