@@ -61,6 +61,8 @@ pub fn execute(args: &RunArgs, cli: &Cli, last: Stage) -> Result<Exit, CliError>
         )));
     }
     check_output_dir(&dir, args.force)?;
+    // temporaries a killed run left in the folder (their process is gone)
+    seaload::pipeline::cache::remove_stale_temporaries(&dir);
     let interactive = std::io::stderr().is_terminal();
     let mut reporter = CliReporter {
         quiet: cli.quiet,
