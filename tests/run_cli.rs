@@ -79,7 +79,7 @@ fn small_run_writes_the_output_folder_and_reuses_the_bem_cache() {
         "hydro.4",
         "timeseries.csv",
         "plots/heave-force-components.png",
-        "plots/rao-heading-0.png",
+        "plots/rao-heading-180.png",
     ] {
         assert!(a.join(f).is_file(), "{f} missing");
     }
@@ -286,6 +286,15 @@ fn run_writes_the_outputs_of_the_reference_run() {
                 o.remove("timings_s");
                 o.remove("seaload_version");
                 v["hydro"]["cache"]["key"] = Value::Null;
+                // the RAO plot is named by its heading in degrees since (it was
+                // rao-heading-0.png, the index of the heading)
+                if let Some(files) = v["plots"]["files"].as_array_mut() {
+                    for f in files.iter_mut() {
+                        if f == "plots/rao-heading-0.png" {
+                            *f = Value::from("plots/rao-heading-180.png");
+                        }
+                    }
+                }
                 // configuration keys added since (formats/run.md: keys are added, never
                 // renamed) are left out; every key the reference has must keep its value
                 if d == new.as_path() {
@@ -321,7 +330,7 @@ fn run_writes_the_outputs_of_the_reference_run() {
         );
     }
     // the plots are there (their pixels are not compared)
-    for p in ["heave-force-components", "rao-heading-0", "sections-vbm"] {
+    for p in ["heave-force-components", "rao-heading-180", "sections-vbm"] {
         assert!(new.join(format!("plots/{p}.png")).is_file(), "{p}");
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -114,7 +114,8 @@ pub(super) fn plots(
                     ),
                 ],
             };
-            written.push(png(run, &format!("rao-heading-{b}.png"), &p)?);
+            // named by the heading in degrees (180 for head seas), not by its index
+            written.push(png(run, &format!("rao-heading-{beta}.png"), &p)?);
         }
     }
     let events = &ev.cases;

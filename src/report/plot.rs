@@ -91,6 +91,95 @@ fn range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     Some((lo - pad, hi + pad))
 }
 
+/// Ticks asked of the y axis.
+const Y_TICKS: usize = 10;
+
+/// How the y axis writes its numbers: scaled by an SI prefix that goes into the unit of
+/// the label (`VBM (N·m)` with values of 1e8 reads `VBM (MN·m)`, ticks `150`), with as
+/// many decimals as the tick step needs: `1.6` and `0.8`, not `1.600e0` and `8.000e-1`.
+#[derive(Debug, Clone, PartialEq)]
+struct Axis {
+    /// The label with the prefixed unit.
+    label: String,
+    /// 10^exponent divides every value.
+    exponent: i32,
+    /// Decimals of a tick.
+    decimals: usize,
+}
+
+impl Axis {
+    /// The axis of values from `lo` to `hi` with the label `label` (its unit in the last
+    /// parentheses: `F_z (N)`).
+    fn of(lo: f64, hi: f64, label: &str) -> Axis {
+        let scale = lo.abs().max(hi.abs());
+        let unit = label
+            .rfind('(')
+            .filter(|_| label.ends_with(')'))
+            .map(|i| (i, &label[i + 1..label.len() - 1]));
+        // a prefix only on a unit that takes one, and only past 1000 or below 0.01
+        let prefixable = unit.is_some_and(|(_, u)| {
+            !u.is_empty() && !u.contains(',') && !u.starts_with("deg") && !u.contains('/')
+        });
+        let raw = if scale > 0.0 && scale.is_finite() {
+            scale.log10().floor() as i32
+        } else {
+            0
+        };
+        let exponent = if prefixable && !(-2..3).contains(&raw) {
+            (raw.div_euclid(3) * 3).clamp(-12, 12)
+        } else {
+            0
+        };
+        let label = match (unit, prefix(exponent)) {
+            (Some((i, u)), p) if !p.is_empty() => format!("{}({p}{u})", &label[..i]),
+            _ => label.to_string(),
+        };
+        // the tick step plotters takes is about (hi − lo) / Y_TICKS, rounded to 1, 2, 5
+        let step = (hi - lo).abs() / Y_TICKS as f64 / 10f64.powi(exponent);
+        let decimals = if step > 0.0 && step.is_finite() {
+            (-(step.log10().floor()) as i32).clamp(0, 6) as usize
+        } else {
+            1
+        };
+        Axis {
+            label,
+            exponent,
+            decimals,
+        }
+    }
+
+    /// The text of the tick at `v`.
+    fn tick(&self, v: f64) -> String {
+        let x = v / 10f64.powi(self.exponent);
+        let text = format!("{x:.*}", self.decimals);
+        // no "-0" for a zero that round-off made negative
+        if text
+            .trim_start_matches('-')
+            .chars()
+            .all(|c| c == '0' || c == '.')
+        {
+            text.trim_start_matches('-').to_string()
+        } else {
+            text
+        }
+    }
+}
+
+/// The SI prefix of 10^exponent (a multiple of 3).
+fn prefix(exponent: i32) -> &'static str {
+    match exponent {
+        12 => "T",
+        9 => "G",
+        6 => "M",
+        3 => "k",
+        -3 => "m",
+        -6 => "µ",
+        -9 => "n",
+        -12 => "p",
+        _ => "",
+    }
+}
+
 impl LinePlot {
     /// The plot as an SVG document.
     pub fn to_svg(&self) -> Result<String, PlotError> {
@@ -101,6 +190,7 @@ impl LinePlot {
         let all = || self.series.iter().flat_map(|s| s.points.iter());
         let (x0, x1) = range(all().map(|p| p.0)).ok_or(PlotError::Empty(self.title.clone()))?;
         let (y0, y1) = range(all().map(|p| p.1)).ok_or(PlotError::Empty(self.title.clone()))?;
+        let axis = Axis::of(y0, y1, &self.y_label);
         let mut svg = String::new();
         {
             let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
@@ -115,11 +205,12 @@ impl LinePlot {
             chart
                 .configure_mesh()
                 .x_desc(self.x_label.as_str())
-                .y_desc(self.y_label.as_str())
+                .y_desc(axis.label.as_str())
                 .label_style(("sans-serif", 15))
                 .axis_desc_style(("sans-serif", 17))
                 .light_line_style(RGBColor(235, 235, 235))
-                .y_label_formatter(&|v| format!("{v:.3e}"))
+                .y_labels(Y_TICKS)
+                .y_label_formatter(&|v| axis.tick(*v))
                 .draw()
                 .map_err(|e| err(&e))?;
             for (k, s) in self.series.iter().enumerate() {
@@ -202,6 +293,29 @@ fn font_database() -> Arc<resvg::usvg::fontdb::Database> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ticks_are_plain_numbers_with_the_prefix_in_the_unit() {
+        let a = Axis::of(0.0, 1.8, "|heave| (m/m), |pitch| (deg/m)");
+        assert_eq!(a.label, "|heave| (m/m), |pitch| (deg/m)");
+        assert_eq!((a.tick(1.6), a.tick(0.8)), ("1.6".into(), "0.8".into()));
+        let a = Axis::of(-2.0e8, 1.5e8, "VBM (N·m)");
+        assert_eq!(a.label, "VBM (MN·m)");
+        assert_eq!(a.tick(1.5e8), "150");
+        assert_eq!(a.tick(-5.0e7), "-50");
+        let a = Axis::of(-3.0e5, 2.0e5, "F_z (N)");
+        assert_eq!(a.label, "F_z (kN)");
+        assert_eq!(a.tick(1.5e5), "150");
+        let a = Axis::of(-0.004, 0.003, "roll (rad)");
+        assert_eq!(a.label, "roll (mrad)");
+        assert_eq!(a.tick(0.0025), "2.5");
+        let a = Axis::of(-3.0, 2.0, "pitch (deg)");
+        assert_eq!(
+            (a.label.as_str(), a.tick(1.5)),
+            ("pitch (deg)", "1.5".into())
+        );
+        assert_eq!(a.tick(-1e-17), "0.0");
+    }
 
     #[test]
     fn png_has_the_size_and_is_not_blank() {
