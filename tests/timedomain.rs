@@ -201,6 +201,27 @@ fn a_heading_outside_the_database_is_refused() {
     assert!(simulate(&ship, &hydro, &field(-PI), None, &p, &mut |_| {}).is_ok());
 }
 
+/// A time step of 1e-300 s is refused with the setting named: the step count and the
+/// convolution's history length had wrapped (a panic in the convolution).
+#[test]
+fn absurd_step_counts_are_refused_not_panicked() {
+    let (ship, c) = synthetic_ship();
+    let m6 = ship.mass_matrix();
+    let bx = Box6::new(L, B, T, &m6, &c, 0.02);
+    let hydro = bx.hydro(&ship.cg_rest_earth, &c, &[PI]);
+    let mut p = linear_params(5.0);
+    p.dt_s = 1e-300;
+    match simulate(&ship, &hydro, &calm(), None, &p, &mut |_| {}) {
+        Err(seaload::timedomain::TimeDomainError::BadParameter { what, .. }) => {
+            assert!(what.contains("steps"), "{what}")
+        }
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+    let e = seaload::radiation::RadiationConvolution::new(1, 1e-300, 40.0, &[0.0], |_, _, _| 0.0)
+        .unwrap_err();
+    assert!(e.to_string().contains("history"), "{e}");
+}
+
 #[test]
 fn free_decay_periods_equal_the_natural_periods() {
     let (ship, c) = synthetic_ship();

@@ -47,6 +47,9 @@ pub struct RadiationConvolution {
     history: VecDeque<Vec<f64>>,
 }
 
+/// Largest T_K/Δt a convolution keeps (its kernel holds about twice as many n×n blocks).
+const MAX_STEPS_KEPT: f64 = 1e7;
+
 impl RadiationConvolution {
     /// A convolution with step `dt_s` (s) and memory `memory_s` = T_K (s) for `n_dof`
     /// modes, with the kernel `k(i, j, t)` = K_ij(t) (t in s), starting at rest at t = 0
@@ -74,6 +77,13 @@ impl RadiationConvolution {
             return Err(RadiationError::BadData {
                 what: "initial velocity length (one per mode)",
                 index: v0.len(),
+            });
+        }
+        // the kernel holds (2 T_K/Δt + 3) n² values: a Δt of 1e-300 would wrap the count
+        if memory_s / dt_s > MAX_STEPS_KEPT {
+            return Err(RadiationError::BadParameter {
+                what: "memory length over time step (at most 1e7 steps of history)",
+                value: memory_s / dt_s,
             });
         }
         let steps_kept = (memory_s / dt_s).ceil() as usize;

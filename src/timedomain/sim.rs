@@ -609,6 +609,13 @@ pub fn simulate(
         params.duration_s.is_finite() && params.duration_s >= 0.0,
     )?;
     check("mass (kg)", ship.mass_kg, ship.mass_kg > 0.0)?;
+    // every step is stored: more than 1e8 would not fit in memory (and a Δt of 1e-300
+    // would wrap the count)
+    check(
+        "duration over time step (at most 1e8 steps)",
+        params.duration_s / params.dt_s,
+        params.duration_s / params.dt_s <= 1e8,
+    )?;
     check(
         "roll damping",
         params
