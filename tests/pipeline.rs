@@ -26,14 +26,19 @@ duration = 20.0
 dt = 0.1
 "#;
 
-fn job(text: &str) -> Job {
+/// The job of the configuration `text` of file `name`, or its problems.
+fn try_job(text: &str, name: &str) -> Result<Job, seaload::pipeline::ConfigError> {
     let source = ConfigSource {
-        name: "small.toml".into(),
+        name: name.into(),
         text: text.into(),
         base: ".".into(),
     };
-    let config = RunConfig::parse(text, "small.toml").unwrap();
-    Job::new(config, &source, RunContext::default()).unwrap()
+    let config = RunConfig::parse(text, name)?;
+    Job::new(config, &source, RunContext::default())
+}
+
+fn job(text: &str) -> Job {
+    try_job(text, "small.toml").unwrap()
 }
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
@@ -230,13 +235,7 @@ fn the_cache_reproduces_the_solve_and_a_corrupt_entry_is_solved_again() {
 #[test]
 fn configuration_problems_are_all_reported_with_their_positions() {
     let text = "[sea]\nkind = \"jonswap\"\nhs = -1.0\n\n[hydro]\npanels = 0\n";
-    let config = RunConfig::parse(text, "bad.toml").unwrap();
-    let source = ConfigSource {
-        name: "bad.toml".into(),
-        text: text.into(),
-        base: ".".into(),
-    };
-    let e = Job::new(config, &source, RunContext::default()).unwrap_err();
+    let e = try_job(text, "bad.toml").unwrap_err();
     let keys: Vec<&str> = e.problems.iter().map(|p| p.key.as_str()).collect();
     assert_eq!(keys, ["sea.hs", "hydro.panels"], "{e}");
     assert_eq!(e.problems[0].position, Some((3, 6)));
@@ -248,25 +247,13 @@ fn configuration_problems_are_all_reported_with_their_positions() {
     // a sea heading the database does not hold is refused at the sea's key (it was
     // taken at the nearest database heading before)
     let text = "[sea]\nheading_deg = 0.0\n";
-    let config = RunConfig::parse(text, "bad.toml").unwrap();
-    let source = ConfigSource {
-        name: "bad.toml".into(),
-        text: text.into(),
-        base: ".".into(),
-    };
-    let e = Job::new(config, &source, RunContext::default()).unwrap_err();
+    let e = try_job(text, "bad.toml").unwrap_err();
     assert_eq!(e.problems[0].key, "sea.heading_deg", "{e}");
     assert_eq!(e.problems[0].position, Some((2, 15)));
     assert!(e.to_string().contains("[180.0]"), "{e}");
     // a deck that is not there is refused before anything runs, at model.path
     let text = "[model]\npath = \"/no/such/ship.bdf\"\n";
-    let config = RunConfig::parse(text, "bad.toml").unwrap();
-    let source = ConfigSource {
-        name: "bad.toml".into(),
-        text: text.into(),
-        base: ".".into(),
-    };
-    let e = Job::new(config, &source, RunContext::default()).unwrap_err();
+    let e = try_job(text, "bad.toml").unwrap_err();
     assert_eq!(e.problems[0].key, "model.path");
     assert_eq!(e.problems[0].position, Some((2, 8)));
     assert!(e.to_string().contains("no such file"), "{e}");

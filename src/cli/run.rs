@@ -9,7 +9,7 @@ use std::time::Instant;
 use super::{Cli, CliError, Exit, render_read_error};
 use seaload::pipeline::{
     ConfigSource, DirSink, ErrorClass, ErrorKind, Job, Pipeline, PipelineError, Progress, Reporter,
-    RunConfig, RunContext, Stage, Warning,
+    RunConfig, RunContext, Stage, Status, Warning,
 };
 
 /// Arguments of `run`.
@@ -89,13 +89,13 @@ pub fn execute(args: &RunArgs, cli: &Cli, last: Stage) -> Result<Exit, CliError>
             dir.join("summary.json").display()
         )?;
     }
-    if outcome.passed() {
-        Ok(Exit::Ok)
-    } else {
-        Err(CliError::new(
-            "error: stage check: a load case does not balance to 1e-6 (check.json)",
+    // the summary's status says why a run that ended did not pass
+    match &outcome.summary.status {
+        Status::Failed { stage, message } => Err(CliError::new(
+            format!("error: stage {stage}: {message}"),
             Exit::CheckFailed,
-        ))
+        )),
+        _ => Ok(Exit::Ok),
     }
 }
 
@@ -139,12 +139,13 @@ impl Reporter for CliReporter {
         self.line(&format!("[{index}/{total}] {stage}: {what}"));
     }
 
-    fn progress(&mut self, _stage: Stage, p: &Progress) {
+    fn progress(&mut self, stage: Stage, p: &Progress) {
         if !self.bars {
             return;
         }
         let bar = self.bar.get_or_insert_with(|| {
-            let template = if p.unit.contains(" s ") {
+            // the time domain says its own time and speed in the message
+            let template = if stage == Stage::TimeDomain {
                 "{msg} [{bar:30}] {elapsed} (eta {eta})".to_string()
             } else {
                 format!(
@@ -173,10 +174,12 @@ impl Reporter for CliReporter {
     }
 
     fn warning(&mut self, w: &Warning) {
-        if let Some(b) = &self.bar {
-            b.suspend(|| ());
+        let text = format!("      warning: {}", w.line());
+        // a bar on the terminal is lifted while the line is printed
+        match &self.bar {
+            Some(b) => b.suspend(|| self.line(&text)),
+            None => self.line(&text),
         }
-        self.line(&format!("      warning: {}", w.line()));
     }
 }
 

@@ -855,9 +855,10 @@ impl Job {
         }
     }
 
-    /// The sea's spectrum (`None` for a regular wave); valid by construction.
-    pub fn spectrum(&self) -> Option<Spectrum> {
-        sea_spectrum(&self.config.sea).ok().flatten()
+    /// The sea's spectrum (`None` for a regular wave). [`Job::new`] has checked that it
+    /// can be built; the error is kept rather than taken for a regular sea.
+    pub fn spectrum(&self) -> Result<Option<Spectrum>, WaveError> {
+        sea_spectrum(&self.config.sea)
     }
 }
 
@@ -1104,6 +1105,8 @@ fn validate(c: &RunConfig, set: &dyn Fn(&str) -> bool) -> Vec<(String, String)> 
                     "sea"
                 };
                 bad(key, format!("{value}: {what} out of range"));
+            } else if let Err(e) = sea_spectrum(s) {
+                bad("sea", e.to_string());
             }
         }
     }

@@ -258,15 +258,14 @@ impl<S: OutputSink> Pipeline<S> {
         let result = run.stages(last, &mut out);
         match result {
             Ok(()) => {
-                if let Some(c) = out.check.as_ref().filter(|c| !c.pass) {
-                    let _ = c;
-                    run.summary.status = Status::Failed {
+                run.summary.status = if out.passed() {
+                    Status::Complete
+                } else {
+                    Status::Failed {
                         stage: Stage::Check.name().into(),
                         message: "a load case does not balance to 1e-6 (check.json)".into(),
-                    };
-                } else {
-                    run.summary.status = Status::Complete;
-                }
+                    }
+                };
                 run.summary.timings_s.total = round3(run.started.elapsed().as_secs_f64());
                 run.write_summary()
                     .map_err(|e| PipelineError::new(last, "", e))?;

@@ -83,7 +83,8 @@ pub(super) fn time_domain(
         .map_err(|e| err("transfer coefficients", e.into()))?;
     let body = Ship::from_mass(&ship.mass, pose);
     let heading = sea.heading_deg.to_radians();
-    let train = match run.job.spectrum() {
+    let spectrum = run.job.spectrum().map_err(|e| err("sea", e.into()))?;
+    let train = match spectrum {
         None => regular(sea.hs, sea.tp, heading, 0.0).map_err(|e| err("sea", e.into()))?,
         Some(spectrum) => {
             debug_assert!(sea.kind != SeaKind::Regular);

@@ -157,7 +157,7 @@ pub(super) fn model(run: &mut Run<'_>) -> Result<ShipModel, PipelineError> {
         "hull.vtu",
         Box::new(|mut w| crate::report::vtu::write_hull_vtu(hull, &mut w)),
     )?;
-    let area: f64 = hull.faces.iter().map(|f| f.area_m2()).sum();
+    let area = hull.area_m2();
     let gauss: usize = hull.faces.iter().map(|f| f.gauss.len()).sum();
     let mut figures = Vec::new();
     for w in &hull.warnings {
