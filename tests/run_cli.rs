@@ -242,9 +242,14 @@ fn configuration_errors_name_file_line_and_key() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The outputs of the small barge run as the command line wrote them before the run
-/// became `seaload::pipeline` (commit c65332a), committed in tests/reference/run-barge:
-/// the text files whole, the larger ones as fingerprints (fingerprint.py there). The run
+/// A regression guard, not a validation: the outputs of the small barge run committed
+/// in tests/reference/run-barge, the text files whole, the larger ones as fingerprints
+/// (fingerprint.py there). The hydro files (mesh, database, WAMIT) are as the command
+/// line wrote them before the run became `seaload::pipeline` (commit c65332a); the
+/// time-domain outputs (time series, sections, check, summary, decks) as written since
+/// the excitation is interpolated about the CG between the frequencies (issue 24 item
+/// 17: on this 8-frequency grid the largest VBM moved −2.8 %; that fix is validated
+/// against BEM solves at the wave's frequency in tests/timedomain_bem.rs). The run
 /// must write the same: every word the same, every number within 1e-6 of its value or
 /// 1e-9 of the file's largest (the last digits of a solve may differ between CPUs);
 /// `timings_s`, the version and the cache key (a hash of the bits of the inputs) are

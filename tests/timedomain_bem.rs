@@ -2,8 +2,9 @@
 //! fixtures (tests/timedomain.rs does the same checks with synthetic coefficients whose
 //! memory functions are known in closed form):
 //!
-//! - linear mode, regular waves at 5 frequencies around the heave resonance: the
-//!   steady-state heave and pitch equal the frequency-domain RAO to 1 %;
+//! - linear mode, regular waves at 5 frequencies around the heave resonance halfway
+//!   between the database's frequencies: the steady-state heave and pitch equal the
+//!   RAO of a BEM solve at that frequency to 1 %;
 //! - free decay in heave and pitch: the period equals the natural period from M, A(ω)
 //!   and C to 2 %;
 //! - still water: the balanced ship stays at rest (nonlinear mode on the FEM Gauss
@@ -39,6 +40,10 @@ struct Setup {
     mesh: HydroMesh,
     ship: Ship,
     hydro: LinearHydro,
+    /// The panels, options and body of the solve, to solve again at other frequencies.
+    bem: BemMesh,
+    options: SolveOptions,
+    dynamics: BodyDynamics,
 }
 
 fn setup(f: Fixture, panels: usize, omegas: Vec<f64>, above_waterline: bool) -> Setup {
@@ -83,25 +88,21 @@ fn setup(f: Fixture, panels: usize, omegas: Vec<f64>, above_waterline: bool) -> 
     t.fixed_view_mut::<3, 3>(3, 3).copy_from(r.matrix());
     let m_earth = t * masses.rigid_body_matrix(mass.cg_model) * t.transpose();
     let arr = |m: &Matrix6<f64>| std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
-    let sol = solve(
-        &bem,
-        &SolveOptions {
-            rho: 1025.0,
-            g: 9.81,
-            rotation_center: cg,
-            omegas,
-            headings_deg: vec![180.0],
-            ..SolveOptions::default()
-        },
-        Some(&BodyDynamics {
-            mass_matrix: arr(&m_earth),
-            stiffness: balanced.hydrostatic_stiffness,
-            external_damping: [[0.0; 6]; 6],
-            hydrostatics: None,
-        }),
-        &|_, _| {},
-    )
-    .unwrap();
+    let options = SolveOptions {
+        rho: 1025.0,
+        g: 9.81,
+        rotation_center: cg,
+        omegas,
+        headings_deg: vec![180.0],
+        ..SolveOptions::default()
+    };
+    let dynamics = BodyDynamics {
+        mass_matrix: arr(&m_earth),
+        stiffness: balanced.hydrostatic_stiffness,
+        external_damping: [[0.0; 6]; 6],
+        hydrostatics: None,
+    };
+    let sol = solve(&bem, &options, Some(&dynamics), &|_, _| {}).unwrap();
     let c = Matrix6::from_fn(|i, j| balanced.hydrostatic_stiffness[i][j]);
     let hydro = LinearHydro::from_results(&sol.results, &c).unwrap();
     let ship = Ship::from_mass(&mass, &pose);
@@ -112,6 +113,9 @@ fn setup(f: Fixture, panels: usize, omegas: Vec<f64>, above_waterline: bool) -> 
         mesh,
         ship,
         hydro,
+        bem,
+        options,
+        dynamics,
     }
 }
 
@@ -174,19 +178,44 @@ fn harmonic(
     Complex::new((sxc * sss - sxs * scs) / det, (sxs * scc - sxc * scs) / det)
 }
 
+/// Regular head waves halfway between the database's frequencies (0.1 rad/s apart),
+/// linear mode: the steady-state heave and pitch equal the
+/// RAO of a BEM solve *at that frequency* to 1 %, and so does the RAO the simulation
+/// interpolates from the database (issue 24, item 17: with the excitation interpolated
+/// in real and imaginary parts with its phase at the earth origin, 40 m from the CG, the
+/// motions were 9 % low halfway between two frequencies).
 #[test]
-fn linear_regular_waves_match_the_bem_rao() {
-    let s = wigley_setup(false);
+fn regular_waves_between_the_frequencies_match_the_rao_solved_there() {
+    // a database 0.05 rad/s apart (the default run's is 0.046 rad/s)
+    let f = wigley(&WigleyParams::default()).unwrap();
+    let s = &setup(f, 1000, omegas(0.1, 2.5, 49), false);
     let m6 = s.ship.mass_matrix();
-    let c = s.hydro.hydrostatic_stiffness;
-    // heave natural frequency from M, A(ω), C
-    let mut wn = (c[(2, 2)] / (m6[(2, 2)] + s.hydro.added_mass_inf[(2, 2)])).sqrt();
-    for _ in 0..50 {
-        wn = (c[(2, 2)] / (m6[(2, 2)] + s.hydro.coefficients_at(wn).0[(2, 2)])).sqrt();
-    }
-    let mut worst = [0.0f64; 6];
-    for k in [-2.0, -1.0, 0.0, 1.0, 2.0] {
-        let omega = wn * (1.0 + 0.1 * k);
+    // halfway between the frequencies 0.5 … 1.0 rad/s: λ/L = 2.5 … 0.6 (λ/L = 0.5 and
+    // 1 are where the probe found 10 % and 8 % on the barge). Above 1 rad/s the
+    // Wigley's RAOs wave with the hull-length cancellation (period about 0.5 rad/s in ω)
+    // and a 0.1 rad/s grid does not resolve them, whatever the interpolation.
+    let grid = &s.hydro.omega_rad_s;
+    let test_omegas: Vec<f64> = grid
+        .windows(2)
+        .map(|w| 0.5 * (w[0] + w[1]))
+        .filter(|w| (0.5..1.2).contains(w))
+        .collect();
+    assert_eq!(test_omegas.len(), 14);
+    let direct = solve(
+        &s.bem,
+        &SolveOptions {
+            omegas: test_omegas.clone(),
+            ..s.options.clone()
+        },
+        Some(&s.dynamics),
+        &|_, _| {},
+    )
+    .unwrap();
+    let direct_rao = direct.results.rao.as_ref().unwrap();
+    let mut worst_td = [0.0f64; 6];
+    let mut worst_fd = [0.0f64; 6];
+    let mut worst_before = [0.0f64; 6];
+    for (w, &omega) in test_omegas.iter().enumerate() {
         // height 2 m: unit amplitude, as the RAO
         let train = regular(2.0, 2.0 * PI / omega, PI, 0.0).unwrap();
         let field = WaveField::new(train.components, Water::default());
@@ -198,34 +227,62 @@ fn linear_regular_waves_match_the_bem_rao() {
             ..SimulationParams::default()
         });
         let ts = simulate(&s.ship, &s.hydro, &field, None, &p, &mut |_| {}).unwrap();
-        let rao = s.hydro.rao(&m6, omega, PI).unwrap();
+        let interpolated = s.hydro.rao(&m6, omega, omega * omega / 9.81, PI).unwrap();
+        let before = rao_interpolated_as_before(&s.hydro, &m6, omega);
         for dof in [2usize, 4] {
+            let reference = direct_rao.get(w, 0, dof);
             let got = harmonic(&ts, |x| x.motion[dof], omega, 40.0);
-            let err = (got - rao[dof]).norm() / rao[dof].norm();
+            let err_td = (got - reference).norm() / reference.norm();
+            let err_fd = (interpolated[dof] - reference).norm() / reference.norm();
+            let err_before = (before[dof] - reference).norm() / reference.norm();
             eprintln!(
-                "ω {omega:.3} (ω_n {wn:.3}) dof {dof}: TD |x| {:.5e} arg {:+.4}, RAO |x| {:.5e} arg {:+.4}, rel {err:.2e}",
+                "ω {omega:.3} dof {dof}: TD |x| {:.5e} arg {:+.4}, RAO solved at ω |x| {:.5e} arg {:+.4}, interpolated |x| {:.5e}, as before |x| {:.5e}; rel TD {err_td:.2e}, interpolated {err_fd:.2e}, as before {err_before:.2e}",
                 got.norm(),
                 got.arg(),
-                rao[dof].norm(),
-                rao[dof].arg()
+                reference.norm(),
+                reference.arg(),
+                interpolated[dof].norm(),
+                before[dof].norm(),
             );
-            worst[dof] = worst[dof].max(err);
+            worst_before[dof] = worst_before[dof].max(err_before);
+            worst_td[dof] = worst_td[dof].max(err_td);
+            worst_fd[dof] = worst_fd[dof].max(err_fd);
         }
     }
-    // both to 1 % (the issue's check): with the data cut where the mesh still resolves
-    // them and the fitted tail, Ogilvie's relation rebuilds the BEM A(ω) to well under
-    // 1 % near resonance (`ogilvie_added_mass_from_the_bem_damping_matches_the_bem_added_mass`)
-    eprintln!("worst: heave {:.3e}, pitch {:.3e}", worst[2], worst[4]);
-    assert!(
-        worst[2] < 0.01,
-        "heave: worst relative error {:.3e}",
-        worst[2]
+    eprintln!(
+        "worst: TD heave {:.3e}, pitch {:.3e}; interpolated RAO heave {:.3e}, pitch {:.3e}; as before heave {:.3e}, pitch {:.3e}",
+        worst_td[2], worst_td[4], worst_fd[2], worst_fd[4], worst_before[2], worst_before[4]
     );
-    assert!(
-        worst[4] < 0.01,
-        "pitch: worst relative error {:.3e}",
-        worst[4]
-    );
+    // the test tells the two rules apart: the old one is off by more than 1 %
+    assert!(worst_before[2].max(worst_before[4]) > 0.01);
+    for dof in [2usize, 4] {
+        assert!(
+            worst_td[dof] < 0.01,
+            "dof {dof}: time domain against the RAO solved at the frequency: {:.3e}",
+            worst_td[dof]
+        );
+        assert!(
+            worst_fd[dof] < 0.01,
+            "dof {dof}: interpolated RAO against the RAO solved at the frequency: {:.3e}",
+            worst_fd[dof]
+        );
+    }
+}
+
+/// The RAO with the excitation interpolated as seaload did before issue 24 item 17:
+/// real and imaginary parts linear in ω, the phase at the earth origin (one heading).
+fn rao_interpolated_as_before(h: &LinearHydro, m6: &Matrix6<f64>, omega: f64) -> [Complex<f64>; 6] {
+    let g = &h.omega_rad_s;
+    let i = g.partition_point(|&w| w <= omega) - 1;
+    let f = (omega - g[i]) / (g[i + 1] - g[i]);
+    let x = |w: usize, d: usize| h.diffraction[w][0][d] + h.froude_krylov[w][0][d];
+    let (a, b) = h.coefficients_at(omega);
+    let m = (m6 + a).map(|v| Complex::new(-omega * omega * v, 0.0))
+        + b.map(|v| Complex::new(0.0, -omega * v))
+        + h.hydrostatic_stiffness.map(|v| Complex::new(v, 0.0));
+    let rhs = nalgebra::Vector6::from_fn(|d, _| x(i, d) * (1.0 - f) + x(i + 1, d) * f);
+    let s = m.lu().solve(&rhs).unwrap();
+    std::array::from_fn(|d| s[d])
 }
 
 /// Mean period from the upward zero crossings of the motion `dof`.

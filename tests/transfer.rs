@@ -568,6 +568,25 @@ fn coefficients_file_round_trip() {
     assert_eq!(buf.len() as u64, storage::file_size(n, Precision::F64));
     let back = storage::read(&mut buf.as_slice()).unwrap();
     assert_eq!(&back, n);
+    assert_eq!(n.wavenumber_rad_m, c.solution.results.wavenumber);
+
+    // a version-1 file (no wavenumbers, no phase reference in its header) still reads
+    let len = u64::from_le_bytes(buf[16..24].try_into().unwrap()) as usize;
+    let mut header: serde_json::Value = serde_json::from_slice(&buf[24..24 + len]).unwrap();
+    let keys = header.as_object_mut().unwrap();
+    assert!(keys.remove("wavenumber_rad_m").is_some());
+    assert!(keys.remove("phase_reference_earth_m").is_some());
+    let header = serde_json::to_vec(&header).unwrap();
+    let mut v1 = buf[..8].to_vec();
+    v1.extend_from_slice(&1u32.to_le_bytes());
+    v1.extend_from_slice(&buf[12..16]);
+    v1.extend_from_slice(&(header.len() as u64).to_le_bytes());
+    v1.extend_from_slice(&header);
+    v1.extend_from_slice(&buf[24 + len..]);
+    let old = storage::read(&mut v1.as_slice()).unwrap();
+    assert!(old.wavenumber_rad_m.is_empty());
+    assert_eq!(old.phase_reference_earth_m, [0.0, 0.0]);
+    assert_eq!(old.damping, n.damping);
 
     let mut buf32 = Vec::new();
     storage::write(n, Precision::F32, &mut buf32).unwrap();

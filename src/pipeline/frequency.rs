@@ -173,6 +173,8 @@ fn cache_names(
         hash.f64(x);
     }
     let database = format!("hydro-{:016x}.json", hash.0);
+    // a new transfer format (version 2: the excitation's phase reference) is a new entry
+    hash.count(crate::transfer::storage::VERSION as usize);
     for face in &ship.hull.faces {
         hash.bytes(&face.element.to_le_bytes());
         for g in &face.gauss {

@@ -36,6 +36,14 @@ pub struct LinearHydro {
     pub diffraction: Vec<Vec<[C64; 6]>>,
     /// Froude–Krylov force per unit amplitude `[w][b][dof]` (used by the linear mode).
     pub froude_krylov: Vec<Vec<[C64; 6]>>,
+    /// The wavenumber k (rad/m) the excitation's phases were made with, per frequency
+    /// (the database's: finite depth included). Empty: the excitation is interpolated
+    /// without a phase reference (less accurate between
+    /// the frequencies, see [`crate::waves::excitation`]).
+    pub wavenumber_rad_m: Vec<f64>,
+    /// The point (m, earth frame, horizontal) the excitation's phases are referred to
+    /// while interpolating between frequencies and headings: the CG.
+    pub phase_reference_earth_m: [f64; 2],
     /// Hydrostatic stiffness C about the CG (N/m, N/rad, N·m/m, N·m/rad), e.g.
     /// [`crate::hydrostatics::BalanceResult::hydrostatic_stiffness`]; gravity's restoring
     /// moment included (the `ρgV(z_B − z_G)` terms).
@@ -92,6 +100,8 @@ impl LinearHydro {
             added_mass_inf: m6(&c.added_mass_inf),
             diffraction: table(&c.diffraction),
             froude_krylov: table(&c.froude_krylov),
+            wavenumber_rad_m: c.wavenumber.clone(),
+            phase_reference_earth_m: [c.rotation_center[0], c.rotation_center[1]],
             hydrostatic_stiffness: *stiffness,
         };
         hydro.validate()?;
@@ -144,31 +154,44 @@ impl LinearHydro {
                 return Err(bad("excitation [frequency][heading][dof]"));
             }
         }
+        let k = &self.wavenumber_rad_m;
+        if !k.is_empty() && (k.len() != nw || k.iter().any(|k| !(k.is_finite() && *k > 0.0))) {
+            return Err(bad("one positive wavenumber per frequency (or none)"));
+        }
+        if self.phase_reference_earth_m.iter().any(|x| !x.is_finite()) {
+            return Err(bad("a finite phase reference point"));
+        }
         Ok(())
     }
 
-    /// An excitation table (`diffraction` or `froude_krylov`) at `omega` (rad/s) and
-    /// `heading` (rad): linear interpolation of real and imaginary parts in ω and in β,
-    /// clamped at the ends of the tables (zero above the highest frequency would be
-    /// equally defensible; clamping keeps a regular wave just outside the grid usable).
+    /// An excitation table of this hydro (`diffraction` or `froude_krylov`, or another
+    /// table on the same grid) for the wave of frequency `omega` (rad/s), wavenumber
+    /// `wavenumber` (rad/m) and heading `heading` (rad): bilinear in ω and β with the
+    /// phases referred to [`LinearHydro::phase_reference_earth_m`]
+    /// ([`crate::waves::excitation`]), clamped at the ends of the frequencies (zero above
+    /// the highest frequency would be equally defensible; clamping keeps a regular wave
+    /// just outside the grid usable).
     pub fn excitation_at(
+        &self,
         table: &[Vec<[C64; 6]>],
-        grid_w: &[f64],
-        grid_b: &[f64],
         omega: f64,
+        wavenumber: f64,
         heading: f64,
     ) -> [C64; 6] {
-        let (iw, fw) = bracket(grid_w, omega);
-        let hb = crate::waves::heading::wrap_heading(heading, grid_b);
-        let (ib, fb) = bracket(grid_b, hb);
+        let grid = crate::waves::excitation::ExcitationGrid {
+            omega_rad_s: &self.omega_rad_s,
+            wavenumber_rad_m: &self.wavenumber_rad_m,
+            heading_rad: &self.heading_rad,
+            reference_earth_m: self.phase_reference_earth_m,
+        };
         let mut out = [C64::new(0.0, 0.0); 6];
-        for d in 0..6 {
-            let at = |w: usize, b: usize| table[w][b][d];
-            let w1 = (iw + 1).min(grid_w.len() - 1);
-            let b1 = (ib + 1).min(grid_b.len() - 1);
-            let lo = at(iw, ib) * (1.0 - fb) + at(iw, b1) * fb;
-            let hi = at(w1, ib) * (1.0 - fb) + at(w1, b1) * fb;
-            out[d] = lo * (1.0 - fw) + hi * fw;
+        for (w, b, weight) in grid.corners(omega, wavenumber, heading) {
+            if weight == C64::new(0.0, 0.0) {
+                continue;
+            }
+            for (o, x) in out.iter_mut().zip(&table[w][b]) {
+                *o += x * weight;
+            }
         }
         out
     }
@@ -184,25 +207,20 @@ impl LinearHydro {
     }
 
     /// The frequency-domain response (RAO) of the CG per unit wave amplitude (m/m,
-    /// rad/m) at `omega` (rad/s) and `heading` (rad) for the rigid-body mass matrix
+    /// rad/m) to the wave of frequency `omega` (rad/s), wavenumber `wavenumber` (rad/m,
+    /// `ω²/g` in deep water) and heading `heading` (rad) for the rigid-body mass matrix
     /// `mass` about the CG: `[−ω²(M + A(ω)) − iωB(ω) + C] ξ = X_FK + X_diff`, with the
     /// coefficients interpolated as above. `None` when the matrix is singular.
-    pub fn rao(&self, mass: &Matrix6<f64>, omega: f64, heading: f64) -> Option<[C64; 6]> {
+    pub fn rao(
+        &self,
+        mass: &Matrix6<f64>,
+        omega: f64,
+        wavenumber: f64,
+        heading: f64,
+    ) -> Option<[C64; 6]> {
         let (a, b) = self.coefficients_at(omega);
-        let xd = Self::excitation_at(
-            &self.diffraction,
-            &self.omega_rad_s,
-            &self.heading_rad,
-            omega,
-            heading,
-        );
-        let xf = Self::excitation_at(
-            &self.froude_krylov,
-            &self.omega_rad_s,
-            &self.heading_rad,
-            omega,
-            heading,
-        );
+        let xd = self.excitation_at(&self.diffraction, omega, wavenumber, heading);
+        let xf = self.excitation_at(&self.froude_krylov, omega, wavenumber, heading);
         let h = (mass + a).map(|v| C64::new(-omega * omega * v, 0.0))
             + b.map(|v| C64::new(0.0, -omega * v))
             + self.hydrostatic_stiffness.map(|v| C64::new(v, 0.0));
@@ -212,15 +230,4 @@ impl LinearHydro {
     }
 }
 
-/// Index and fraction of `x` in the increasing `grid`, clamped.
-pub(crate) fn bracket(grid: &[f64], x: f64) -> (usize, f64) {
-    let n = grid.len();
-    if n == 1 || x <= grid[0] {
-        return (0, 0.0);
-    }
-    if x >= grid[n - 1] {
-        return (n - 1, 0.0);
-    }
-    let i = grid.partition_point(|&g| g <= x) - 1;
-    (i, (x - grid[i]) / (grid[i + 1] - grid[i]))
-}
+pub(crate) use crate::waves::excitation::bracket;

@@ -658,20 +658,12 @@ pub fn simulate(
         exc.omega.push(c.omega);
         exc.kx.push(k * c.heading_rad.cos());
         exc.ky.push(k * c.heading_rad.sin());
-        let at = |t: &[Vec<[C64; 6]>]| {
-            LinearHydro::excitation_at(
-                t,
-                &hydro.omega_rad_s,
-                &hydro.heading_rad,
-                c.omega,
-                c.heading_rad,
-            )
-        };
+        let at = |t: &[Vec<[C64; 6]>]| hydro.excitation_at(t, c.omega, k, c.heading_rad);
         exc.diff.push(at(&hydro.diffraction));
         exc.fk.push(at(&hydro.froude_krylov));
         let rao = if need_rao {
             hydro
-                .rao(&mass6, c.omega, c.heading_rad)
+                .rao(&mass6, c.omega, k, c.heading_rad)
                 .ok_or(TimeDomainError::BadHydro {
                     what: "singular frequency-domain matrix",
                 })?

@@ -83,6 +83,9 @@ pub struct RigidCoefficients {
     pub rotation_center: [f64; 3],
     /// Frequencies (rad/s).
     pub omega: Vec<f64>,
+    /// The wavenumber k (rad/m) of each frequency, the one the excitation's phases were
+    /// made with (empty: unknown, see [`crate::waves::excitation`]).
+    pub wavenumber: Vec<f64>,
     /// Headings (deg).
     pub heading_deg: Vec<f64>,
     /// `A[w][i][j]` (kg, kg·m, kg·m²): force on `j` per unit acceleration of `i`.
@@ -103,6 +106,7 @@ impl RigidCoefficients {
         RigidCoefficients {
             rotation_center: r.rotation_center,
             omega: r.omega.clone(),
+            wavenumber: r.wavenumber.clone(),
             heading_deg: r.heading_deg.clone(),
             added_mass: r.added_mass.clone(),
             damping: r.damping.clone(),
@@ -398,8 +402,10 @@ fn run(
     let mut nodal = NodalCoefficients {
         nodes: node_ids.clone(),
         omega_rad_s: r.omega.clone(),
+        wavenumber_rad_m: r.wavenumber.clone(),
         heading_deg: r.heading_deg.clone(),
         reference_model: position.to_model(&center_earth).coords.into(),
+        phase_reference_earth_m: [center_earth.x, center_earth.y],
         positions_model: vec![[0.0; 3]; nn],
         added_mass_inf: vec![zero3; nn],
         added_mass: vec![vec![zero3; nn]; nw],
@@ -587,6 +593,7 @@ fn run(
     let struct_coefficients = RigidCoefficients {
         rotation_center: r.rotation_center,
         omega: r.omega.clone(),
+        wavenumber: r.wavenumber.clone(),
         heading_deg: r.heading_deg.clone(),
         added_mass,
         damping,

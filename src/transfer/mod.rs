@@ -76,10 +76,20 @@ pub struct NodalCoefficients {
     pub nodes: Vec<Id>,
     /// Frequencies (rad/s), as in the hydro database.
     pub omega_rad_s: Vec<f64>,
+    /// The wavenumber k (rad/m) of each frequency, as in the hydro database: the one the
+    /// excitation's phases were made with. Empty (a file of format version 1): the
+    /// excitation is interpolated between frequencies without a phase reference
+    /// ([`crate::waves::excitation`]).
+    pub wavenumber_rad_m: Vec<f64>,
     /// Headings (deg), as in the hydro database.
     pub heading_deg: Vec<f64>,
     /// Point about which the rotational modes act (m, model frame).
     pub reference_model: [f64; 3],
+    /// The point (m, earth frame, horizontal) the excitation's phases are referred to
+    /// while interpolating between frequencies and headings: `reference_model` in the
+    /// earth frame of the balanced position, as [`NodalCoefficients::integrated`] gives
+    /// it, so that the interpolated nodal forces sum to the interpolated rigid-body force.
+    pub phase_reference_earth_m: [f64; 2],
     /// Node positions (m, model frame), in the order of `nodes` (added by the transfer:
     /// the lever arms of [`NodalCoefficients::resultant_model`]).
     pub positions_model: Vec<[f64; 3]>,
@@ -168,6 +178,7 @@ impl NodalCoefficients {
         RigidCoefficients {
             rotation_center: [c.x, c.y, c.z],
             omega: self.omega_rad_s.clone(),
+            wavenumber: self.wavenumber_rad_m.clone(),
             heading_deg: self.heading_deg.clone(),
             added_mass,
             damping,

@@ -16,7 +16,8 @@
 //!   horizontally by `(x, y)` (m, earth):
 //!   `f_n(t) = Re Σ_j X_n(ω_j, β_j) c_j r e^{i(k_j (x cos β_j + y sin β_j) − ω_j t)}`,
 //!   `c_j = a_j e^{iφ_j}` and `r` the ramp factor, `X_n` interpolated linearly in ω and β
-//!   (real and imaginary parts), clamped at the ends of the tables: the same rule as
+//!   with the phases referred to [`NodalCoefficients::phase_reference_earth_m`]
+//!   ([`crate::waves::excitation`]), clamped at the ends of the tables: the same rule as
 //!   [`crate::timedomain::LinearHydro::excitation_at`], so that summed over the nodes it
 //!   gives the rigid-body force the simulation uses for the summed coefficients.
 //! - **Radiation memory**: the velocity history `ν(τ)` (six modes, equally spaced samples,
@@ -160,18 +161,7 @@ pub fn validate(c: &NodalCoefficients) -> Result<(), ReconstructError> {
     Ok(())
 }
 
-/// Index and fraction of `x` in the increasing `grid`, clamped at both ends.
-fn bracket(grid: &[f64], x: f64) -> (usize, f64) {
-    let n = grid.len();
-    if n <= 1 || x <= grid[0] {
-        return (0, 0.0);
-    }
-    if x >= grid[n - 1] {
-        return (n - 1, 0.0);
-    }
-    let i = grid.partition_point(|&g| g <= x) - 1;
-    (i, (x - grid[i]) / (grid[i + 1] - grid[i]))
-}
+use crate::waves::excitation::bracket;
 
 /// The headings sorted (rad) and the position of each in the coefficient arrays.
 fn sorted_headings(c: &NodalCoefficients) -> Result<(Vec<f64>, Vec<usize>), ReconstructError> {
@@ -215,8 +205,12 @@ pub fn nodal_excitation(
         return Ok(out);
     }
     let (grid_b, order) = sorted_headings(c)?;
-    let nw = c.omega_rad_s.len();
-    let nb = grid_b.len();
+    let grid = crate::waves::excitation::ExcitationGrid {
+        omega_rad_s: &c.omega_rad_s,
+        wavenumber_rad_m: &c.wavenumber_rad_m,
+        heading_rad: &grid_b,
+        reference_earth_m: c.phase_reference_earth_m,
+    };
     for t in terms {
         if !crate::waves::heading::heading_covered(t.heading_rad, &grid_b) {
             return Err(ReconstructError::HeadingOutside {
@@ -224,27 +218,17 @@ pub fn nodal_excitation(
                 headings_deg: grid_b.iter().map(|b| b.to_degrees()).collect(),
             });
         }
-        let (iw, fw) = bracket(&c.omega_rad_s, t.omega_rad_s);
-        let (ib, fb) = bracket(
-            &grid_b,
-            crate::waves::heading::wrap_heading(t.heading_rad, &grid_b),
-        );
-        let w1 = (iw + 1).min(nw - 1);
-        let b1 = (ib + 1).min(nb - 1);
         let phase = t.wavenumber_rad_m
             * (displacement_earth_m[0] * t.heading_rad.cos()
                 + displacement_earth_m[1] * t.heading_rad.sin())
             - t.omega_rad_s * t_s;
         let ph = t.amplitude_m * C64::from_polar(ramp, phase);
-        // bilinear weights of the four table entries
-        let corners = [
-            (iw, order[ib], (1.0 - fw) * (1.0 - fb)),
-            (iw, order[b1], (1.0 - fw) * fb),
-            (w1, order[ib], fw * (1.0 - fb)),
-            (w1, order[b1], fw * fb),
-        ];
+        // the four table entries around the wave and their weights
+        let corners = grid
+            .corners(t.omega_rad_s, t.wavenumber_rad_m, t.heading_rad)
+            .map(|(w, b, weight)| (w, order[b], weight));
         for (w, b, weight) in corners {
-            if weight == 0.0 {
+            if weight == C64::new(0.0, 0.0) {
                 continue;
             }
             let f = ph * weight;
@@ -540,9 +524,11 @@ mod tests {
         NodalCoefficients {
             positions_model: nodes.iter().map(|&n| [n as f64, 0.0, 0.0]).collect(),
             nodes,
+            wavenumber_rad_m: omega.iter().map(|w| w * w / 9.81).collect(),
             omega_rad_s: omega,
             heading_deg: heading,
             reference_model: [0.0; 3],
+            phase_reference_earth_m: [0.0; 2],
             added_mass_inf,
             added_mass,
             damping,
@@ -567,6 +553,52 @@ mod tests {
             for d in 0..3 {
                 let expect = (c.diffraction[1][1][n][d] * a * C64::from_polar(1.0, -0.8 * t)).re;
                 assert!((f[n][d] - expect).abs() < 1e-9 * expect.abs().max(1.0));
+            }
+        }
+    }
+
+    /// Between the frequencies and headings, the nodal forces summed over the nodes are
+    /// the rigid-body force that [`crate::timedomain::LinearHydro`] interpolates from the
+    /// summed coefficients: the same phase reference, the same weights.
+    #[test]
+    fn nodal_sum_between_the_grid_points_is_the_rigid_interpolation() {
+        let mut c = coefficients();
+        let position = crate::hydrostatics::FloatingPosition::level(2.0);
+        c.reference_model = [5.0, 0.5, 2.5];
+        let r = position.to_earth(&nalgebra::Point3::from(c.reference_model));
+        c.phase_reference_earth_m = [r.x, r.y];
+        let hydro = crate::timedomain::LinearHydro::from_rigid(
+            &c.integrated(&position),
+            &nalgebra::Matrix6::zeros(),
+        )
+        .unwrap();
+        assert_eq!(hydro.phase_reference_earth_m, c.phase_reference_earth_m);
+        let (omega, heading) = (1.1, 2.2);
+        let k = omega * omega / 9.81;
+        let a = C64::from_polar(1.0, 0.3);
+        let term = WaveTerm {
+            omega_rad_s: omega,
+            heading_rad: heading,
+            wavenumber_rad_m: k,
+            amplitude_m: a,
+        };
+        let t = 0.0;
+        let rigid = hydro.excitation_at(&hydro.diffraction, omega, k, heading);
+        for phase in [0.0, std::f64::consts::FRAC_PI_2] {
+            let term = WaveTerm {
+                amplitude_m: a * C64::from_polar(1.0, phase),
+                ..term
+            };
+            let f =
+                nodal_excitation(&c, Excitation::Diffraction, &[term], t, 1.0, [0.0; 2]).unwrap();
+            let sum = c.resultant_model(|n| f[n]);
+            for d in 0..6 {
+                let expect = (rigid[d] * term.amplitude_m).re;
+                assert!(
+                    (sum[d] - expect).abs() < 1e-9 * rigid[d].norm(),
+                    "dof {d}: nodes {} rigid {expect}",
+                    sum[d]
+                );
             }
         }
     }
@@ -644,8 +676,10 @@ mod tests {
             nodes: vec![1, 2],
             positions_model: vec![[0.0; 3], [10.0, 0.0, 0.0]],
             omega_rad_s: omega.clone(),
+            wavenumber_rad_m: Vec::new(),
             heading_deg: vec![180.0],
             reference_model: [0.0; 3],
+            phase_reference_earth_m: [0.0; 2],
             added_mass_inf: vec![[[0.0; 3]; 6]; 2],
             added_mass: zero,
             damping,

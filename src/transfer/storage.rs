@@ -16,8 +16,10 @@ use crate::transfer::NodalCoefficients;
 
 /// The file's first eight bytes.
 pub const MAGIC: &[u8; 8] = b"SLTRANSF";
-/// The format version this code writes and reads.
-pub const VERSION: u32 = 1;
+/// The format version this code writes. It reads this one and version 1 (whose header
+/// has neither the wavenumbers nor the phase reference: read as empty and zero, i.e.
+/// the excitation interpolated without a phase reference).
+pub const VERSION: u32 = 2;
 
 /// Precision of the stored coefficients.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -51,6 +53,12 @@ pub struct Header {
     pub heading_deg: Vec<f64>,
     /// Rotation centre (m, model frame).
     pub reference_model: [f64; 3],
+    /// Wavenumbers (rad/m) of the frequencies (version 2).
+    #[serde(default)]
+    pub wavenumber_rad_m: Vec<f64>,
+    /// The excitation's phase reference point (m, earth frame, horizontal; version 2).
+    #[serde(default)]
+    pub phase_reference_earth_m: [f64; 2],
     /// Precision of the coefficient arrays.
     pub precision: Precision,
     /// Frame of the force vectors: `"model"`.
@@ -67,7 +75,7 @@ pub enum StorageError {
     #[error("not a seaload transfer file (bad magic bytes)")]
     BadMagic,
     /// Another version of the format.
-    #[error("transfer file version {found}, this seaload reads version {VERSION}")]
+    #[error("transfer file version {found}, this seaload reads versions 1 and {VERSION}")]
     Version {
         /// The version in the file.
         found: u32,
@@ -105,6 +113,8 @@ fn header_bytes(c: &NodalCoefficients, precision: Precision) -> Vec<u8> {
         omega_rad_s: c.omega_rad_s.clone(),
         heading_deg: c.heading_deg.clone(),
         reference_model: c.reference_model,
+        wavenumber_rad_m: c.wavenumber_rad_m.clone(),
+        phase_reference_earth_m: c.phase_reference_earth_m,
         precision,
         frame: "model".into(),
     };
@@ -120,6 +130,9 @@ fn check(c: &NodalCoefficients) -> Result<(), StorageError> {
     };
     if c.positions_model.len() != n {
         return bad("positions_model");
+    }
+    if !c.wavenumber_rad_m.is_empty() && c.wavenumber_rad_m.len() != nw {
+        return bad("wavenumber_rad_m");
     }
     if c.added_mass_inf.len() != n {
         return bad("added_mass_inf");
@@ -210,7 +223,7 @@ fn read_header(input: &mut impl Read) -> Result<Header, StorageError> {
         return Err(StorageError::BadMagic);
     }
     let version = u32::from_le_bytes(take::<4>(input, "version")?);
-    if version != VERSION {
+    if version != VERSION && version != 1 {
         return Err(StorageError::Version { found: version });
     }
     let bytes = u32::from_le_bytes(take::<4>(input, "precision")?);
@@ -274,6 +287,12 @@ pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
             "{n} nodes × {nw} frequencies × {nb} headings is too large"
         )));
     }
+    if !h.wavenumber_rad_m.is_empty() && h.wavenumber_rad_m.len() != nw {
+        return Err(StorageError::Header(format!(
+            "{} wavenumbers for {nw} frequencies",
+            h.wavenumber_rad_m.len()
+        )));
+    }
     let precision = h.precision;
     let mut nodes = Vec::with_capacity(n);
     for _ in 0..n {
@@ -298,8 +317,10 @@ pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
     Ok(NodalCoefficients {
         nodes,
         omega_rad_s: h.omega_rad_s,
+        wavenumber_rad_m: h.wavenumber_rad_m,
         heading_deg: h.heading_deg,
         reference_model: h.reference_model,
+        phase_reference_earth_m: h.phase_reference_earth_m,
         positions_model,
         added_mass_inf,
         added_mass,

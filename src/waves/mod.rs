@@ -4,6 +4,8 @@
 //!   (DNV-RP-C205 §3.5.5);
 //! - [`train`]: regular waves and irregular seas discretised from a spectrum with seeded
 //!   phases ([`rng::SplitMix64`]), and the start-up [`Ramp`];
+//! - [`excitation`]: excitation tables interpolated between their frequencies and
+//!   headings with the phase referred to the body;
 //! - [`field`]: direct evaluation ([`WaveField`]) and the phase-recurrence evaluator at
 //!   fixed points ([`WaveStepper`]).
 //!
@@ -11,6 +13,7 @@
 //! propagation from +x towards +y, `η = Re(a e^{i(k(x cos β + y sin β) − ωt)})`, deep water
 //! `k = ω²/g`, SI units.
 
+pub mod excitation;
 pub mod field;
 pub mod heading;
 pub mod rng;

@@ -155,6 +155,8 @@ impl Box6 {
             )),
             diffraction: diff,
             froude_krylov: fk,
+            wavenumber_rad_m: grid().iter().map(|w| w * w / self.g).collect(),
+            phase_reference_earth_m: [cg_earth.x, cg_earth.y],
             hydrostatic_stiffness: *c,
         }
     }
