@@ -1043,3 +1043,54 @@ fn panel_size_check_uses_the_finite_depth_wavelength() {
     assert!(seaload::bem::green::finite_depth::wavenumber(nu, 0.55) > 1.05 * nu);
     assert!(too_large(&check(&mesh, &shallow, 0)));
 }
+
+/// A mesh whose dense systems the machine cannot hold is refused before anything is
+/// allocated, with the estimate (issue 24 item 13: `hydro.panels = 100000` had aborted
+/// in faer's allocation at 116 GB). 400,000 panels (not symmetric): 2.6 TB of matrices.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_solve_beyond_the_machines_memory_is_refused_with_the_estimate() {
+    use seaload::bem::solve::{Precision, SolveError, memory_needed_bytes};
+    let available = seaload::bem::cpu::available_memory_bytes().expect("/proc/meminfo");
+    let side = 632;
+    let h = 0.01;
+    let mut hull = Vec::with_capacity(side * side);
+    for i in 0..side {
+        for j in 0..side {
+            let (x, y) = (i as f64 * h, j as f64 * h);
+            hull.push(oriented(
+                [
+                    Point3::new(x, y, -1.0),
+                    Point3::new(x + h, y, -1.0),
+                    Point3::new(x + h, y + h, -1.0),
+                    Point3::new(x, y + h, -1.0),
+                ],
+                Vector3::new(0.0, 0.0, -1.0),
+            ));
+        }
+    }
+    let n = hull.len();
+    let mesh = BemMesh {
+        hull,
+        lid: Vec::new(),
+        symmetry: Symmetry::None,
+    };
+    let e = solve(&mesh, &options(vec![1.0]), None, &|_, _| {}).unwrap_err();
+    let needed = memory_needed_bytes(n, 1, n, 1, 1, Precision::Mixed);
+    // 16 bytes per entry of the f64 system and 8 of its f32 copy, at least
+    assert!(needed >= 24 * (n as u64) * (n as u64));
+    match &e {
+        SolveError::NotEnoughMemory {
+            unknowns,
+            needed_bytes,
+            available_bytes,
+        } => {
+            assert_eq!(*unknowns, n);
+            assert!(*needed_bytes >= needed && *needed_bytes > *available_bytes);
+            assert!(available_bytes.abs_diff(available) < available / 2 + (1 << 30));
+        }
+        other => panic!("{other:?}"),
+    }
+    let text = e.to_string();
+    assert!(text.contains("GB for 399424 unknowns"), "{text}");
+}

@@ -1232,3 +1232,23 @@ fn omega_rule_bounds_every_panel_and_coarse_meshes_are_refused() {
         Err(MeshError::BadOption { .. })
     ));
 }
+
+/// More sections than the mesh's floor allows are refused by name before anything is
+/// allocated (issue 24 item 13: `mesh --sections 1e8` aborted in a 19 GB allocation);
+/// the limit itself builds.
+#[test]
+fn too_many_sections_are_refused_before_allocating() {
+    let f = barge(&BargeParams::default()).unwrap();
+    let tri = surface(&f);
+    let with = |n: usize| MeshOptions {
+        sections: Some(n),
+        ..panels(300)
+    };
+    let e = build_mesh(&tri, &level(&f), &with(100_000_000)).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains("sections") && text.contains("at most 10000"),
+        "{text}"
+    );
+    assert!(build_mesh(&tri, &level(&f), &with(seaload::hydromesh::MAX_SECTIONS)).is_ok());
+}

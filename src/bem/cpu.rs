@@ -10,6 +10,16 @@ pub fn worker_threads(asked: usize) -> usize {
     if asked == 0 { cores } else { asked.min(cores) }
 }
 
+/// The memory (bytes) the operating system says a new allocation can take without
+/// swapping: `MemAvailable` of `/proc/meminfo` on Linux; `None` where it is not known
+/// (then no allocation is refused in advance).
+pub fn available_memory_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    kib.checked_mul(1024)
+}
+
 /// Clears the upper halves of the vector registers of every thread that may have run
 /// faer's kernels, when dropped.
 ///

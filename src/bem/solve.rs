@@ -241,6 +241,45 @@ pub enum SolveError {
     /// The thread pool could not be built.
     #[error("thread pool: {0}")]
     Threads(String),
+    /// The dense matrices and stored source strengths would not fit in the memory that
+    /// is available ([`memory_needed_bytes`], [`crate::bem::cpu::available_memory_bytes`]).
+    #[error(
+        "the BEM needs about {:.1} GB for {unknowns} unknowns (dense matrices and source strengths), {:.1} GB of memory is available: use fewer panels",
+        *needed_bytes as f64 / 1e9,
+        *available_bytes as f64 / 1e9
+    )]
+    NotEnoughMemory {
+        /// Panels solved for (hull and lid, the half of a symmetric mesh).
+        unknowns: usize,
+        /// The estimate (bytes).
+        needed_bytes: u64,
+        /// What the machine has free (bytes).
+        available_bytes: u64,
+    },
+}
+
+/// The memory (bytes) a solve needs besides the Rankine cache: `systems` complex f64
+/// matrices of `unknowns`² entries (16 bytes), the complex f32 copy of the mixed LU (8
+/// bytes an entry, when `precision` is mixed and the system large enough), and the
+/// stored source strengths of every problem on the whole body (`whole_panels`: twice the
+/// unknowns of a symmetric mesh) for the `frequencies` and the A(∞) problem: six
+/// radiation problems and one diffraction problem per heading, 16 bytes each. Saturates
+/// instead of overflowing.
+pub fn memory_needed_bytes(
+    unknowns: usize,
+    systems: usize,
+    whole_panels: usize,
+    frequencies: usize,
+    headings: usize,
+    precision: Precision,
+) -> u64 {
+    let n = unknowns as u128;
+    let mut bytes = 16 * n * n * systems as u128;
+    if precision == Precision::Mixed && unknowns >= MIXED_MIN_UNKNOWNS {
+        bytes += 8 * n * n;
+    }
+    bytes += 16 * whole_panels as u128 * (6 + headings as u128) * (frequencies as u128 + 1);
+    u64::try_from(bytes).unwrap_or(u64::MAX)
 }
 
 /// Source strengths of every solved problem, on every panel of the whole body, so that
@@ -391,16 +430,41 @@ pub fn solve(
     let n = geo.len();
     let ns = geo.signs().len();
     // complex f64 systems (16 bytes an entry) and, for mixed precision, one f32 copy (8)
-    // shared by the systems in turn
+    // shared by the systems in turn; in u128 so that no mesh overflows the count
+    let n2 = (n as u128) * (n as u128);
     let copy = options.precision == Precision::Mixed && n >= MIXED_MIN_UNKNOWNS;
-    let system_bytes = (16 * n * n * ns + if copy { 8 * n * n } else { 0 }) as u64;
-    let cache_bytes = (8 * n * n * ns) as u64;
+    let saturate = |b: u128| u64::try_from(b).unwrap_or(u64::MAX);
+    let system_bytes = saturate(16 * n2 * ns as u128 + if copy { 8 * n2 } else { 0 });
+    let cache_bytes = saturate(8 * n2 * ns as u128);
+    // refuse before allocating what the machine does not have (faer aborts otherwise)
+    let needed = memory_needed_bytes(
+        n,
+        ns,
+        mesh.hull.len() * if geo.symmetric() { 2 } else { 1 },
+        options.omegas.len(),
+        options.headings_deg.len(),
+        options.precision,
+    );
+    let available = crate::bem::cpu::available_memory_bytes();
     let use_cache = match options.rankine_storage {
         RankineStorage::Cache => true,
         RankineStorage::Recompute => false,
-        RankineStorage::Auto => system_bytes + cache_bytes <= options.memory_limit_bytes,
+        RankineStorage::Auto => {
+            system_bytes.saturating_add(cache_bytes) <= options.memory_limit_bytes
+                && available.is_none_or(|a| needed.saturating_add(cache_bytes) <= a)
+        }
     };
-    let matrix_bytes = system_bytes + if use_cache { cache_bytes } else { 0 };
+    let matrix_bytes = system_bytes.saturating_add(if use_cache { cache_bytes } else { 0 });
+    let needed = needed.saturating_add(if use_cache { cache_bytes } else { 0 });
+    if let Some(available) = available {
+        if needed > available {
+            return Err(SolveError::NotEnoughMemory {
+                unknowns: n,
+                needed_bytes: needed,
+                available_bytes: available,
+            });
+        }
+    }
     let warnings = check(mesh, options, system_bytes);
 
     pool.install(|| {

@@ -320,12 +320,18 @@ pub enum Symmetry {
     None,
 }
 
+/// The most transverse sections a mesh may have ([`MeshOptions::sections`]): one every
+/// 1e-4 of the hull's length, the floor the panel size has too (more had aborted in
+/// an allocation of 19 GB at 1e8 sections).
+pub const MAX_SECTIONS: usize = 10_000;
+
 /// Options of [`build_mesh`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshOptions {
     /// Panel size rule (default 2000 panels).
     pub size: PanelSize,
-    /// Number of stations (transverse sections), at least 2; `None`: from the panel size.
+    /// Number of stations (transverse sections), 2 … [`MAX_SECTIONS`]; `None`: from the
+    /// panel size.
     pub sections: Option<usize>,
     /// Build the lid.
     pub lid: bool,
@@ -554,6 +560,13 @@ pub fn build_mesh(
         return Err(MeshError::BadOption {
             what: "sections",
             reason: "at least 2".into(),
+        });
+    }
+    if let Some(n) = options.sections.filter(|&n| n > MAX_SECTIONS) {
+        // a section every 1e-4 of the length at most, as the panel size's floor
+        return Err(MeshError::BadOption {
+            what: "sections",
+            reason: format!("{n}: at most {MAX_SECTIONS}"),
         });
     }
     let slicer = section::Slicer::new(tri);
