@@ -456,14 +456,12 @@ pub fn solve(
     };
     let matrix_bytes = system_bytes.saturating_add(if use_cache { cache_bytes } else { 0 });
     let needed = needed.saturating_add(if use_cache { cache_bytes } else { 0 });
-    if let Some(available) = available {
-        if needed > available {
-            return Err(SolveError::NotEnoughMemory {
-                unknowns: n,
-                needed_bytes: needed,
-                available_bytes: available,
-            });
-        }
+    if let Some(available) = available.filter(|&a| needed > a) {
+        return Err(SolveError::NotEnoughMemory {
+            unknowns: n,
+            needed_bytes: needed,
+            available_bytes: available,
+        });
     }
     let warnings = check(mesh, options, system_bytes);
 
