@@ -208,6 +208,25 @@ pub enum GravityOutput {
     Nodal,
 }
 
+/// How the load decks get the model (`output.model`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelOutput {
+    /// `include` where the deck is in the model's format and the model is one file of
+    /// bulk data only (a Nastran file without executive or case control, an Abaqus
+    /// file without `*STEP`), else `inline`: so that every deck runs as written in
+    /// MYSTRAN (which reads one INCLUDE level) and CalculiX.
+    #[default]
+    Auto,
+    /// `INCLUDE` / `*INCLUDE` of the user's main file by its absolute path; the model is
+    /// not copied. Refused for a file with control sections or steps.
+    Include,
+    /// The model written into the deck by seaload's own writer (cards seaload does not
+    /// read are left out, with a warning naming them).
+    Inline,
+}
+
 /// Serde for types that are written as their `Display` and read with `FromStr`.
 mod as_text {
     use super::*;
@@ -512,6 +531,8 @@ pub struct OutputConfig {
     pub plots: bool,
     /// Gravity in the decks.
     pub gravity: GravityOutput,
+    /// How the decks get the model.
+    pub model: ModelOutput,
 }
 
 impl Default for OutputConfig {
@@ -521,6 +542,7 @@ impl Default for OutputConfig {
             decks: vec![DeckKind::Bdf, DeckKind::Inp],
             plots: true,
             gravity: GravityOutput::Grav,
+            model: ModelOutput::Auto,
         }
     }
 }
@@ -1278,6 +1300,7 @@ decks = ["bdf", "inp"]
         assert_eq!(v["events"]["select"][0], "max:vbm@0.5");
         assert_eq!(v["output"]["decks"][1], "inp");
         assert_eq!(v["output"]["gravity"], "grav");
+        assert_eq!(v["output"]["model"], "auto");
         // and it reads back
         let text = toml::to_string(&RunConfig::default()).unwrap();
         assert_eq!(RunConfig::parse(&text, "x").unwrap(), RunConfig::default());

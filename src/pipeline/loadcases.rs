@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use super::config::{DeckKind, GravityOutput};
+use super::config::{DeckKind, GravityOutput, ModelOutput};
 use super::summary::{
     AgreementFigure, CheckFigures, ComponentFigure, DecksFigures, EventFigure, EventsFigures,
 };
@@ -23,6 +23,43 @@ use crate::loads::{
 };
 use crate::model::{DeckFormat, Id};
 use crate::transfer::NodalCoefficients;
+
+/// True when an Abaqus file has a `*STEP` keyword line (blanks and case ignored, as
+/// Abaqus reads keywords).
+fn inp_has_step(bytes: &[u8]) -> bool {
+    String::from_utf8_lossy(bytes).lines().any(|l| {
+        let key: String = l
+            .trim_start()
+            .chars()
+            .take_while(|&c| c != ',')
+            .filter(|c| !c.is_whitespace())
+            .collect::<String>()
+            .to_ascii_uppercase();
+        key == "*STEP"
+    })
+}
+
+/// The warning that a deck with the model written by seaload leaves out the cards the
+/// reader skipped (they are in the user's deck, not in seaload's model).
+fn warn_unread_cards(run: &mut Run<'_>, model: &crate::model::Model, deck: &str) {
+    if model.unsupported.is_empty() {
+        return;
+    }
+    let cards: Vec<String> = model
+        .unsupported
+        .iter()
+        .map(|(name, n)| format!("{name} ×{n}"))
+        .collect();
+    run.warn(super::Warning::new(
+        Stage::Decks,
+        "deck_leaves_out_cards",
+        format!(
+            "{deck} has the model as seaload read it, without the cards it does not read ({}): \
+             set output.model = \"include\" to keep the deck's own",
+            cards.join(", ")
+        ),
+    ));
+}
 
 /// Stations of the sectional loads: every 5 % of the hull's length.
 pub const STATION_FRACTIONS: [f64; 19] = [
@@ -298,9 +335,46 @@ pub(super) fn decks(
         .as_ref()
         .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()));
     let format = model_path.as_deref().and_then(crate::deck::format_of);
-    let include = |want: DeckFormat| match (&model_path, format) {
-        (Some(p), Some(f)) if f == want => Some(p.display().to_string()),
-        _ => None,
+    let sources = ship.model.sources.files();
+    // what keeps the user's main file from being included as it is
+    let not_includable = |want: DeckFormat| -> Option<String> {
+        let main = sources.first()?;
+        let bytes = main.bytes();
+        match want {
+            DeckFormat::Bdf if crate::loads::has_control_section(bytes) => Some(format!(
+                "{} has executive or case control, which cannot stand in a bulk data section",
+                main.path.display()
+            )),
+            DeckFormat::Inp if inp_has_step(bytes) => Some(format!(
+                "{} has a *STEP, which would run before the load cases",
+                main.path.display()
+            )),
+            _ => None,
+        }
+    };
+    let include = |want: DeckFormat| -> Result<Option<String>, PipelineError> {
+        let (Some(p), Some(f)) = (&model_path, format) else {
+            return Ok(None);
+        };
+        if f != want {
+            return Ok(None);
+        }
+        match c.output.model {
+            ModelOutput::Inline => Ok(None),
+            // MYSTRAN reads one INCLUDE level: a model of several files is copied
+            ModelOutput::Auto if sources.len() > 1 => Ok(None),
+            ModelOutput::Auto => Ok(not_includable(want)
+                .is_none()
+                .then(|| p.display().to_string())),
+            ModelOutput::Include => match not_includable(want) {
+                Some(why) => Err(PipelineError::new(
+                    Stage::Decks,
+                    "output.model = \"include\"",
+                    ErrorKind::Input(format!("{why}; use \"inline\" or \"auto\"")),
+                )),
+                None => Ok(Some(p.display().to_string())),
+            },
+        }
     };
     let mut files = Vec::new();
     for kind in &c.output.decks {
@@ -308,7 +382,10 @@ pub(super) fn decks(
         let mut bytes = Vec::new();
         let written = match kind {
             DeckKind::Bdf => {
-                let include = include(DeckFormat::Bdf);
+                let include = include(DeckFormat::Bdf)?;
+                if include.is_none() {
+                    warn_unread_cards(run, &ship.model, name);
+                }
                 let opts = BdfDeckOptions {
                     bulk: match &include {
                         Some(p) => BulkData::Include(p),
@@ -321,7 +398,10 @@ pub(super) fn decks(
                 write_bdf_deck(&ship.model, &cases, Some(&support), &opts, &mut bytes).map(|_| ())
             }
             DeckKind::Inp => {
-                let include = include(DeckFormat::Inp);
+                let include = include(DeckFormat::Inp)?;
+                if include.is_none() {
+                    warn_unread_cards(run, &ship.model, name);
+                }
                 let opts = InpDeckOptions {
                     model: match &include {
                         Some(p) => InpModelData::Include(p),
