@@ -1094,3 +1094,47 @@ fn a_solve_beyond_the_machines_memory_is_refused_with_the_estimate() {
     let text = e.to_string();
     assert!(text.contains("GB for 399424 unknowns"), "{text}");
 }
+
+/// The zero-frequency limit (`zero_frequency_limit`, for the WAMIT `.1` file's `PER = −1`
+/// block, issue 24 item 16) of the hemisphere against Hulme's (1982) ka = 0 limits
+/// (μ33 = 0.831, μ11 = 0.5), extrapolated from 1,024 and 4,096 panels as above, to
+/// 0.5 %; and the same numbers as a solve with ω = 0 among the frequencies.
+#[test]
+fn zero_frequency_limit_matches_hulme() {
+    let limits = &reference("hulme_hemisphere.json")["limits"];
+    let mu = |n_theta: usize, n_phi: usize| -> (f64, f64, [[f64; 6]; 6]) {
+        let mesh = BemMesh::new(hemisphere(1.0, n_theta, n_phi)).detect_symmetry(1e-9);
+        let o = SolveOptions {
+            zero_frequency_limit: true,
+            ..options(Vec::new())
+        };
+        let a0 = run(&mesh, &o).results.added_mass_zero.unwrap();
+        let norm = o.rho * 2.0 / 3.0 * PI;
+        (a0[2][2] / norm, a0[0][0] / norm, a0)
+    };
+    let (h_coarse, s_coarse, a_coarse) = mu(16, 64);
+    let (h_fine, s_fine, _) = mu(32, 128);
+    for (name, coarse, fine, key) in [
+        ("mu33", h_coarse, h_fine, "heave_mu_ka_0"),
+        ("mu11", s_coarse, s_fine, "surge_mu_ka_0"),
+    ] {
+        let exact = limits[key].as_f64().unwrap();
+        let x = 2.0 * fine - coarse;
+        let e = (x - exact).abs() / exact;
+        eprintln!(
+            "ka 0 {name}: coarse {coarse:.4} fine {fine:.4} extrapolated {x:.4} Hulme {exact} ({e:.1e})"
+        );
+        assert!(e < 5e-3, "{name}: {e}");
+    }
+    // the same problem as ω = 0 among the frequencies
+    let mesh = BemMesh::new(hemisphere(1.0, 16, 64)).detect_symmetry(1e-9);
+    let listed = run(&mesh, &options(vec![0.0])).results;
+    assert_eq!(listed.added_mass_zero, Some(listed.added_mass[0]));
+    let scale = a_coarse[2][2].abs();
+    for i in 0..6 {
+        for j in 0..6 {
+            let d = (listed.added_mass[0][i][j] - a_coarse[i][j]).abs();
+            assert!(d <= 1e-9 * scale, "[{i}][{j}]: {d:e}");
+        }
+    }
+}

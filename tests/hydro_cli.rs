@@ -156,6 +156,19 @@ fn mesh_json_database_and_wamit_agree() {
     .unwrap();
     assert!(!wamit::paths(&prefix)[2].exists(), "no .4 without RAOs");
     let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-6 * scale;
+    // the zero-frequency limit comes first (PER = −1), then the database's frequencies
+    assert_eq!(w.omega[0], 0.0);
+    assert_eq!(w.omega.len(), results.omega.len() + 1);
+    let a0 = results.added_mass_zero.expect("A(0) with --wamit");
+    // A(0) of a floating hemisphere is above A(∞) in heave (Hulme: 0.831 against 0.5)
+    assert!(a0[2][2] > results.added_mass_inf[2][2]);
+    for i in 0..6 {
+        for j in 0..6 {
+            assert!(close(w.added_mass[0][i][j], a0[i][j], a0[2][2]));
+        }
+    }
+    let w_added_mass = &w.added_mass[1..];
+    let w_damping = &w.damping[1..];
     for (wi, _) in results.omega.iter().enumerate() {
         let scale_a = results.added_mass[wi]
             .iter()
@@ -168,12 +181,12 @@ fn mesh_json_database_and_wamit_agree() {
         for i in 0..6 {
             for j in 0..6 {
                 assert!(close(
-                    w.added_mass[wi][i][j],
+                    w_added_mass[wi][i][j],
                     results.added_mass[wi][i][j],
                     scale_a
                 ));
                 assert!(close(
-                    w.damping[wi][i][j],
+                    w_damping[wi][i][j],
                     results.damping[wi][i][j],
                     scale_b
                 ));

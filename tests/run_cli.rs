@@ -77,12 +77,51 @@ fn small_run_writes_the_output_folder_and_reuses_the_bem_cache() {
         "hydro.1",
         "hydro.3",
         "hydro.4",
+        "hydro.hst",
+        "hull-earth.vtu",
         "timeseries.csv",
         "plots/heave-force-components.png",
         "plots/rao-heading-180.png",
     ] {
         assert!(a.join(f).is_file(), "{f} missing");
     }
+    // the hull in the earth frame beside the mesh, and the WAMIT hydrostatics: hydro.hst
+    // reads back to the database's stiffness about the CG (C33 = ρ g A_wp)
+    let lowest_z = |file: &str| -> f64 {
+        let text = std::fs::read_to_string(a.join(file)).unwrap();
+        let points = text.split("<Points>").nth(1).unwrap();
+        let values = points.split('>').nth(1).unwrap().split('<').next().unwrap();
+        let xyz: Vec<f64> = values
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect();
+        xyz.chunks(3).map(|p| p[2]).fold(f64::INFINITY, f64::min)
+    };
+    // the barge's keel: model z = 0, earth z = −draft (3 m, level)
+    assert!(lowest_z("hull.vtu").abs() < 1e-9);
+    assert!((lowest_z("hull-earth.vtu") + 3.0).abs() < 0.05);
+    let db = seaload::bem::database::read(&a.join("hydro.json")).unwrap();
+    let h = db.hydrostatics.as_ref().unwrap();
+    let c = seaload::bem::wamit::read_hst(
+        &a.join("hydro.hst"),
+        &seaload::bem::wamit::WamitScale {
+            rho: db.rho,
+            g: db.g,
+            ulen: 1.0,
+        },
+    )
+    .unwrap();
+    for i in 0..6 {
+        for j in 0..6 {
+            let scale = h.stiffness[i][i].abs().max(h.stiffness[j][j].abs());
+            assert!(
+                (c[i][j] - h.stiffness[i][j]).abs() <= 1e-6 * scale,
+                "C[{i}][{j}]"
+            );
+        }
+    }
+    let c33 = db.rho * db.g * h.waterplane_area;
+    assert!((c[2][2] - c33).abs() <= 1e-6 * c33);
     let s = summary(&a);
     assert_eq!(s["status"], "complete");
     assert_eq!(s["hydro"]["cache"]["hit"], false);
@@ -310,6 +349,24 @@ fn run_writes_the_outputs_of_the_reference_run() {
                     }
                 }
                 serde_json::to_string_pretty(&v).unwrap()
+            } else if name == "hydro.json" && d == new.as_path() {
+                // A(0) (for hydro.1's PER = −1 block) was added since: left out
+                let mut v: Value = serde_json::from_str(&text).unwrap();
+                let o = v.as_object_mut().unwrap();
+                assert!(o.remove("added_mass_zero").is_some(), "hydro.json: A(0)");
+                serde_json::to_string_pretty(&v).unwrap()
+            } else if name == "hydro.json" {
+                let v: Value = serde_json::from_str(&text).unwrap();
+                serde_json::to_string_pretty(&v).unwrap()
+            } else if name == "hydro.1" && d == new.as_path() {
+                // the PER = −1 block (36 lines, first) was added since: left out
+                let lines: Vec<&str> = text.lines().collect();
+                assert!(
+                    lines[..36]
+                        .iter()
+                        .all(|l| l.trim_start().starts_with("-1.0"))
+                );
+                lines[36..].iter().map(|l| format!("{l}\n")).collect()
             } else {
                 text
             }

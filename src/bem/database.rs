@@ -284,6 +284,7 @@ pub(crate) mod tests {
             a
         };
         HydroResults {
+            added_mass_zero: None,
             rho: 1025.0,
             g: 9.81,
             depth: None,

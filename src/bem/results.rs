@@ -92,6 +92,12 @@ pub struct HydroResults {
     pub damping: Vec<[[f64; 6]; 6]>,
     /// Infinite-frequency added mass, solved directly with `G = −(1/4π)(1/r − 1/r₁)`.
     pub added_mass_inf: [[f64; 6]; 6],
+    /// Zero-frequency added mass A(0) (same index order), solved with `G = −(1/4π)(1/r +
+    /// 1/r₁)` when asked for ([`crate::bem::solve::SolveOptions::zero_frequency_limit`],
+    /// deep water) or taken from ω = 0 among the frequencies; absent otherwise (and from
+    /// databases written before it existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub added_mass_zero: Option<[[f64; 6]; 6]>,
     /// Total excitation = Froude–Krylov + diffraction, per unit wave amplitude.
     pub excitation: ComplexArray,
     /// Froude–Krylov force: the incident-wave pressure `p₀ = ρ g e^{kz} e^{ik(x cosβ + y sinβ)}`

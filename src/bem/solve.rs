@@ -101,6 +101,12 @@ pub struct SolveOptions {
     pub depth: Option<f64>,
     /// Linear solver of the systems (default [`LinearSolver::Auto`]).
     pub linear_solver: LinearSolver,
+    /// Also solve the zero-frequency limit (φ's image of sign +1 in z = 0, deep water
+    /// only) for [`HydroResults::added_mass_zero`], the `PER = −1` block of the WAMIT
+    /// `.1` file that OpenFAST's HydroDyn needs: one more system, as A(∞). Default false;
+    /// ignored in finite depth (whose ω → 0 limit is not implemented) and when ω = 0 is
+    /// among the frequencies (its added mass is taken).
+    pub zero_frequency_limit: bool,
 }
 
 /// How the dense systems are solved.
@@ -142,6 +148,7 @@ impl Default for SolveOptions {
             precision: Precision::Mixed,
             depth: None,
             linear_solver: LinearSolver::Auto,
+            zero_frequency_limit: false,
         }
     }
 }
@@ -613,6 +620,32 @@ fn solve_all(
         }
     }
     let radiation_inf = out.rad_sources.map(|v| v.iter().map(|c| c.re).collect());
+
+    // A(0), deep water: the image of sign +1 in z = 0 (∂φ/∂z = 0 there)
+    let zero_index = options.omegas.iter().position(|&w| w == 0.0);
+    let added_mass_zero = match zero_index {
+        Some(w) => Some(added_mass[w]),
+        None if options.zero_frequency_limit && depth.is_none() => {
+            work.gmres_allowed.fill(true);
+            let ys = assemble_into(geo, Surface::Limit { image_sign: 1.0 }, cache, &mut work.k);
+            let out = solve_systems(
+                geo,
+                &mut work,
+                ys,
+                0.0,
+                (0.0, None),
+                g,
+                &[],
+                par,
+                options.linear_solver,
+            )?;
+            out.solved.iter().for_each(|&x| stats.add(x));
+            Some(std::array::from_fn(|i| {
+                std::array::from_fn(|j| -rho * out.rad_integrals[i][j].re)
+            }))
+        }
+        None => None,
+    };
     progress(total, total);
 
     let rao = dynamics.map(|d| {
@@ -642,6 +675,7 @@ fn solve_all(
 
     let c = options.rotation_center;
     let results = HydroResults {
+        added_mass_zero,
         rho,
         g,
         depth,

@@ -85,6 +85,51 @@ pub enum WamitError {
     },
 }
 
+/// The hydrostatics file of a prefix: `PREFIX.hst`.
+pub fn hst_path(prefix: &Path) -> PathBuf {
+    let mut s = prefix.as_os_str().to_owned();
+    s.push(".hst");
+    PathBuf::from(s)
+}
+
+/// Power `k` of `L` in WAMIT's non-dimensional hydrostatic coefficient `C̄(I, J) =
+/// C/(ρ g L^k)` (0-based `I`, `J`): 2 for two translations, 3 for a translation and a
+/// rotation, 4 for two rotations.
+fn k_hydrostatic(i: usize, j: usize) -> i32 {
+    2 + i32::from(i >= 3) + i32::from(j >= 3)
+}
+
+/// Writes the `.hst` file, `I J C̄(I,J)` for the 36 pairs, from the database's
+/// hydrostatic stiffness about its rotation centre (`results.hydrostatics`); nothing to
+/// write (`Ok(false)`) for a database without hydrostatics. About the CG (seaload's
+/// rotation centre for a model), the weight has no moment, so the matrix is the
+/// buoyancy's restoring alone: OpenFAST adds the weight's own terms about its platform
+/// reference point (zero when that point is the CG).
+pub fn write_hst(results: &HydroResults, ulen: f64, out: &mut impl Write) -> std::io::Result<bool> {
+    let Some(h) = &results.hydrostatics else {
+        return Ok(false);
+    };
+    let rg = results.rho * results.g;
+    for i in 0..6 {
+        for j in 0..6 {
+            let c = h.stiffness[i][j] / (rg * ulen.powi(k_hydrostatic(i, j)));
+            writeln!(out, "{:>5} {:>5} {}", i + 1, j + 1, e14(c))?;
+        }
+    }
+    Ok(true)
+}
+
+/// Reads a `.hst` file into the dimensional 6 × 6 stiffness (N/m, N, N·m/rad).
+pub fn read_hst(path: &Path, scale: &WamitScale) -> Result<[[f64; 6]; 6], WamitError> {
+    let text = read_text(path)?;
+    let mut c = [[0.0; 6]; 6];
+    for (line, v) in rows(path, &text, &[3])? {
+        let (i, j) = (dof_index(path, line, v[0])?, dof_index(path, line, v[1])?);
+        c[i][j] = v[2] * scale.rho * scale.g * scale.ulen.powi(k_hydrostatic(i, j));
+    }
+    Ok(c)
+}
+
 /// The three file names of a prefix: `PREFIX.1`, `PREFIX.3`, `PREFIX.4`.
 pub fn paths(prefix: &Path) -> [PathBuf; 3] {
     let with = |ext: &str| {
@@ -121,8 +166,10 @@ fn period(omega: f64) -> f64 {
     }
 }
 
-/// Writes the `.1` file: `A(∞)` (`PER = 0`), then every frequency of `results` in order
-/// (`PER = −1` for ω = 0, with `Ā` only).
+/// Writes the `.1` file: the zero-frequency limit (`PER = −1`,
+/// [`HydroResults::added_mass_zero`]) when the frequencies do not include ω = 0, `A(∞)`
+/// (`PER = 0`), then every frequency of `results` in order (`PER = −1` for ω = 0, with
+/// `Ā` only).
 pub fn write_1(results: &HydroResults, ulen: f64, out: &mut impl Write) -> std::io::Result<()> {
     let rho = results.rho;
     let block = |out: &mut dyn Write,
@@ -152,6 +199,14 @@ pub fn write_1(results: &HydroResults, ulen: f64, out: &mut impl Write) -> std::
         }
         Ok(())
     };
+    // the zero-frequency limit first when it is not among the frequencies
+    if let Some(a0) = results
+        .added_mass_zero
+        .as_ref()
+        .filter(|_| !results.omega.contains(&0.0))
+    {
+        block(out, -1.0, None, a0, None)?;
+    }
     block(out, 0.0, None, &results.added_mass_inf, None)?;
     for (w, &omega) in results.omega.iter().enumerate() {
         if omega == 0.0 {
@@ -435,6 +490,74 @@ mod tests {
         assert_eq!(e14(1234.5678), "  1.234568E+03");
         assert_eq!(e14(-0.00012), " -1.200000E-04");
         assert_eq!(e14(0.0), "  0.000000E+00");
+    }
+
+    /// A database without ω = 0 but with A(0) writes it as the `PER = −1` block first,
+    /// which reads back as the frequency 0 (OpenFAST's HydroDyn reads it the same way);
+    /// the `.hst` file reads back to the stiffness, `C̄ = C/(ρ g L^k)` with k = 2, 3, 4.
+    #[test]
+    fn zero_frequency_block_and_hydrostatics_round_trip() {
+        let mut r = sample();
+        // drop ω = 0 from the frequencies, give A(0) of its own
+        r.omega.remove(0);
+        r.wavenumber.remove(0);
+        let a0 = r.added_mass.remove(0);
+        r.damping.remove(0);
+        r.added_mass_zero = Some(a0);
+        let mut f1 = Vec::new();
+        write_1(&r, 2.0, &mut f1).unwrap();
+        let text = String::from_utf8(f1.clone()).unwrap();
+        let first: Vec<&str> = text.lines().next().unwrap().split_whitespace().collect();
+        assert_eq!(first.len(), 4, "no damping column");
+        assert_eq!(first[0].parse::<f64>().unwrap(), -1.0);
+        let dir = std::env::temp_dir().join(format!("seaload-wamit-zero-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let prefix = dir.join("ship");
+        std::fs::write(&paths(&prefix)[0], &f1).unwrap();
+        let scale = WamitScale {
+            rho: r.rho,
+            g: r.g,
+            ulen: 2.0,
+        };
+        let d = read(&prefix, &scale).unwrap();
+        assert_eq!(d.omega[0], 0.0);
+        assert_eq!(d.omega.len(), r.omega.len() + 1);
+        for i in 0..6 {
+            for j in 0..6 {
+                assert!(close(d.added_mass[0][i][j], a0[i][j]));
+            }
+        }
+        let mut hst = Vec::new();
+        assert!(write_hst(&r, 2.0, &mut hst).unwrap());
+        let line33 = String::from_utf8(hst.clone())
+            .unwrap()
+            .lines()
+            .nth(14)
+            .unwrap()
+            .to_string();
+        let v: Vec<f64> = line33
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let c = r.hydrostatics.as_ref().unwrap().stiffness;
+        assert_eq!((v[0], v[1]), (3.0, 3.0));
+        assert!(close(v[2], c[2][2] / (r.rho * r.g * 4.0)));
+        std::fs::write(hst_path(&prefix), &hst).unwrap();
+        let back = read_hst(&hst_path(&prefix), &scale).unwrap();
+        for i in 0..6 {
+            for j in 0..6 {
+                assert!(close(back[i][j], c[i][j]), "[{i}][{j}]");
+            }
+        }
+        assert_eq!(
+            (
+                k_hydrostatic(2, 2),
+                k_hydrostatic(2, 4),
+                k_hydrostatic(3, 4)
+            ),
+            (2, 3, 4)
+        );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

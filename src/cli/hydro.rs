@@ -197,6 +197,8 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
         threads: cli.threads.unwrap_or(0),
         depth: job.depth,
         linear_solver: job.linear_solver,
+        // the PER = −1 block of the WAMIT .1 file (deep water)
+        zero_frequency_limit: job.wamit.is_some(),
         ..SolveOptions::default()
     };
     let bar = progress_reporter(!cli.quiet && !cli.no_progress);
@@ -284,6 +286,11 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
         write_atomically(&p3, |mut w| wamit::write_3(results, *ulen, &mut w))?;
         if results.rao.is_some() {
             write_atomically(&p4, |mut w| wamit::write_4(results, *ulen, &mut w))?;
+        }
+        if results.hydrostatics.is_some() {
+            write_atomically(&wamit::hst_path(prefix), |mut w| {
+                wamit::write_hst(results, *ulen, &mut w).map(|_| ())
+            })?;
         }
     }
     let stdout = std::io::stdout();
@@ -396,9 +403,14 @@ fn summary(
     if let Some((prefix, ulen)) = &job.wamit {
         writeln!(
             out,
-            "WAMIT (ULEN {ulen} m) -> {}.1, .3{}",
+            "WAMIT (ULEN {ulen} m) -> {}.1, .3{}{}",
             prefix.display(),
-            if r.rao.is_some() { ", .4" } else { "" }
+            if r.rao.is_some() { ", .4" } else { "" },
+            if r.hydrostatics.is_some() {
+                ", .hst"
+            } else {
+                ""
+            }
         )?;
     }
     Ok(())

@@ -159,6 +159,7 @@ fn cache_names(
         bem.hull.len(),
         bem.lid.len(),
         usize::from(matches!(bem.symmetry, BemSymmetry::PortStarboard)),
+        usize::from(options.zero_frequency_limit),
     ] {
         hash.count(n);
     }
@@ -214,6 +215,8 @@ pub(super) fn hydro(
         omegas: c.hydro.omega.values(),
         headings_deg: c.hydro.headings_deg.clone(),
         threads: run.job.context().threads,
+        // A(0) for hydro.1's PER = −1 block (OpenFAST's HydroDyn needs it)
+        zero_frequency_limit: true,
         ..SolveOptions::default()
     };
     let names = cache_names(ship, &bem, &options, &dynamics);
@@ -264,6 +267,13 @@ pub(super) fn hydro(
             Stage::Hydro,
             "hydro.4",
             Box::new(|mut w| wamit::write_4(&results, 1.0, &mut w)),
+        )?;
+    }
+    if results.hydrostatics.is_some() {
+        run.write(
+            Stage::Hydro,
+            "hydro.hst",
+            Box::new(|mut w| wamit::write_hst(&results, 1.0, &mut w).map(|_| ())),
         )?;
     }
     let mut warnings = Vec::new();

@@ -220,7 +220,15 @@ pub(super) fn balance_stage(
         balanced.gm_l,
         balanced.iterations
     );
+    // the hull in the earth frame, where the hydro mesh and the projection are
+    run.write(
+        Stage::Balance,
+        "hull-earth.vtu",
+        Box::new(|mut w| {
+            crate::report::vtu::write_hull_vtu_earth(&ship.hull, &balanced.position, &mut w)
+        }),
+    )?;
     run.summary.balance = Some(balanced.clone());
-    run.end(&line)?;
+    run.end(&format!("{line} -> hull-earth.vtu"))?;
     Ok(balanced)
 }

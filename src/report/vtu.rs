@@ -34,6 +34,26 @@ fn cell_type(kind: ElementKind, nodes: usize) -> u8 {
 /// `flipped` (1 when the outward normal is opposite to the element's own), `area` (m²) and
 /// `normal` (the area-weighted mean outward unit normal).
 pub fn write_hull_vtu(hull: &Hull, out: &mut impl Write) -> io::Result<()> {
+    write_hull_vtu_in(hull, None, out)
+}
+
+/// [`write_hull_vtu`] with the points and normals in the earth frame of the floating
+/// position `position` (z = 0 on the calm water): the frame of the hydro mesh and of the
+/// transfer's projection (`transfer-projection.vtu`), so that the three overlay in
+/// ParaView.
+pub fn write_hull_vtu_earth(
+    hull: &Hull,
+    position: &crate::hydrostatics::FloatingPosition,
+    out: &mut impl Write,
+) -> io::Result<()> {
+    write_hull_vtu_in(hull, Some(position), out)
+}
+
+fn write_hull_vtu_in(
+    hull: &Hull,
+    position: Option<&crate::hydrostatics::FloatingPosition>,
+    out: &mut impl Write,
+) -> io::Result<()> {
     // points in order of first use
     let mut slot: HashMap<Id, usize> = HashMap::new();
     let mut points = Vec::new();
@@ -106,13 +126,18 @@ pub fn write_hull_vtu(hull: &Hull, out: &mut impl Write) -> io::Result<()> {
         .iter()
         .flat_map(|f| {
             let n = f.mean_normal_model();
+            let n = position.map_or(n, |p| p.rotation() * n);
             [n.x, n.y, n.z]
         })
         .collect();
     array(out, "Float64", "normal", 3, normals.iter())?;
     writeln!(out, "      </CellData>")?;
     writeln!(out, "      <Points>")?;
-    let xyz: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+    let xyz: Vec<f64> = points
+        .iter()
+        .map(|p| position.map_or(*p, |pose| pose.to_earth(p)))
+        .flat_map(|p| [p.x, p.y, p.z])
+        .collect();
     array(out, "Float64", "position", 3, xyz.iter())?;
     writeln!(out, "      </Points>")?;
     writeln!(out, "      <Cells>")?;
