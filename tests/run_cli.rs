@@ -111,13 +111,10 @@ fn small_run_writes_the_output_folder_and_reuses_the_bem_cache() {
         },
     )
     .unwrap();
-    for i in 0..6 {
-        for j in 0..6 {
+    for (i, (row, want)) in c.iter().zip(&h.stiffness).enumerate() {
+        for (j, (x, y)) in row.iter().zip(want).enumerate() {
             let scale = h.stiffness[i][i].abs().max(h.stiffness[j][j].abs());
-            assert!(
-                (c[i][j] - h.stiffness[i][j]).abs() <= 1e-6 * scale,
-                "C[{i}][{j}]"
-            );
+            assert!((x - y).abs() <= 1e-6 * scale, "C[{i}][{j}]");
         }
     }
     let c33 = db.rho * db.g * h.waterplane_area;
