@@ -363,3 +363,49 @@ fn converted_decks_run_in_calculix_and_mystran() {
         );
     }
 }
+
+/// A deck in inches whose masses are entered in lbm (`PARAM,WTMASS,0.00259`): seaload
+/// reads its masses times WTMASS (in lbf·s²/in), and the INP it converts to, which has
+/// no WTMASS, must weigh the same. Before the fix the INP carried the raw lbm values and
+/// weighed 1/0.00259 = 386 times too much.
+#[test]
+fn wtmass_deck_converts_to_inp_with_the_same_mass() {
+    const WTMASS: &str = "\
+BEGIN BULK
+PARAM,WTMASS,0.00259
+GRID,1,,0.,0.,0.
+GRID,2,,40.,0.,0.
+GRID,3,,40.,30.,0.
+GRID,4,,0.,30.,0.
+GRID,5,,0.,0.,20.
+CQUAD4,1,1,1,2,3,4
+PSHELL,1,1,0.25,1,,1,,0.001
+MAT1,1,3.0+7,,0.3,0.283
+CBAR,2,2,1,5,1.,0.,0.
+PBAR,2,1,2.0,1.,1.,1.,0.01
+CONM2,3,3,,100.,0.,0.,5.
+,10.,0.,10.,0.,0.,10.
+ENDDATA
+";
+    let units = UnitSystem::IN_LBF_S;
+    let a = read_bdf_bytes("wtmass.bdf", WTMASS.as_bytes(), &opts(units)).unwrap();
+    // the expected mass by hand, in lbm, then × WTMASS and the SI value of lbf·s²/in:
+    // plate 40·30·(0.283·0.25 + 0.001) = 86.1, bar 20·(0.283·2 + 0.01) = 11.52, CONM2 100
+    let lbm = 40.0 * 30.0 * (0.283 * 0.25 + 0.001) + 20.0 * (0.283 * 2.0 + 0.01) + 100.0;
+    let expected = lbm * 0.00259 * units.mass_kg;
+    let ma = mass(&a);
+    assert!(
+        (ma.total - expected).abs() <= 1e-12 * expected,
+        "BDF mass {} kg, by hand {expected} kg",
+        ma.total
+    );
+    for nsm_as_density in [false, true] {
+        let b = read_inp_text(&to_inp(&a, nsm_as_density), units);
+        assert_same_mass(&ma, &mass(&b), 1e-9, "WTMASS BDF → INP");
+        assert_eq!(counts(&a), counts(&b));
+    }
+    let b = read_inp_text(&to_calculix(&a), units);
+    let mb = mass(&b);
+    assert!((mb.total - ma.total).abs() <= 1e-9 * ma.total);
+}
+

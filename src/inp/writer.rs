@@ -102,7 +102,10 @@ pub fn write_inp_with(
         nsm_as_density: opts.nsm_as_density || opts.calculix,
         ..opts
     };
-    let f = model.si_factors();
+    // INP has no WTMASS: masses go out in the unit system's own mass unit, so that the
+    // deck read back (WTMASS 1) has the model's mass. `model.si_factors()` would fold a
+    // BDF's WTMASS in and divide it back out (32× or 386× too heavy for decks in lbm).
+    let f = crate::units::SiFactors::new(model.units, 1.0);
     let l = f.length;
     let mut lost: BTreeMap<String, usize> = BTreeMap::new();
     let mut lose = |what: String| *lost.entry(what).or_insert(0) += 1;
