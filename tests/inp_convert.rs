@@ -409,3 +409,52 @@ ENDDATA
     assert!((mb.total - ma.total).abs() <= 1e-9 * ma.total);
 }
 
+/// Keywords with their blanks left out or doubled (`*ENDSTEP`, `*SHELLSECTION`,
+/// `*Beam  Section`), as CalculiX's test decks write them (pendel.inp, swing.inp), and a
+/// rectangular beam section with one dimension, which CalculiX reads as a square.
+#[test]
+fn keywords_ignore_blanks_and_rect_with_one_dimension_is_a_square() {
+    const DECK: &str = "\
+*NODE
+1, 0., 0., 0.
+2, 2., 0., 0.
+3, 2., 3., 0.
+4, 0., 3., 0.
+*ELEMENT, TYPE=B31, ELSET=BEAM
+10, 1, 2
+*ELEMENT, TYPE=S4, ELSET=PLATE
+20, 1, 2, 3, 4
+*MATERIAL, NAME=EL
+*DENSITY
+7800.
+*ELASTIC
+2.1E11, 0.3
+*Beam  Section, ELSET=BEAM, MATERIAL=EL, SECTION=RECT
+0.1
+0., 0., 1.
+*SHELLSECTION, ELSET=PLATE, MATERIAL=EL, OFFSET=TOPSURFACE
+0.01
+*STEP
+*STATIC
+*CLOAD
+2, 3, 1.
+*ENDSTEP
+*STEP
+*STATIC
+*End   Step
+";
+    let m = read_inp_text(DECK.as_bytes(), UnitSystem::M_KG_S);
+    // beam: 7800 · 0.1² · 2 = 156; plate: 7800 · 0.01 · 6 = 468
+    let total = mass(&m).total;
+    assert!(
+        (total - (156.0 + 468.0)).abs() <= 1e-9 * total,
+        "mass {total}"
+    );
+    // the offset is read from the blank-free value: half the thickness
+    let plate = m.elements.iter().find(|e| e.id == 20).unwrap();
+    match &plate.data {
+        seaload::model::ElementData::Shell(s) => assert_eq!(s.zoffs, Some(0.005)),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(m.unsupported.get("*STEP"), Some(&2), "{:?}", m.unsupported);
+}

@@ -76,8 +76,54 @@ pub enum Line {
     Data(DataLine),
 }
 
-/// Normalises a keyword or parameter name: upper case, inner blanks single.
+/// The keywords, parameter names and parameter values of more than one word that the
+/// reader knows, as it spells them.
+const SPACED: &[&str] = &[
+    "BEAM GENERAL SECTION",
+    "BEAM SECTION",
+    "BOTTOM SURFACE",
+    "END ASSEMBLY",
+    "END INSTANCE",
+    "END PART",
+    "END STEP",
+    "MASS PER AREA",
+    "MASS PER LENGTH",
+    "MASS PER UNIT AREA",
+    "MASS PER UNIT LENGTH",
+    "MASS PER UNIT VOLUME",
+    "MASS PER VOLUME",
+    "MASS PROPORTIONAL",
+    "MEMBRANE SECTION",
+    "MIDDLE SURFACE",
+    "NONSTRUCTURAL MASS",
+    "PIN NSET",
+    "REF NODE",
+    "RIGID BODY",
+    "ROTARY INERTIA",
+    "SHELL GENERAL SECTION",
+    "SHELL SECTION",
+    "SOLID SECTION",
+    "TIE NSET",
+    "TOP SURFACE",
+    "TOTAL MASS",
+];
+
+/// Normalises a keyword, parameter name or parameter value: upper case, and blanks do
+/// not matter (Abaqus ignores them): `*ENDSTEP`, `*End Step` and `*END  STEP` are all
+/// `END STEP`, `REFNODE` is `REF NODE`. A name the reader does not know keeps its words
+/// with single blanks between them (as `seaload info` lists it).
 pub fn normalise(s: &str) -> String {
+    let squeezed: String = s
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .map(|c| c.to_ascii_uppercase())
+        .collect();
+    if let Some(known) = SPACED
+        .iter()
+        .find(|k| k.bytes().filter(|b| *b != b' ').eq(squeezed.bytes()))
+    {
+        return (*known).to_string();
+    }
     s.split_whitespace()
         .collect::<Vec<_>>()
         .join(" ")

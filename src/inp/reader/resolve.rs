@@ -219,7 +219,7 @@ impl Reader<'_> {
                     };
                     let Some(shape) = self
                         .required_param(kw, "SECTION")
-                        .map(|f| f.text.to_ascii_uppercase())
+                        .map(|f| normalise(&f.text))
                     else {
                         return;
                     };
@@ -237,7 +237,7 @@ impl Reader<'_> {
                 "BEAM GENERAL SECTION" => {
                     let shape = kw
                         .value("SECTION")
-                        .map_or("GENERAL".to_string(), |f| f.text.to_ascii_uppercase());
+                        .map_or("GENERAL".to_string(), |f| normalise(&f.text));
                     let Some(density) = self.param_real(kw, "DENSITY") else {
                         return;
                     };
@@ -333,7 +333,7 @@ impl Reader<'_> {
                 }
             };
         if kw.name == "SHELL SECTION" || kw.name == "SHELL GENERAL SECTION" {
-            zoffs_factor = match kw.value("OFFSET").map(|f| f.text.to_ascii_uppercase()) {
+            zoffs_factor = match kw.value("OFFSET").map(|f| normalise(&f.text)) {
                 None => 0.0,
                 Some(o) if o == "MID" || o == "MIDDLE SURFACE" => 0.0,
                 Some(o) if o == "SPOS" || o == "TOP SURFACE" => 0.5,
@@ -469,7 +469,13 @@ impl Reader<'_> {
         };
         let mut dims = Vec::with_capacity(n);
         for k in 0..n {
-            dims.push(self.real_required(kw, d, k, "DIMENSION")?);
+            // RECT with one dimension is a square, as CalculiX reads it (pendel.inp)
+            let v = if shape == "RECT" && k == 1 {
+                self.real_or(kw, d, k, "DIMENSION", dims[0])?
+            } else {
+                self.real_required(kw, d, k, "DIMENSION")?
+            };
+            dims.push(v);
         }
         let (ty, dims) = beam_shape(shape, &dims).expect("every shape of SHAPE_DIMS has a mapping");
         Some(Section::BeamShape {
