@@ -33,3 +33,88 @@ pub fn write_deck(model: &Model, format: DeckFormat, out: &mut impl Write) -> io
         DeckFormat::Inp => crate::inp::write_inp(model, out).map(|_| ()),
     }
 }
+
+/// Relative tolerance of [`read_back_differences`] on mass and CG.
+pub const READ_BACK_TOLERANCE: f64 = 1e-9;
+
+/// The same for a BDF written in small field: an 8-column real keeps about six
+/// significant digits, so the masses and positions read back differ by up to a few
+/// 1e-6 (1.6e-6 of the mass of pyNastran's iSat deck).
+pub const READ_BACK_TOLERANCE_SMALL_FIELD: f64 = 1e-5;
+
+/// How `output` (a converted deck, read back) differs from `input` (the model that was
+/// converted): node, element and point-mass counts, total mass (relative to the
+/// input's) and centre of gravity (relative to the model's size, the diagonal of its
+/// nodes' bounding box), each beyond `rel_tol`. One line per difference; empty when the
+/// conversion kept the model. Masses are compared only when the input can be weighed
+/// (a fragment read with `partial` may not be); `Err` holds why it could not.
+pub fn read_back_differences(
+    input: &Model,
+    output: &Model,
+    rel_tol: f64,
+) -> (Vec<String>, Result<(), crate::model::mass::MassError>) {
+    use crate::model::mass::mass_model;
+    let mut out = Vec::new();
+    let count = |what: &str, a: usize, b: usize, out: &mut Vec<String>| {
+        if a != b {
+            out.push(format!("{what}: {a} in the input, {b} read back"));
+        }
+    };
+    count("nodes", input.nodes.len(), output.nodes.len(), &mut out);
+    count(
+        "elements",
+        input.elements.len(),
+        output.elements.len(),
+        &mut out,
+    );
+    count(
+        "point masses",
+        input.point_masses.len(),
+        output.point_masses.len(),
+        &mut out,
+    );
+    let a = match mass_model(input) {
+        Ok(m) => m.properties(),
+        Err(e) => return (out, Err(e)),
+    };
+    let b = match mass_model(output) {
+        Ok(m) => m.properties(),
+        Err(e) => {
+            out.push(format!("mass: the deck read back cannot be weighed: {e}"));
+            return (out, Ok(()));
+        }
+    };
+    let rel = (a.total - b.total).abs() / a.total.abs().max(f64::MIN_POSITIVE);
+    if !(rel <= rel_tol || a.total == b.total) {
+        out.push(format!(
+            "total mass: {:.12e} kg in the input, {:.12e} kg read back (relative difference {rel:.1e})",
+            a.total, b.total
+        ));
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for n in &input.nodes {
+        for k in 0..3 {
+            lo[k] = lo[k].min(n.position_model[k]);
+            hi[k] = hi[k].max(n.position_model[k]);
+        }
+    }
+    let size_m = (0..3)
+        .map(|k| (hi[k] - lo[k]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        .max(a.cg_model.coords.norm());
+    let d_m = (a.cg_model - b.cg_model).norm();
+    if a.total > 0.0 && (d_m.is_nan() || d_m > rel_tol * size_m) {
+        out.push(format!(
+            "centre of gravity: ({:.9e}, {:.9e}, {:.9e}) m in the input, ({:.9e}, {:.9e}, {:.9e}) m read back ({:.1e} of the model's size)",
+            a.cg_model.x,
+            a.cg_model.y,
+            a.cg_model.z,
+            b.cg_model.x,
+            b.cg_model.y,
+            b.cg_model.z,
+            d_m / size_m.max(f64::MIN_POSITIVE)
+        ));
+    }
+    (out, Ok(()))
+}

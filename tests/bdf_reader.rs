@@ -752,3 +752,102 @@ fn typed_sections_are_written_when_there_are_no_fields() {
         }
     }
 }
+
+/// CBEND mass along its arc, one element per GEOM option, between GA (0,0,0) and GB
+/// (2,0,0) (chord 2), by hand (a circular arc of radius r and half-angle α: length 2rα,
+/// centroid r·sin α/α from the centre, i.e. r(sin α/α − cos α) off the chord's midpoint,
+/// towards the bulge):
+/// 1. GEOM 2, v = (1,1,0): tangent at A at 45° to the chord, α = 45°, r = √2, bulging to
+///    +y; PBEND 1 A = 0.01: m = 1000·0.01·√2·π/2, shift 4/π − 1.
+/// 2. GEOM 3, v = (0,0,1), PBEND 2 a pipe RM 0.05, T 0.01 (A = 2π·0.05·0.01) with NSM
+///    0.5 and RB = 1: a half circle bulging to +z, m = (1000·π·1e-3 + 0.5)·π, shift 2/π.
+/// 3. GEOM 4, v = (0,−1,0), PBEND 3 A = 0.02, NSM 0.2, THETAB = 60°: α = 30°, r = 2,
+///    length 2π/3, bulging to −y, shift 2(3/π − √3/2).
+/// 4. GEOM 1 towards G0 (1,1,0): centre (1,1,0), r = √2, α = 45°, bulging away from the
+///    centre (−y): as 1 mirrored.
+#[test]
+fn cbend_mass_along_its_arc() {
+    use std::f64::consts::PI;
+    let m = read(
+        "BEGIN BULK
+GRID,1,,0.,0.,0.
+GRID,2,,2.,0.,0.
+GRID,3,,1.,1.,0.
+CBEND,1,1,1,2,1.,1.,0.,2
+CBEND,2,2,1,2,0.,0.,1.,3
+CBEND,3,3,1,2,0.,-1.,0.,4
+CBEND,4,1,1,2,3,,,1
+PBEND,1,1,0.01,1.e-6,1.e-6,2.e-6
+PBEND,2,1,1,0.05,0.01,,1.0
+,,,0.5
+PBEND,3,1,0.02,1.e-6,1.e-6,2.e-6,,60.
+,,,,,,,,
+,,,0.2
+MAT1,1,2.1+11,,0.3,1000.
+ENDDATA
+",
+    );
+    assert!(m.unsupported.is_empty(), "{:?}", m.unsupported);
+    let masses = mass_model(&m).unwrap();
+    assert!(masses.warnings.is_empty(), "{:?}", masses.warnings);
+    let s2 = 2f64.sqrt();
+    let parts = [
+        (10.0 * s2 * PI / 2.0, [1.0, 4.0 / PI - 1.0, 0.0]),
+        ((PI + 0.5) * PI, [1.0, 0.0, 2.0 / PI]),
+        (
+            20.2 * 2.0 * PI / 3.0,
+            [1.0, -2.0 * (3.0 / PI - 3f64.sqrt() / 2.0), 0.0],
+        ),
+        (10.0 * s2 * PI / 2.0, [1.0, -(4.0 / PI - 1.0), 0.0]),
+    ];
+    let total: f64 = parts.iter().map(|p| p.0).sum();
+    let props = masses.properties();
+    assert_relative_eq!(props.total, total, max_relative = 1e-12);
+    assert_relative_eq!(masses.breakdown["CBEND"], total, max_relative = 1e-12);
+    for k in 0..3 {
+        let cg = parts.iter().map(|p| p.0 * p.1[k]).sum::<f64>() / total;
+        assert_relative_eq!(props.cg_model[k], cg, epsilon = 1e-12);
+    }
+    // written and read back: the same mass
+    let mut buf = Vec::new();
+    write_bdf(&m, &mut buf, FieldWidth::Large).unwrap();
+    let back = read_bdf_bytes("back.bdf", &buf, &ReadOptions::default()).unwrap();
+    assert_relative_eq!(
+        mass_model(&back).unwrap().properties().total,
+        total,
+        max_relative = 1e-12
+    );
+    // GEOM 3 without RB: the straight length, with a warning naming the element
+    let m = read(
+        "BEGIN BULK
+GRID,1,,0.,0.,0.
+GRID,2,,2.,0.,0.
+CBEND,7,1,1,2,0.,1.,0.,3
+PBEND,1,1,0.01,1.e-6,1.e-6,2.e-6
+MAT1,1,2.1+11,,0.3,1000.
+ENDDATA
+",
+    );
+    let masses = mass_model(&m).unwrap();
+    assert_relative_eq!(masses.properties().total, 20.0, max_relative = 1e-12);
+    assert!(
+        masses
+            .warnings
+            .iter()
+            .any(|w| w.contains("CBEND 7") && w.contains("RB")),
+        "{:?}",
+        masses.warnings
+    );
+    // a GEOM outside 1–4 is an error naming the field
+    let e = error(
+        "BEGIN BULK
+GRID,1,,0.,0.,0.
+GRID,2,,2.,0.,0.
+CBEND,7,1,1,2,0.,1.,0.,5
+PBEND,1,1,0.01,1.e-6,1.e-6,2.e-6
+MAT1,1,2.1+11,,0.3,1000.
+ENDDATA
+",
+    );
+    assert!(e.contains("CBEND field 8 (GEOM)"), "{e}");
+}

@@ -235,18 +235,40 @@ fn convert_bdf_to_inp_and_back() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
-    // what cannot be carried is listed
+    // all_cards holds what INP cannot say (CONM1, tapered beams, offsets): the INP would
+    // not read back to the same model, so convert refuses (a failed check, exit 1),
+    // names what differs and what could not be carried, and leaves no file
     let out = seaload()
         .current_dir(root())
         .args(["convert", "fixtures/all_cards.bdf"])
         .arg(dir.join("all.inp"))
         .output()
         .unwrap();
-    assert!(out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("not carried over") && err.contains("CONM1"),
+        err.contains("does not read back to the same model")
+            && err.contains("total mass")
+            && err.contains("CONM1"),
         "{err}"
+    );
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n != "demo.inp")
+        .collect();
+    assert!(left.is_empty(), "files left: {left:?}");
+    // the same deck converts to BDF, which reads back to the same model
+    let out = seaload()
+        .current_dir(root())
+        .args(["convert", "fixtures/all_cards.bdf"])
+        .arg(dir.join("all.bdf"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -626,4 +648,71 @@ fn mesh_writes_each_format_and_checks_its_arguments() {
         "{text}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Cards that carry mass but that seaload does not read (a CTUBE whose PTUBE has a
+/// dense material, a CMASS1) stop `info` and `run` with exit 2, naming them, unless told
+/// to go on (`--allow-unread-mass`, `model.allow_unread_mass = true`).
+#[test]
+fn unread_mass_stops_info_and_run_unless_allowed() {
+    let dir = std::env::temp_dir().join(format!("seaload-cli-unread-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let barge = std::fs::read_to_string(root().join("fixtures/barge.bdf")).unwrap();
+    let extra = "CTUBE   990001  990001  1       2\n\
+PTUBE   990001  990001  .1      .01\n\
+MAT1    990001  2.1+11          .3      7850.\n\
+CMASS1  990002  990002  1       3\n\
+PMASS   990002  1000.\n\
+ENDDATA\n";
+    let deck = barge.replace("ENDDATA\n", extra);
+    assert_ne!(deck, barge);
+    let path = dir.join("barge-tube.bdf");
+    std::fs::write(&path, deck).unwrap();
+    let out = seaload().arg("info").arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("barge-tube.bdf")
+            && err.contains("1 × CTUBE")
+            && err.contains("PTUBE 990001")
+            && err.contains("1 × CMASS1")
+            && err.contains("--allow-unread-mass"),
+        "{err}"
+    );
+    let out = seaload()
+        .args(["info", "--allow-unread-mass"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = seaload().arg("balance").arg(&path).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("1 × CTUBE"));
+    // the run stops at stage model; with the key it goes past it
+    for (allow, code) in [(false, 2), (true, 0)] {
+        let cfg = dir.join(format!("run-{allow}.toml"));
+        std::fs::write(
+            &cfg,
+            format!("[model]\npath = \"barge-tube.bdf\"\nallow_unread_mass = {allow}\n"),
+        )
+        .unwrap();
+        let out = seaload()
+            .args(["--quiet", "--no-progress", "run"])
+            .arg(&cfg)
+            .arg("-o")
+            .arg(dir.join(format!("out-{allow}")))
+            .args(["--until", "model"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{err}");
+        if !allow {
+            assert!(err.contains("1 × CTUBE") && err.contains("model"), "{err}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -32,6 +32,35 @@ fn oracle() -> Value {
     serde_json::from_str(&text).unwrap()
 }
 
+/// The INCLUDE symbols the Satellite decks use.
+fn symbols(root: &Path) -> HashMap<String, String> {
+    let sat = root.join("pynastran/Satellite_V02");
+    let mut symbols = HashMap::new();
+    symbols.insert(
+        "Satellite_V02_bddm".to_string(),
+        sat.join("BULK/MATERIAUX").display().to_string(),
+    );
+    symbols.insert(
+        "Satellite_V02_BULK".to_string(),
+        sat.join("BULK").display().to_string(),
+    );
+    symbols.insert(
+        "Satellite_V02_INCLUDE".to_string(),
+        sat.join("INCLUDE").display().to_string(),
+    );
+    symbols
+}
+
+/// A fragment on its own (pyNastran could not cross-reference it): references outside
+/// it are warnings, and it is read with `partial`.
+fn is_fragment(rel: &str, o: &Value) -> bool {
+    o.get("mass_error")
+        .is_some_and(|e| e.as_str().unwrap_or("").contains("cross reference"))
+        && !rel.contains("dbxdra2")
+        && !rel.contains("see103q4")
+        && !rel.contains("d200obus")
+}
+
 /// Decks seaload must refuse, with the reason (a substring of the message).
 const EXPECTED_ERRORS: &[(&str, &str, &str)] = &[
     (
@@ -130,6 +159,10 @@ const MASS_DIFFERENCES: &[(&str, &str, Option<f64>, &str)] = &[
     ),
 ];
 
+/// pyNastran weighs a CBEND along its chord and gives the pipe form of PBEND (FSI) no
+/// area; seaload weighs it along its arc (see `api3_cbend_mass_by_hand`).
+const CBEND_DIFFERENCES: &[&str] = &["pynastran/other/api3.bdf", "pynastran/other/randvar2.bdf"];
+
 /// pyNastran (and MYSTRAN's weight generator, which agrees with it) put each
 /// quadrilateral's mass at the average of its corners; seaload's lumping keeps the exact
 /// first moment, i.e. the area centroid. For trapezoids and other non-parallelograms the
@@ -193,20 +226,7 @@ fn real_decks_read_and_match_the_oracle() {
     let root = shared();
     let oracle = oracle();
     let files = oracle["files"].as_object().unwrap();
-    let sat = root.join("pynastran/Satellite_V02");
-    let mut symbols = HashMap::new();
-    symbols.insert(
-        "Satellite_V02_bddm".to_string(),
-        sat.join("BULK/MATERIAUX").display().to_string(),
-    );
-    symbols.insert(
-        "Satellite_V02_BULK".to_string(),
-        sat.join("BULK").display().to_string(),
-    );
-    symbols.insert(
-        "Satellite_V02_INCLUDE".to_string(),
-        sat.join("INCLUDE").display().to_string(),
-    );
+    let symbols = symbols(&root);
     let mut failures = Vec::new();
     let mut report = Vec::new();
     let mut compared_mass = 0;
@@ -215,12 +235,7 @@ fn real_decks_read_and_match_the_oracle() {
     for (rel, o) in files {
         let path = root.join(rel);
         // a fragment on its own: references outside it are warnings
-        let partial = o
-            .get("mass_error")
-            .is_some_and(|e| e.as_str().unwrap_or("").contains("cross reference"))
-            && !rel.contains("dbxdra2")
-            && !rel.contains("see103q4")
-            && !rel.contains("d200obus");
+        let partial = is_fragment(rel, o);
         let opts = ReadOptions {
             symbols: symbols.clone(),
             partial,
@@ -331,6 +346,11 @@ fn real_decks_read_and_match_the_oracle() {
             let theirs = v.as_f64().unwrap() * wtmass;
             let ours = masses.breakdown.get(card.as_str()).copied().unwrap_or(0.0);
             let known = MASS_DIFFERENCES.iter().find(|d| d.0 == rel && d.1 == card);
+            if card == "CBEND" && CBEND_DIFFERENCES.contains(&rel.as_str()) {
+                // compared with a hand calculation instead
+                all_supported = false;
+                continue;
+            }
             let card_tol = match known {
                 Some((_, _, Some(t), _)) => *t,
                 Some((_, _, None, _)) => {
@@ -469,4 +489,213 @@ fn real_decks_read_and_match_the_oracle() {
         compared_mystran >= 8 && compared_inertia >= 8,
         "too few MYSTRAN comparisons"
     );
+}
+
+/// Decks whose INP conversion must be refused, with why: the INP cannot carry what they
+/// hold, so the deck read back differs from the model and `seaload convert` writes
+/// nothing (exit 1). Each was checked on the deck (the writer's list of what it could
+/// not carry names the cards).
+const INP_REFUSALS: &[(&str, &str)] = &[
+    (
+        "pynastran/iSat/ISat_Launch_Sm_4pt.dat",
+        "8 PSHELLs with different membrane and bending materials, kept only as fields: 13 % of the mass",
+    ),
+    (
+        "pynastran/iSat/iSat_launch.inc",
+        "as ISat_Launch_Sm_4pt.dat (7 such PSHELLs)",
+    ),
+    (
+        "pynastran/other/api3.bdf",
+        "CBENDs: INP has no curved beam, and a straight B31 puts their mass on the chord",
+    ),
+    (
+        "pynastran/other/randvar2.bdf",
+        "CONM1 mass matrices, a CMASS2, a CONROD, CBENDs and PSHELLs kept as fields",
+    ),
+    (
+        "pynastran/sol_101_elements/static_solid_shell_bar.bdf",
+        "a tapered PBEAM (kept only as fields): 2.8 % of the mass",
+    ),
+    (
+        "pynastran/sol_101_elements/static_solid_shell_bar_global_radial_cd.bdf",
+        "as static_solid_shell_bar.bdf",
+    ),
+    (
+        "pynastran/support_structure/W1000BOstat.dat",
+        "a CONROD (the INP writer has no section for it): 0.38 % of the mass",
+    ),
+    (
+        "pynastran/other/dbxdra2.bdf",
+        "a CONROD, PSHELLs kept as fields, beam end offsets and corner thicknesses",
+    ),
+];
+
+/// Every deck seaload reads converts BDF → BDF (large and small field) and BDF → INP,
+/// and the deck read back has the same node, element and point-mass counts, total mass
+/// and CG (1e-9 relative) — or, for INP, the conversion is refused for the reason listed
+/// in `INP_REFUSALS`. This is the check `seaload convert` makes before it writes a file.
+#[test]
+#[cfg_attr(
+    not(shared_decks),
+    ignore = "../shared/real-decks is not beside this checkout"
+)]
+fn real_decks_convert_and_read_back_to_the_same_model() {
+    use seaload::bdf::{FieldWidth, read_bdf_bytes, write_bdf};
+    use seaload::deck::{
+        READ_BACK_TOLERANCE, READ_BACK_TOLERANCE_SMALL_FIELD, read_back_differences,
+    };
+    use seaload::inp::{InpOptions, read_inp_bytes, write_inp_with};
+
+    let root = shared();
+    let oracle = oracle();
+    let files = oracle["files"].as_object().unwrap();
+    let symbols = symbols(&root);
+    let mut failures = Vec::new();
+    let mut converted = 0;
+    let mut weighed = 0;
+    let mut refused = Vec::new();
+    for (rel, o) in files {
+        if EXPECTED_ERRORS.iter().any(|e| e.0 == rel) {
+            continue;
+        }
+        let partial = is_fragment(rel, o);
+        let opts = ReadOptions {
+            symbols: symbols.clone(),
+            partial,
+            ..Default::default()
+        };
+        let model = match read_bdf(&root.join(rel), &opts) {
+            Ok(m) => m,
+            Err(e) => {
+                failures.push(format!("{rel}: not read: {e}"));
+                continue;
+            }
+        };
+        let back_opts = ReadOptions {
+            units: model.units,
+            partial,
+            ..Default::default()
+        };
+        converted += 1;
+        if !partial {
+            weighed += 1;
+        }
+        for (width, tol) in [
+            (FieldWidth::Large, READ_BACK_TOLERANCE),
+            (FieldWidth::Small, READ_BACK_TOLERANCE_SMALL_FIELD),
+        ] {
+            let mut buf = Vec::new();
+            write_bdf(&model, &mut buf, width).unwrap();
+            match read_bdf_bytes("converted.bdf", &buf, &back_opts) {
+                Ok(back) => {
+                    let (diffs, w) = read_back_differences(&model, &back, tol);
+                    if !diffs.is_empty() || (w.is_err() && !partial) {
+                        failures.push(format!(
+                            "{rel}: BDF → BDF ({width:?}) differs: {diffs:?} {w:?}"
+                        ));
+                    }
+                }
+                Err(e) => failures.push(format!(
+                    "{rel}: BDF → BDF ({width:?}) does not read back:\n{e}"
+                )),
+            }
+        }
+        if partial {
+            // a fragment's sections name materials outside it: INP cannot say that
+            continue;
+        }
+        let mut buf = Vec::new();
+        let report = write_inp_with(&model, &mut buf, InpOptions::default()).unwrap();
+        let expected = INP_REFUSALS.iter().find(|r| r.0 == rel);
+        let diffs = match read_inp_bytes("converted.inp", &buf, &back_opts) {
+            Ok(back) => read_back_differences(&model, &back, READ_BACK_TOLERANCE).0,
+            Err(e) => vec![format!("does not read back: {e}")],
+        };
+        match (diffs.is_empty(), expected) {
+            (true, None) => {}
+            (true, Some(r)) => failures.push(format!(
+                "{rel}: BDF → INP reads back the same, but a refusal is listed ({})",
+                r.1
+            )),
+            (false, None) => failures.push(format!(
+                "{rel}: BDF → INP differs: {diffs:?}; not carried: {:?}",
+                report.lost
+            )),
+            (false, Some(r)) => {
+                if report.lost.is_empty() {
+                    failures.push(format!(
+                        "{rel}: BDF → INP refused ({diffs:?}) but the writer lists nothing it could not carry"
+                    ));
+                }
+                refused.push(format!("{rel}: INP refused as expected ({})", r.1));
+            }
+        }
+    }
+    eprintln!("{}", refused.join("\n"));
+    eprintln!(
+        "{converted} decks converted BDF → BDF and read back, {weighed} of them (the others are fragments) also BDF → INP"
+    );
+    assert!(
+        failures.is_empty(),
+        "{} problems:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    assert!(converted >= 30, "too few decks converted: {converted}");
+}
+
+/// api3.bdf's two CBENDs by hand. Both join GA 6901 (0,0,0) to GB 6904 (1,1,0) with
+/// GEOM 1 (the centre of curvature on the line from GA towards G0): 6901 towards G0 6903
+/// (0,1,0), whose centre is (0,1,0); 6902 towards G0 6902 (1,0,0), centre (1,0,0). Both
+/// are quarter circles of radius 1: length π/2, centroid at 2√2/π from the centre on the
+/// bisector, i.e. (2/π, 1 − 2/π, 0) and (1 − 2/π, 2/π, 0). MAT1 1 has ρ = 2.038685;
+/// PBEND 6901 has A = 1, PBEND 6902 is a pipe of mean radius 0.3285 and wall 0.4845,
+/// area 2π·0.3285·0.4845. The deck's mass is pyNastran's without its CBEND mass (ρ·A·√2
+/// of 6901 on the chord's midpoint (0.5, 0.5, 0); it gives the pipe no area) plus these
+/// two arcs. Before CBEND was read, seaload's mass was 16 % short (15.116 of 18.0).
+#[test]
+#[cfg_attr(
+    not(shared_decks),
+    ignore = "../shared/real-decks is not beside this checkout"
+)]
+fn api3_cbend_mass_by_hand() {
+    use std::f64::consts::PI;
+    let rel = "pynastran/other/api3.bdf";
+    let model = read_bdf(&shared().join(rel), &ReadOptions::default()).unwrap();
+    let props = mass_model(&model).unwrap().properties();
+    let oracle = oracle();
+    let o = &oracle["files"][rel];
+    let py_total = o["mass"].as_f64().unwrap();
+    let py_cg: Vec<f64> = (0..3).map(|k| o["cg"][k].as_f64().unwrap()).collect();
+    let py_bend = o["mass_by_type"]["CBEND"].as_f64().unwrap();
+    let rho = 2.038685;
+    assert!(
+        (py_bend - rho * 2f64.sqrt()).abs() < 1e-9,
+        "pyNastran's CBEND mass is ρ·A·√2"
+    );
+    let m1 = rho * 1.0 * PI / 2.0;
+    let m2 = rho * (2.0 * PI * 0.3285 * 0.4845) * PI / 2.0;
+    let c1 = [2.0 / PI, 1.0 - 2.0 / PI, 0.0];
+    let c2 = [1.0 - 2.0 / PI, 2.0 / PI, 0.0];
+    let total = py_total - py_bend + m1 + m2;
+    let chord_mid = [0.5, 0.5, 0.0];
+    let cg: Vec<f64> = (0..3)
+        .map(|k| (py_total * py_cg[k] - py_bend * chord_mid[k] + m1 * c1[k] + m2 * c2[k]) / total)
+        .collect();
+    let rel_err = (props.total - total).abs() / total;
+    eprintln!(
+        "api3.bdf: mass {:.9} (by hand {total:.9}, rel. {rel_err:.1e}); pyNastran {py_total:.9}",
+        props.total
+    );
+    assert!(rel_err < 1e-6, "mass {} vs {total} by hand", props.total);
+    let d = (0..3)
+        .map(|k| (props.cg_model[k] - cg[k]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(
+        d < 1e-6,
+        "CG {:?} vs {cg:?} by hand ({d:e})",
+        props.cg_model
+    );
+    assert!(!model.unsupported.contains_key("CBEND"));
 }

@@ -271,6 +271,22 @@ impl Reader<'_> {
                                 && let Ok(pid) = card.id(1, "ID")
                             {
                                 self.model.foreign.insert(pid, name.to_string());
+                                self.model
+                                    .foreign_cards
+                                    .push((name.to_string(), card.raw_fields()));
+                            }
+                            if let Some((field, by_material)) =
+                                crate::bdf::cards::unread_mass_reference(name)
+                                && let Ok(reference) = card.id(field, "PID")
+                            {
+                                self.model
+                                    .unread_elements
+                                    .push(crate::model::UnreadElement {
+                                        card: name.to_string(),
+                                        reference,
+                                        by_material,
+                                        span,
+                                    });
                             }
                             *self.model.unsupported.entry(name.to_string()).or_insert(0) += 1
                         }

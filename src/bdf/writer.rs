@@ -438,9 +438,11 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
                         c.blank().blank().blank();
                     }
                 }
-                match &d.offt {
-                    Some(o) => c.text(o),
-                    None => c.blank(),
+                match (&d.offt, d.bend_geom) {
+                    // CBEND: field 8 is GEOM
+                    (_, Some(g)) => c.int(g as i64),
+                    (Some(o), None) => c.text(o),
+                    (None, None) => c.blank(),
                 };
                 let has_more =
                     d.pins != [0, 0] || d.offsets != [[0.0; 3]; 2] || d.scalar_points != [0, 0];
@@ -511,6 +513,11 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
                 m.raw.iter().map(|f| fit_raw(m.card, f, cw)).collect();
             emit(out, m.card, &fields?, w)?;
         }
+    }
+    // property and material cards seaload does not read, as read: elements name them
+    for (card, raw) in &model.foreign_cards {
+        let fields: io::Result<Vec<String>> = raw.iter().map(|f| fit_raw(card, f, cw)).collect();
+        emit(out, card, &fields?, w)?;
     }
     for pm in &model.point_masses {
         let mut c = CardOut::new();

@@ -4,7 +4,7 @@
 use std::io::Write;
 
 use super::hull::{parse_selection, warning_line};
-use super::{Cli, CliError, DeckArgs, Exit, WaterArgs, write_json};
+use super::{Cli, CliError, DeckArgs, Exit, MassArgs, WaterArgs, write_json};
 use seaload::hull::HullOptions;
 use seaload::hydrostatics::{BalanceError, BalanceOptions, balance};
 
@@ -19,6 +19,8 @@ pub struct BalanceArgs {
     select: String,
     #[command(flatten)]
     water: WaterArgs,
+    #[command(flatten)]
+    mass: MassArgs,
     /// Newton iterations at most.
     #[arg(long, value_name = "N", default_value_t = 50)]
     max_iterations: usize,
@@ -42,6 +44,7 @@ pub fn run(args: &BalanceArgs, cli: &Cli) -> Result<Exit, CliError> {
         selection,
         ..HullOptions::default()
     })?;
+    args.mass.check(&ship.model, &args.deck.model)?;
     let (hull, mass, surface) = (&ship.hull, &ship.mass, &ship.surface);
     let options = BalanceOptions {
         rho_water_kg_m3: args.water.rho,

@@ -4,9 +4,12 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use super::{Cli, CliError, DeckArgs, Exit, write_atomically};
-use seaload::bdf::{FieldWidth, write_bdf};
-use seaload::deck::format_of;
-use seaload::inp::{InpOptions, write_inp_with};
+
+use seaload::bdf::{FieldWidth, ReadOptions, read_bdf_bytes, write_bdf};
+use seaload::deck::{
+    READ_BACK_TOLERANCE, READ_BACK_TOLERANCE_SMALL_FIELD, format_of, read_back_differences,
+};
+use seaload::inp::{InpOptions, read_inp_bytes, write_inp_with};
 use seaload::model::DeckFormat;
 
 /// Arguments of `convert`.
@@ -52,18 +55,17 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
         }
     }
     let mut lost: Vec<String> = Vec::new();
+    // the deck is written into memory, read back and compared with the model before it
+    // goes to disk (atomically): a conversion that would not read back to the same model
+    // leaves no file
+    let mut bytes: Vec<u8> = Vec::new();
     match format {
         DeckFormat::Inp => {
             let opts = InpOptions {
                 nsm_as_density: args.nsm_as_density,
                 calculix: args.calculix,
             };
-            let mut report = None;
-            write_atomically(&args.out, |mut w| {
-                report = Some(write_inp_with(&model, &mut w, opts)?);
-                Ok(())
-            })?;
-            lost = report.map(|r| r.lost).unwrap_or_default();
+            lost = write_inp_with(&model, &mut bytes, opts)?.lost;
         }
         DeckFormat::Bdf => {
             let width = if args.small_field {
@@ -71,7 +73,7 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
             } else {
                 FieldWidth::Large
             };
-            write_atomically(&args.out, |mut w| write_bdf(&model, &mut w, width))?;
+            write_bdf(&model, &mut bytes, width)?;
             let bare: usize = model
                 .elements
                 .iter()
@@ -89,10 +91,16 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
                 ));
             }
             for (card, n) in &model.unsupported {
-                lost.push(format!("{n} × {card} (not read from the input)"));
+                // unread property and material cards are written back as read
+                let kept = model.foreign_cards.iter().filter(|c| c.0 == *card).count();
+                if kept < *n {
+                    lost.push(format!("{} × {card} (not read from the input)", n - kept));
+                }
             }
         }
     }
+    verify_read_back(args, &model, format, &bytes, &lost)?;
+    write_atomically(&args.out, |w| w.write_all(&bytes))?;
     if !cli.quiet {
         let mut err = std::io::stderr().lock();
         writeln!(
@@ -114,4 +122,82 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
         }
     }
     Ok(Exit::Ok)
+}
+
+/// Reads the written deck back (from memory, with the input's units) and compares it
+/// with the model converted: counts, mass and CG ([`read_back_differences`]). A
+/// difference, or a deck that does not read, is a failed check (exit 1) naming what
+/// differs and what the output format could not carry.
+fn verify_read_back(
+    args: &ConvertArgs,
+    model: &seaload::model::Model,
+    format: DeckFormat,
+    bytes: &[u8],
+    lost: &[String],
+) -> Result<(), CliError> {
+    let units: seaload::units::UnitSystem = args
+        .deck
+        .units
+        .parse()
+        .map_err(|e| CliError::input(format!("error: --units: {e}")))?;
+    let opts = ReadOptions {
+        units,
+        partial: args.deck.partial,
+        ..Default::default()
+    };
+    let name = args.out.display().to_string();
+    let back = match format {
+        DeckFormat::Inp => read_inp_bytes(&name, bytes, &opts),
+        DeckFormat::Bdf => read_bdf_bytes(&name, bytes, &opts),
+    };
+    let listed = || {
+        if lost.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "\nwhat the output format cannot carry:\n  {}",
+                lost.join("\n  ")
+            )
+        }
+    };
+    let back = match back {
+        Ok(m) => m,
+        Err(e) => {
+            return Err(CliError::new(
+                format!(
+                    "error: {}: the converted deck does not read back, so it was not written:\n{}{}",
+                    args.out.display(),
+                    super::render_read_error(&e),
+                    listed()
+                ),
+                Exit::CheckFailed,
+            ));
+        }
+    };
+    let tolerance = if format == DeckFormat::Bdf && args.small_field {
+        READ_BACK_TOLERANCE_SMALL_FIELD
+    } else {
+        READ_BACK_TOLERANCE
+    };
+    let (diffs, weighed) = read_back_differences(model, &back, tolerance);
+    if !diffs.is_empty() {
+        return Err(CliError::new(
+            format!(
+                "error: {}: the converted deck does not read back to the same model (tolerance {tolerance:e}), so it was not written:\n  {}{}",
+                args.out.display(),
+                diffs.join("\n  "),
+                listed()
+            ),
+            Exit::CheckFailed,
+        ));
+    }
+    if let Err(e) = weighed
+        && !args.deck.partial
+    {
+        return Err(CliError::input(format!(
+            "error: {}: the model cannot be weighed ({e}), so its conversion cannot be checked",
+            args.deck.model.display()
+        )));
+    }
+    Ok(())
 }

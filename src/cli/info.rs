@@ -5,7 +5,7 @@ use std::io::Write;
 
 use serde::Serialize;
 
-use super::{Cli, CliError, DeckArgs, Exit, write_json};
+use super::{Cli, CliError, DeckArgs, Exit, MassArgs, write_json};
 use seaload::model::mass::mass_model;
 
 /// Arguments of `info`.
@@ -13,6 +13,8 @@ use seaload::model::mass::mass_model;
 pub struct InfoArgs {
     #[command(flatten)]
     deck: DeckArgs,
+    #[command(flatten)]
+    mass: MassArgs,
     /// Print the summary as JSON (SI units) on stdout.
     #[arg(long)]
     json: bool,
@@ -51,6 +53,9 @@ struct InfoJson {
 /// Runs `info`.
 pub fn run(args: &InfoArgs, cli: &Cli) -> Result<Exit, CliError> {
     let model = args.deck.read()?;
+    if !args.deck.partial {
+        args.mass.check(&model, &args.deck.model)?;
+    }
     let masses =
         if args.deck.partial {
             None

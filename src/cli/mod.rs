@@ -289,6 +289,32 @@ impl DeckArgs {
     }
 }
 
+/// `--allow-unread-mass`: of a command that reports or uses the model's mass.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct MassArgs {
+    /// Go on when cards that carry mass are not read (unsupported elements whose
+    /// property has a density or non-structural mass, CMASS1, ...): the mass is then
+    /// short of theirs. Without it the command stops and names them (exit 2).
+    #[arg(long)]
+    pub allow_unread_mass: bool,
+}
+
+impl MassArgs {
+    /// The error of [`seaload::model::mass::check_unread_mass`] for deck `file`.
+    pub fn check(
+        &self,
+        model: &seaload::model::Model,
+        file: &std::path::Path,
+    ) -> Result<(), CliError> {
+        seaload::model::mass::check_unread_mass(model, self.allow_unread_mass).map_err(|e| {
+            CliError::input(format!(
+                "error: {}: {e}; --allow-unread-mass goes on without it",
+                file.display()
+            ))
+        })
+    }
+}
+
 /// `--rho` and `--g`: the water and gravity of a command that floats the ship.
 #[derive(Debug, Clone, Copy, clap::Args)]
 pub struct WaterArgs {

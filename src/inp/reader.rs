@@ -597,7 +597,7 @@ impl Reader<'_> {
     }
 
     fn read_nodes(&mut self, kw: &Keyword, data: &[DataLine], scope: &Scope) {
-        let kind = match kw.value("SYSTEM").map(|f| f.text.to_ascii_uppercase()) {
+        let kind = match kw.value("SYSTEM").map(|f| normalise(&f.text)) {
             None => CoordKind::Rectangular,
             Some(s) if s == "R" => CoordKind::Rectangular,
             Some(s) if s == "C" => CoordKind::Cylindrical,
@@ -682,7 +682,7 @@ impl Reader<'_> {
         let Some(tf) = self.required_param(kw, "TYPE") else {
             return;
         };
-        let ty = tf.text.to_ascii_uppercase();
+        let ty = normalise(&tf.text);
         let Some(class) = element_type(&ty) else {
             // count the elements, read nothing
             let n = data.iter().filter(|d| !d.continues).count().max(1);
@@ -788,6 +788,7 @@ impl Reader<'_> {
                         pins: [0, 0],
                         offsets: [[0.0; 3]; 2],
                         scalar_points: [0, 0],
+                        bend_geom: None,
                     }))
                 } else {
                     ElementData::None
@@ -869,7 +870,7 @@ impl Reader<'_> {
         // *ELASTIC: isotropic E, ν; other types keep no elastic constants
         let ty = kw
             .value("TYPE")
-            .map_or("ISOTROPIC".to_string(), |f| f.text.to_ascii_uppercase());
+            .map_or("ISOTROPIC".to_string(), |f| normalise(&f.text));
         if ty == "ISOTROPIC" || ty == "ISO" {
             let e = self.real_required(kw, d, 0, "E");
             let nu = self.real_or(kw, d, 1, "NU", 0.0);

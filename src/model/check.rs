@@ -270,7 +270,10 @@ impl Model {
                     let shear_ok = (e.kind == super::ElementKind::Shear) == (p.card == "PSHEAR")
                         || !e.kind.is_shell();
                     let rod_ok = !(e.kind == super::ElementKind::Rod && p.card != "PROD");
-                    if !fits || !shear_ok || !rod_ok {
+                    // a CBEND needs a PBEND, and a PBEND serves only CBENDs
+                    let bend_ok = (e.card == super::ElementCard::CBEND) == (p.card == "PBEND")
+                        || !e.kind.is_line();
+                    if !fits || !shear_ok || !rod_ok || !bend_ok {
                         let mut d = Diagnostic::at(
                             e.span,
                             format!(

@@ -90,6 +90,31 @@ pub enum MassError {
         /// Property id.
         property: Id,
     },
+    /// Cards that carry mass were not read, so the mass would be short of them
+    /// ([`unread_mass`]); the caller was not told to go on without it.
+    #[error("{}", unread_message(.0))]
+    Unread(Vec<UnreadMass>),
+}
+
+fn unread_message(cards: &[UnreadMass]) -> String {
+    let list: Vec<String> = cards
+        .iter()
+        .map(|u| format!("{} × {} ({})", u.count, u.card, u.why))
+        .collect();
+    format!(
+        "cards that carry mass are not read, so the mass would be short of theirs: {}",
+        list.join("; ")
+    )
+}
+
+/// [`unread_mass`] as an error unless `allow` (the user said to go on without it).
+pub fn check_unread_mass(model: &Model, allow: bool) -> Result<(), MassError> {
+    let unread = unread_mass(model);
+    if allow || unread.is_empty() {
+        Ok(())
+    } else {
+        Err(MassError::Unread(unread))
+    }
 }
 
 fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
@@ -536,7 +561,9 @@ pub fn mass_model(model: &Model) -> Result<MassModel, MassError> {
 pub fn element_measure(model: &Model, e: &Element) -> Result<Option<f64>, MassError> {
     if e.kind.is_line() {
         let (a, b) = line_ends(model, e)?;
-        return Ok(Some((b - a).norm()));
+        return Ok(Some(
+            line_arc(model, e, a, b).map_or((b - a).norm(), |arc| arc.0),
+        ));
     }
     if !e.kind.is_shell() {
         return Ok(None);
@@ -631,6 +658,106 @@ fn line_ends(model: &Model, e: &Element) -> Result<(Point3<f64>, Point3<f64>), M
     Ok((ends[0], ends[1]))
 }
 
+/// Length (m) of a line element between its ends `a` and `b` (m, basic), and where the
+/// centroid of its line lies relative to the chord's midpoint (m, basic): the chord and
+/// no shift for straight elements; for a CBEND the arc its GEOM option defines (MSC/NX
+/// QRG): 1, the centre of curvature on the line from A along v; 2, the tangent at A
+/// parallel to v, the arc on v's side of the chord; 3, the radius RB of the PBEND; 4,
+/// the angle THETAB of the PBEND (3 and 4: the centre on the side of the chord away
+/// from v). v is X1–X3 (basic) or the vector GA → G0. A circular arc of radius r and
+/// half-angle α has length 2rα and its centroid r·sin α/α from the centre, on the
+/// bisector. `Err` says why the geometry defines no arc.
+pub fn line_arc(
+    model: &Model,
+    e: &Element,
+    a: Point3<f64>,
+    b: Point3<f64>,
+) -> Result<(f64, Vector3<f64>), String> {
+    let d = b - a;
+    let chord = d.norm();
+    let ElementData::Line(ld) = &e.data else {
+        return Ok((chord, Vector3::zeros()));
+    };
+    let Some(geom) = ld.bend_geom else {
+        return Ok((chord, Vector3::zeros()));
+    };
+    if chord == 0.0 {
+        return Err("GA and GB are at the same place".into());
+    }
+    let u = d / chord;
+    let v = match ld.orientation {
+        Orientation::Vector(x) => Vector3::new(x[0], x[1], x[2]),
+        Orientation::Grid(g) => match model.position(g) {
+            Some(p) => p - a,
+            None => return Err(format!("G0 {g} does not exist")),
+        },
+        Orientation::None => return Err("no vector v".into()),
+    };
+    let v_perp = v - u * v.dot(&u);
+    if v_perp.norm().is_nan() || v_perp.norm() <= 1e-12 * v.norm() {
+        return Err("v is parallel to GA–GB, so it defines no plane for the arc".into());
+    }
+    // in the arc's plane, perpendicular to the chord, towards v's side
+    let w = v_perp.normalize();
+    let arc = model.bend_arcs.get(&e.pid).copied();
+    // half the arc's angle, and the side of the chord the arc bulges to (+1: v's side)
+    let (half, side) = match geom {
+        1 => {
+            // centre c = a + s v with |c − a| = |c − b|: s = |d|² / (2 v·d)
+            let vd = v.dot(&d);
+            if vd == 0.0 {
+                return Err(
+                    "GEOM 1: the line from GA along v is parallel to the chord's bisector, so it has no centre of curvature"
+                        .into(),
+                );
+            }
+            let centre = a + v * (chord * chord / (2.0 * vd));
+            let radius = (centre - a).norm();
+            let mid = a + d * 0.5;
+            let side = if (mid - centre).dot(&w) >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            };
+            ((0.5 * chord / radius).min(1.0).asin(), side)
+        }
+        2 => (v.normalize().dot(&u).clamp(-1.0, 1.0).acos(), 1.0),
+        3 => {
+            let Some(r) = arc.and_then(|x| x.radius) else {
+                return Err(format!(
+                    "GEOM 3 needs the bend radius RB on PBEND {}",
+                    e.pid
+                ));
+            };
+            if r < 0.5 * chord {
+                return Err(format!(
+                    "GEOM 3: RB = {r} m is less than half the chord ({} m)",
+                    0.5 * chord
+                ));
+            }
+            ((0.5 * chord / r).min(1.0).asin(), 1.0)
+        }
+        _ => {
+            let Some(t) = arc.and_then(|x| x.angle_deg) else {
+                return Err(format!(
+                    "GEOM 4 needs the arc angle THETAB on PBEND {}",
+                    e.pid
+                ));
+            };
+            (0.5 * t.to_radians(), 1.0)
+        }
+    };
+    if half <= 1e-12 {
+        return Ok((chord, Vector3::zeros()));
+    }
+    if half.sin() < 1e-9 {
+        return Err("the arc closes on itself (360 degrees)".into());
+    }
+    let radius = 0.5 * chord / half.sin();
+    let shift = w * (side * radius * (half.sin() / half - half.cos()));
+    Ok((2.0 * radius * half, shift))
+}
+
 fn line_mass(
     model: &Model,
     e: &Element,
@@ -640,7 +767,18 @@ fn line_mass(
     warnings: &mut Vec<String>,
 ) -> Result<(), MassError> {
     let (a, b) = line_ends(model, e)?;
-    let length = (b - a).norm();
+    // a CBEND's mass lies along its arc: the arc's length, and its centroid off the chord
+    let (length, shift) = match line_arc(model, e, a, b) {
+        Ok(arc) => arc,
+        Err(why) => {
+            warnings.push(format!(
+                "{} {}: {why}; its mass is taken along the straight line GA–GB",
+                e.card.name(),
+                e.id
+            ));
+            ((b - a).norm(), Vector3::zeros())
+        }
+    };
     // mass per length μ(s), s ∈ [0, 1], linear between stations
     let stations: Vec<(f64, f64)> = match &e.data {
         ElementData::Conrod(c) => {
@@ -710,6 +848,9 @@ fn line_mass(
             element: e.id,
             node,
         })?;
+        // a bend's end masses move with the arc's centroid, so that their first moment
+        // is the arc's (m × centroid); straight elements have no shift
+        let end = end + shift;
         if (end - p).norm() == 0.0 {
             *lumped.entry(node).or_insert(0.0) += m;
         } else {
@@ -839,6 +980,100 @@ pub fn conm2_in_model(
     let [i11, i21, i22, i31, i32, i33] = *inertia;
     let local = Matrix3::new(i11, -i21, -i31, -i21, i22, -i32, -i31, -i32, i33);
     (pos, axes * local * axes.transpose())
+}
+
+/// Cards seaload did not read that carry mass, so the mass model misses it: by card.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UnreadMass {
+    /// Card name (`CMASS1`, `CTUBE`, `*NONSTRUCTURAL MASS, UNITS=MASS PER VOLUME`).
+    pub card: String,
+    /// How many such cards.
+    pub count: usize,
+    /// Why they count as mass.
+    pub why: String,
+}
+
+/// Unsupported mass cards: their name, and why they carry rigid-body mass.
+const UNREAD_MASS_CARDS: &[(&str, &str)] = &[
+    ("CMASS1", "a scalar mass on grid components, with PMASS"),
+    ("CONM", "a concentrated mass"),
+    ("NSMADD", "a combination of non-structural-mass sets"),
+    ("MASSSET", "a mass set"),
+];
+
+/// What the model read but could not weigh: unsupported mass cards (CMASS1, ...),
+/// unsupported elements whose property (or material) has a density or a
+/// non-structural mass, or whose property seaload does not read either (its mass is
+/// unknown), and INP `*NONSTRUCTURAL MASS` it does not read. Empty when every mass
+/// card was read.
+pub fn unread_mass(model: &Model) -> Vec<UnreadMass> {
+    let mut out: BTreeMap<String, (usize, String)> = BTreeMap::new();
+    let mut add = |card: &str, n: usize, why: String| {
+        let e = out.entry(card.to_string()).or_insert((0, why));
+        e.0 += n;
+    };
+    for (card, why) in UNREAD_MASS_CARDS {
+        if let Some(&n) = model.unsupported.get(*card) {
+            add(card, n, (*why).to_string());
+        }
+    }
+    for (card, &n) in &model.unsupported {
+        if card.contains("NONSTRUCTURAL MASS") {
+            add(card, n, "non-structural mass seaload does not read".into());
+        }
+    }
+    let rho = |mid: Id| model.material(mid).map_or(0.0, |m| m.rho);
+    for u in &model.unread_elements {
+        if u.by_material {
+            if rho(u.reference) != 0.0 {
+                add(
+                    &u.card,
+                    1,
+                    format!("its material {} has a density", u.reference),
+                );
+            }
+            continue;
+        }
+        match model.property(u.reference) {
+            Some(p) => {
+                let heavy = match &p.mass {
+                    PropertyMass::Area { layers, nsm, .. } => {
+                        *nsm != 0.0 || layers.iter().any(|&(m, _)| rho(m) != 0.0)
+                    }
+                    PropertyMass::Line { mid, stations } => {
+                        rho(*mid) != 0.0 || stations.iter().any(|s| s.nsm != 0.0)
+                    }
+                    PropertyMass::Solid { mid } => rho(*mid) != 0.0,
+                    PropertyMass::None => false,
+                };
+                if heavy {
+                    add(
+                        &u.card,
+                        1,
+                        format!(
+                            "its property ({} {}) has a density or a non-structural mass",
+                            p.card, p.id
+                        ),
+                    );
+                }
+            }
+            None => {
+                if let Some(card) = model.foreign.get(&u.reference) {
+                    add(
+                        &u.card,
+                        1,
+                        format!(
+                            "its property ({card} {}) is not read either, so its mass is unknown",
+                            u.reference
+                        ),
+                    );
+                }
+            }
+        }
+    }
+    out.into_iter()
+        .map(|(card, (count, why))| UnreadMass { card, count, why })
+        .collect()
 }
 
 #[cfg(test)]

@@ -152,6 +152,7 @@ pub enum ElementCard {
     CSHEAR,
     CBAR,
     CBEAM,
+    CBEND,
     CROD,
     CONROD,
     CHEXA,
@@ -174,6 +175,7 @@ impl ElementCard {
             CSHEAR => "CSHEAR",
             CBAR => "CBAR",
             CBEAM => "CBEAM",
+            CBEND => "CBEND",
             CROD => "CROD",
             CONROD => "CONROD",
             CHEXA => "CHEXA",
@@ -231,6 +233,31 @@ pub struct LineData {
     pub offsets: [[f64; 3]; 2],
     /// CBEAM scalar points SA, SB (0 = none).
     pub scalar_points: [Id; 2],
+    /// CBEND: the geometry option GEOM (1–4) by which the arc follows from GA, GB, the
+    /// orientation and the PBEND's RB or THETAB; `None` for straight elements.
+    pub bend_geom: Option<u8>,
+}
+
+/// An element card seaload does not read, kept for the check that no mass goes unread.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnreadElement {
+    /// Card name.
+    pub card: String,
+    /// The property (or, when `by_material`, the material) it names.
+    pub reference: Id,
+    /// True when the card names a material directly (CTRIAX6).
+    pub by_material: bool,
+    /// Where the card is.
+    pub span: Span,
+}
+
+/// What a PBEND says about the arc of its CBENDs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BendArc {
+    /// RB, the bend radius of the line of centroids (m), if given.
+    pub radius: Option<f64>,
+    /// THETAB, the arc angle of the element (degrees), if given.
+    pub angle_deg: Option<f64>,
 }
 
 /// CONROD's own section.
@@ -770,10 +797,19 @@ pub struct Model {
     /// Ids of property and material cards that seaload does not read (id → card name):
     /// elements naming them are kept, with a warning, and carry no mass.
     pub foreign: BTreeMap<Id, String>,
+    /// Those property and material cards as read (name, fields after the name), so that
+    /// a BDF written from the model still holds what its elements name.
+    pub foreign_cards: Vec<(String, Vec<Box<str>>)>,
     /// Scalar points (SPOINT), as ranges: scalar masses on them add no rigid-body mass.
     pub scalar_points: Vec<IdRange>,
     /// Named node and element sets (INP `*NSET`/`*ELSET`).
     pub sets: Vec<NamedSet>,
+    /// PBEND arcs by property id (RB, THETAB), for the length of CBEND elements.
+    pub bend_arcs: BTreeMap<Id, BendArc>,
+    /// Element cards seaload does not read but that carry mass through the property or
+    /// material they name (CTUBE, CQUADX, CTRIAX6, ...): what [`mass::unread_mass`]
+    /// checks.
+    pub unread_elements: Vec<UnreadElement>,
     node_index: IdIndex,
     element_index: IdIndex,
     property_index: IdIndex,
@@ -802,8 +838,11 @@ impl Model {
             unsupported: BTreeMap::new(),
             warnings: Vec::new(),
             foreign: BTreeMap::new(),
+            foreign_cards: Vec::new(),
             scalar_points: Default::default(),
             sets: Vec::new(),
+            bend_arcs: BTreeMap::new(),
+            unread_elements: Vec::new(),
             node_index: IdIndex::default(),
             element_index: IdIndex::default(),
             property_index: IdIndex::default(),
@@ -957,6 +996,11 @@ impl Model {
                     }
                 }
                 PropertyMass::Solid { .. } | PropertyMass::None => {}
+            }
+        }
+        for arc in self.bend_arcs.values_mut() {
+            if let Some(r) = &mut arc.radius {
+                *r *= l;
             }
         }
         for mat in &mut self.materials {

@@ -283,6 +283,10 @@ pub struct ModelConfig {
     /// Gauss points per direction on the hull's quadrilaterals (1 to 5); triangles get
     /// 1, 3, 6, 7, 7 points ([`HullOptions::with_gauss_order`]).
     pub gauss_order: usize,
+    /// Go on when cards that carry mass were not read (unsupported elements with a
+    /// density or non-structural mass, CMASS1, ...): the run then uses a mass short of
+    /// theirs. False: stage `model` stops and names them.
+    pub allow_unread_mass: bool,
 }
 
 impl Default for ModelConfig {
@@ -294,6 +298,7 @@ impl Default for ModelConfig {
             hull: Selection::Auto,
             axes: Axes::XForwardZUp,
             gauss_order: 2,
+            allow_unread_mass: false,
         }
     }
 }

@@ -81,7 +81,12 @@ impl ShipModel {
     pub fn of_job(job: &Job) -> Result<ShipModel, PipelineError> {
         let m = &job.config().model;
         match &m.path {
-            Some(p) => ShipModel::read(p, m.units, &job.context().symbols, job.hull_options()),
+            Some(p) => {
+                let ship = ShipModel::read(p, m.units, &job.context().symbols, job.hull_options())?;
+                crate::model::mass::check_unread_mass(&ship.model, m.allow_unread_mass)
+                    .map_err(|e| PipelineError::new(Stage::Model, ship.name.clone(), e))?;
+                Ok(ship)
+            }
             None => {
                 let f = m
                     .fixture

@@ -19,6 +19,7 @@ fn card_of(name: &str) -> ElementCard {
         "CSHEAR" => ElementCard::CSHEAR,
         "CBAR" => ElementCard::CBAR,
         "CBEAM" => ElementCard::CBEAM,
+        "CBEND" => ElementCard::CBEND,
         "CROD" => ElementCard::CROD,
         "CONROD" => ElementCard::CONROD,
         "CHEXA" => ElementCard::CHEXA,
@@ -288,6 +289,7 @@ pub fn cbar(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
         pins: [pa, pb],
         offsets: [wa, wb],
         scalar_points: sp,
+        bend_geom: None,
     };
     let kind = if is_beam {
         ElementKind::Beam
@@ -299,6 +301,55 @@ pub fn cbar(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
         c,
         (eid, pid),
         kind,
+        NodeIds::from_slice(&[ga, gb]),
+        ElementData::Line(Box::new(data)),
+        span,
+    )
+}
+
+/// `CBEND EID PID GA GB X1/G0 X2 X3 GEOM` (fields 1–8): a curved beam or pipe. GEOM
+/// (1–4) says how the arc follows from GA, GB, the vector v (X1–X3, or GA → G0) and the
+/// PBEND's RB or THETAB (MSC/NX QRG); the mass is taken along that arc.
+pub fn cbend(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
+    let eid = c.id(1, "EID")?;
+    let pid = c.id_or(2, "PID", eid)?;
+    let ga = c.id(3, "GA")?;
+    let gb = c.id(4, "GB")?;
+    if ga == gb {
+        return Err(c.error(4, "GB", format!("GB must differ from GA, both are {ga}")));
+    }
+    let orientation = match c.number(5, "X1/G0")? {
+        None => return Err(c.error(5, "X1/G0", "a vector v or a grid G0 is required".into())),
+        Some(Number::Int(g)) if g > 0 && g <= i32::MAX as i64 => {
+            if g as Id == ga || g as Id == gb {
+                return Err(c.error(5, "G0", format!("G0 must differ from GA and GB, found {g}")));
+            }
+            Orientation::Grid(g as Id)
+        }
+        Some(Number::Int(g)) => {
+            return Err(c.error(5, "G0", format!("expected a positive grid id, found {g}")));
+        }
+        Some(Number::Real(x1)) => {
+            Orientation::Vector([x1, c.real_or(6, "X2", 0.0)?, c.real_or(7, "X3", 0.0)?])
+        }
+    };
+    let geom = match c.integer(8, "GEOM")? {
+        g @ 1..=4 => g as u8,
+        g => return Err(c.error(8, "GEOM", format!("expected 1, 2, 3 or 4, found {g}"))),
+    };
+    let data = LineData {
+        orientation,
+        offt: None,
+        pins: [0, 0],
+        offsets: [[0.0; 3]; 2],
+        scalar_points: [0, 0],
+        bend_geom: Some(geom),
+    };
+    push(
+        m,
+        c,
+        (eid, pid),
+        ElementKind::Beam,
         NodeIds::from_slice(&[ga, gb]),
         ElementData::Line(Box::new(data)),
         span,

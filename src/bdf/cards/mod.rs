@@ -29,6 +29,7 @@ fn reader_of(name: &str) -> Option<(Reader, Option<&'static str>)> {
         "CTRIA6" => (elements::ctria6, None),
         "CSHEAR" => (elements::cshear, None),
         "CBAR" | "CBEAM" => (elements::cbar, None),
+        "CBEND" => (elements::cbend, None),
         "CROD" => (elements::crod, None),
         "CONROD" => (elements::conrod, None),
         "CHEXA" | "CPENTA" | "CTETRA" | "CPYRAM" => (elements::solid, None),
@@ -40,6 +41,7 @@ fn reader_of(name: &str) -> Option<(Reader, Option<&'static str>)> {
         "PBARL" => (properties::pbarl, Some("PID")),
         "PBEAM" => (properties::pbeam, Some("PID")),
         "PBEAML" => (properties::pbeaml, Some("PID")),
+        "PBEND" => (properties::pbend, Some("PID")),
         "PROD" => (properties::prod, Some("PID")),
         "PSOLID" => (properties::psolid, Some("PID")),
         "MAT1" | "MAT2" | "MAT8" => (materials::material, None),
@@ -84,4 +86,18 @@ pub fn read_card(c: &Card, span: Span, m: &mut Model) -> FieldResult<bool> {
 /// True for the cards [`read_card`] reads.
 pub fn is_supported(name: &str) -> bool {
     reader_of(name).is_some()
+}
+
+/// For an element card seaload does not read but whose mass comes from what it names:
+/// the field holding that reference and whether it is a material (true) or a property.
+/// Springs, dampers, bushings, gaps and plot elements carry no mass and are not listed.
+pub fn unread_mass_reference(name: &str) -> Option<(usize, bool)> {
+    Some(match name {
+        "CTRIAX6" => (2, true),
+        "CTUBE" | "CBEAM3" | "CQUAD" | "CQUADX" | "CQUADX4" | "CQUADX8" | "CTRIAX" | "CTRAX3"
+        | "CTRAX6" | "CPLSTN3" | "CPLSTN4" | "CPLSTN6" | "CPLSTN8" | "CPLSTS3" | "CPLSTS4"
+        | "CPLSTS6" | "CPLSTS8" | "CTRIA" | "CRAC2D" | "CRAC3D" | "CHEXCZ" | "CPENTCZ"
+        | "CTRIAX3" | "CQUADX9" => (2, false),
+        _ => return None,
+    })
 }

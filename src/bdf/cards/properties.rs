@@ -257,6 +257,71 @@ pub fn pbar(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     )
 }
 
+/// `PBEND PID MID A I1 I2 J RB THETAB / C1 … F2 / K1 K2 NSM RC ZC DELTAN` (fields 1–22;
+/// A a real), or the pipe form `PBEND PID MID FSI RM T P RB THETAB / _ _ NSM RC ZC`
+/// (FSI an integer 1–6, NSM field 11), whose area is that of the pipe wall,
+/// 2π·RM·T (exact for an annulus of mean radius RM). Mass per length ρA + NSM along the
+/// arc; RB and THETAB go to [`Model::bend_arcs`] for the arc of the CBENDs.
+pub fn pbend(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
+    use crate::bdf::number::Number;
+    let pid = c.id(1, "PID")?;
+    let mid = c.id(2, "MID")?;
+    let (area, nsm) = match c.number(3, "A/FSI")? {
+        Some(Number::Real(_)) => {
+            let area = c.real(3, "A")?;
+            for (i, name) in [(4, "I1"), (5, "I2"), (6, "J")] {
+                c.real_opt(i, name)?;
+            }
+            (area, c.real_or(19, "NSM", 0.0)?)
+        }
+        Some(Number::Int(fsi)) => {
+            if !(1..=6).contains(&fsi) {
+                return Err(c.error(3, "FSI", format!("expected 1 to 6, found {fsi}")));
+            }
+            let rm = c.real(4, "RM")?;
+            let t = c.real(5, "T")?;
+            (
+                2.0 * std::f64::consts::PI * rm * t,
+                c.real_or(11, "NSM", 0.0)?,
+            )
+        }
+        None => {
+            return Err(c.error(
+                3,
+                "A/FSI",
+                "the area A (a real) or the pipe flag FSI (an integer) is required".into(),
+            ));
+        }
+    };
+    let radius = c.real_opt(7, "RB")?;
+    let angle_deg = c.real_opt(8, "THETAB")?;
+    if let Some(r) = radius.filter(|r| r.is_nan() || *r <= 0.0) {
+        return Err(c.error(
+            7,
+            "RB",
+            format!("the bend radius must be positive, found {r}"),
+        ));
+    }
+    if let Some(a) = angle_deg.filter(|a| !(*a > 0.0 && *a < 360.0)) {
+        return Err(c.error(
+            8,
+            "THETAB",
+            format!("the arc angle must be between 0 and 360 degrees, found {a}"),
+        ));
+    }
+    m.bend_arcs
+        .insert(pid, crate::model::BendArc { radius, angle_deg });
+    push(
+        m,
+        c,
+        "PBEND",
+        uniform(mid, area, nsm),
+        vec![mid],
+        Section::Other,
+        span,
+    )
+}
+
 /// `PROD PID MID A J C NSM` (fields 1–6).
 pub fn prod(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     let mid = c.id(2, "MID")?;
