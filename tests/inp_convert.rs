@@ -363,3 +363,98 @@ fn converted_decks_run_in_calculix_and_mystran() {
         );
     }
 }
+
+/// A deck in inches whose masses are entered in lbm (`PARAM,WTMASS,0.00259`): seaload
+/// reads its masses times WTMASS (in lbf·s²/in), and the INP it converts to, which has
+/// no WTMASS, must weigh the same. Before the fix the INP carried the raw lbm values and
+/// weighed 1/0.00259 = 386 times too much.
+#[test]
+fn wtmass_deck_converts_to_inp_with_the_same_mass() {
+    const WTMASS: &str = "\
+BEGIN BULK
+PARAM,WTMASS,0.00259
+GRID,1,,0.,0.,0.
+GRID,2,,40.,0.,0.
+GRID,3,,40.,30.,0.
+GRID,4,,0.,30.,0.
+GRID,5,,0.,0.,20.
+CQUAD4,1,1,1,2,3,4
+PSHELL,1,1,0.25,1,,1,,0.001
+MAT1,1,3.0+7,,0.3,0.283
+CBAR,2,2,1,5,1.,0.,0.
+PBAR,2,1,2.0,1.,1.,1.,0.01
+CONM2,3,3,,100.,0.,0.,5.
+,10.,0.,10.,0.,0.,10.
+ENDDATA
+";
+    let units = UnitSystem::IN_LBF_S;
+    let a = read_bdf_bytes("wtmass.bdf", WTMASS.as_bytes(), &opts(units)).unwrap();
+    // the expected mass by hand, in lbm, then × WTMASS and the SI value of lbf·s²/in:
+    // plate 40·30·(0.283·0.25 + 0.001) = 86.1, bar 20·(0.283·2 + 0.01) = 11.52, CONM2 100
+    let lbm = 40.0 * 30.0 * (0.283 * 0.25 + 0.001) + 20.0 * (0.283 * 2.0 + 0.01) + 100.0;
+    let expected = lbm * 0.00259 * units.mass_kg;
+    let ma = mass(&a);
+    assert!(
+        (ma.total - expected).abs() <= 1e-12 * expected,
+        "BDF mass {} kg, by hand {expected} kg",
+        ma.total
+    );
+    for nsm_as_density in [false, true] {
+        let b = read_inp_text(&to_inp(&a, nsm_as_density), units);
+        assert_same_mass(&ma, &mass(&b), 1e-9, "WTMASS BDF → INP");
+        assert_eq!(counts(&a), counts(&b));
+    }
+    let b = read_inp_text(&to_calculix(&a), units);
+    let mb = mass(&b);
+    assert!((mb.total - ma.total).abs() <= 1e-9 * ma.total);
+}
+
+/// Keywords with their blanks left out or doubled (`*ENDSTEP`, `*SHELLSECTION`,
+/// `*Beam  Section`), as CalculiX's test decks write them (pendel.inp, swing.inp), and a
+/// rectangular beam section with one dimension, which CalculiX reads as a square.
+#[test]
+fn keywords_ignore_blanks_and_rect_with_one_dimension_is_a_square() {
+    const DECK: &str = "\
+*NODE
+1, 0., 0., 0.
+2, 2., 0., 0.
+3, 2., 3., 0.
+4, 0., 3., 0.
+*ELEMENT, TYPE=B31, ELSET=BEAM
+10, 1, 2
+*ELEMENT, TYPE=S4, ELSET=PLATE
+20, 1, 2, 3, 4
+*MATERIAL, NAME=EL
+*DENSITY
+7800.
+*ELASTIC
+2.1E11, 0.3
+*Beam  Section, ELSET=BEAM, MATERIAL=EL, SECTION=RECT
+0.1
+0., 0., 1.
+*SHELLSECTION, ELSET=PLATE, MATERIAL=EL, OFFSET=TOPSURFACE
+0.01
+*STEP
+*STATIC
+*CLOAD
+2, 3, 1.
+*ENDSTEP
+*STEP
+*STATIC
+*End   Step
+";
+    let m = read_inp_text(DECK.as_bytes(), UnitSystem::M_KG_S);
+    // beam: 7800 · 0.1² · 2 = 156; plate: 7800 · 0.01 · 6 = 468
+    let total = mass(&m).total;
+    assert!(
+        (total - (156.0 + 468.0)).abs() <= 1e-9 * total,
+        "mass {total}"
+    );
+    // the offset is read from the blank-free value: half the thickness
+    let plate = m.elements.iter().find(|e| e.id == 20).unwrap();
+    match &plate.data {
+        seaload::model::ElementData::Shell(s) => assert_eq!(s.zoffs, Some(0.005)),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(m.unsupported.get("*STEP"), Some(&2), "{:?}", m.unsupported);
+}
