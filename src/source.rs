@@ -103,6 +103,20 @@ impl SourceFile {
         (line + 1, (offset - starts[line]) as usize + 1)
     }
 
+    /// The line holding byte `offset` as a message echoes it, and the caret's column in
+    /// that echo ([`echo_line`]: cut to [`ECHO_CHARS`], control characters as `?`).
+    pub fn echo(&self, offset: u32) -> (String, usize) {
+        let bytes = self.bytes();
+        let o = (offset as usize).min(bytes.len());
+        let start = bytes[..o]
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |p| p + 1);
+        // the column in characters (the line's own column counts bytes)
+        let col = String::from_utf8_lossy(&bytes[start..o]).chars().count() + 1;
+        echo_line(&self.line_text(offset), col)
+    }
+
     /// The text of the line holding byte `offset`, without its line end.
     pub fn line_text(&self, offset: u32) -> String {
         let bytes = self.bytes();
@@ -121,6 +135,56 @@ impl SourceFile {
         }
         s
     }
+}
+
+/// A field's text as a message quotes it: in quotes with control characters escaped,
+/// cut after 60 characters with `…` (a field of a free-field line can be the whole of a
+/// huge line).
+pub fn quoted(text: &[u8]) -> String {
+    let text = String::from_utf8_lossy(text);
+    let mut chars = text.chars();
+    let head: String = chars.by_ref().take(60).collect();
+    if chars.next().is_some() {
+        format!("{head:?}…")
+    } else {
+        format!("{head:?}")
+    }
+}
+
+/// The most characters of a source line a message echoes ([`echo_line`]).
+pub const ECHO_CHARS: usize = 100;
+
+/// A source line as a message shows it, and the caret's 1-based column in it: at most
+/// [`ECHO_CHARS`] characters around `col` (1-based, in characters) with `…` where the
+/// line is cut (a one-line deck of a gigabyte is not echoed whole), control characters
+/// shown as `?` and tabs as blanks (a binary deck's escape sequences are not sent to
+/// the terminal), so that the caret under it stays in its column.
+pub fn echo_line(line: &str, col: usize) -> (String, usize) {
+    let chars: Vec<char> = line.chars().collect();
+    let col = col.max(1).min(chars.len() + 1);
+    let (start, end) = if chars.len() <= ECHO_CHARS {
+        (0, chars.len())
+    } else {
+        let start = (col - 1)
+            .saturating_sub(ECHO_CHARS / 3)
+            .min(chars.len() - ECHO_CHARS);
+        (start, start + ECHO_CHARS)
+    };
+    let mut out = String::new();
+    if start > 0 {
+        out.push('…');
+    }
+    for &c in &chars[start..end] {
+        out.push(match c {
+            '\t' => ' ',
+            c if c.is_control() => '?',
+            c => c,
+        });
+    }
+    if end < chars.len() {
+        out.push('…');
+    }
+    (out, col - start + usize::from(start > 0))
 }
 
 /// A resolved place in a file, for messages.
@@ -199,6 +263,18 @@ mod tests {
         assert_eq!(map.location(span(4)).to_string(), "a.bdf:2:2");
         assert_eq!(map.location(span(8)).to_string(), "a.bdf:4:1");
         assert_eq!(map.file(id).line_text(5), "cde");
+        assert_eq!(quoted(b"1\x1b[31m"), "\"1\\u{1b}[31m\"");
+        assert_eq!(quoted(&[b'x'; 1000]), format!("{:?}…", "x".repeat(60)));
+        // control characters shown as `?`, long lines cut around the column
+        assert_eq!(
+            echo_line("GR\u{1b}[31mID\t1", 9),
+            ("GR?[31mID 1".to_string(), 9)
+        );
+        let long = format!("{}X{}", "a".repeat(5000), "b".repeat(5000));
+        let (shown, col) = echo_line(&long, 5001);
+        assert_eq!(shown.chars().count(), ECHO_CHARS + 2);
+        assert_eq!(shown.chars().nth(col - 1), Some('X'));
+        assert!(shown.starts_with('…') && shown.ends_with('…'));
     }
 }
 

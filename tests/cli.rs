@@ -716,3 +716,81 @@ ENDDATA\n";
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Messages (issue 24 item 15): a binary deck's escape sequences are not echoed raw, a
+/// huge one-line deck is not echoed whole, a FORCE on a missing grid and a *CLOAD on a
+/// missing node are reported at their own lines.
+#[test]
+fn messages_echo_safely_and_name_the_line() {
+    let dir = std::env::temp_dir().join(format!("seaload-messages-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |args: &[&str]| seaload().current_dir(&dir).args(args).output().unwrap();
+
+    std::fs::write(
+        dir.join("esc.bdf"),
+        b"GRID    1\x1b[31m       0.      0.      0.\n",
+    )
+    .unwrap();
+    let out = run(&["info", "esc.bdf"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        !out.stderr.contains(&0x1b),
+        "{:?}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("esc.bdf:1:9") && err.contains("| GRID    1?[31m"),
+        "{err}"
+    );
+
+    let long = format!(
+        "GRID    1       0.      0.      0.{}\n",
+        "x".repeat(2_000_000)
+    );
+    std::fs::write(dir.join("long.bdf"), long).unwrap();
+    let free = format!("GRID,1,,0.,0.,0.{}\n", "1".repeat(2_000_000));
+    std::fs::write(dir.join("free.bdf"), free).unwrap();
+    for deck in ["long.bdf", "free.bdf"] {
+        let out = run(&["info", deck]);
+        assert_eq!(out.status.code(), Some(2), "{deck}");
+        assert!(
+            out.stderr.len() < 1000,
+            "{deck}: {} bytes",
+            out.stderr.len()
+        );
+    }
+
+    std::fs::write(
+        dir.join("m.bdf"),
+        "GRID    1               0.      0.      0.\nGRID    2               1.      0.      0.\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("l.bdf"),
+        "$ loads\nFORCE   1       2       0       1.0     1.      0.      0.\nFORCE   1       99      0       1.0     1.      0.      0.\n",
+    )
+    .unwrap();
+    let out = run(&["check", "m.bdf", "l.bdf"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_ne!(out.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("l.bdf:3:1") && err.contains("grid 99"),
+        "{err}"
+    );
+
+    std::fs::write(dir.join("m.inp"), "*NODE\n1, 0., 0., 0.\n2, 1., 0., 0.\n").unwrap();
+    std::fs::write(
+        dir.join("l.inp"),
+        "*STEP\n*STATIC\n*CLOAD\n1, 1, 5.\n99, 3, 5.\n*END STEP\n",
+    )
+    .unwrap();
+    let out = run(&["check", "m.inp", "l.inp"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_ne!(out.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("l.inp:5:1") && err.contains("node 99"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -124,7 +124,7 @@ impl<'a> Card<'a> {
         if t.is_empty() {
             "a blank field".to_string()
         } else {
-            format!("{:?}", String::from_utf8_lossy(t))
+            crate::source::quoted(t)
         }
     }
 

@@ -500,8 +500,8 @@ impl<'a> Lexer<'a> {
                 return Err(LexError {
                     offset: hs as u32,
                     message: format!(
-                        "expected a card name in field 1, found {:?}",
-                        String::from_utf8_lossy(&self.bytes[hs..he])
+                        "expected a card name in field 1, found {}",
+                        crate::source::quoted(&self.bytes[hs..he])
                     ),
                 });
             }

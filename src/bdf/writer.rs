@@ -619,6 +619,7 @@ pub fn write_bdf(model: &Model, out: &mut impl Write, w: FieldWidth) -> io::Resu
                 cid,
                 f: fv,
                 n,
+                ..
             } => {
                 c.int(*sid as i64)
                     .int(*g as i64)

@@ -376,8 +376,7 @@ pub fn render_read_error(e: &seaload::source::ReadError) -> String {
         s.push_str(&d.render(&e.sources));
         if let (0, Some(span)) = (i, d.span) {
             let f = e.sources.file(span.file);
-            let (_, col) = f.line_col(span.start);
-            let line = f.line_text(span.start);
+            let (line, col) = f.echo(span.start);
             s.push_str(&format!(
                 "\n  | {line}\n  | {}^",
                 " ".repeat(col.saturating_sub(1))

@@ -302,7 +302,10 @@ impl Reader<'_> {
                         span,
                         kw,
                         At::Item(i + 1, name),
-                        format!("expected a real number, found {found:?}"),
+                        format!(
+                            "expected a real number, found {}",
+                            crate::source::quoted(found.as_bytes())
+                        ),
                     );
                     None
                 }
@@ -337,7 +340,10 @@ impl Reader<'_> {
                     span,
                     kw,
                     At::Param(key),
-                    format!("expected a real number, found {found:?}"),
+                    format!(
+                        "expected a real number, found {}",
+                        crate::source::quoted(found.as_bytes())
+                    ),
                 );
                 None
             }
@@ -1132,7 +1138,10 @@ fn parse_id(s: &str) -> Result<Id, String> {
         Ok(v) if v > 0 && v <= i64::from(i32::MAX) => Ok(v as Id),
         Ok(v) if v <= 0 => Err(format!("expected a positive integer, found {v}")),
         Ok(v) => Err(format!("id {v} is above 2147483647")),
-        Err(_) => Err(format!("expected a positive integer, found {t:?}")),
+        Err(_) => Err(format!(
+            "expected a positive integer, found {}",
+            crate::source::quoted(t.as_bytes())
+        )),
     }
 }
 

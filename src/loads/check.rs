@@ -289,12 +289,13 @@ fn read_bdf_cases(path: &Path, model: &Model, opts: &ReadOptions) -> Result<Deck
                     cid,
                     f,
                     n,
+                    span,
                     ..
                 } => {
                     let p = model.position(*grid).ok_or_else(|| {
                         LoadsError::Deck(format!(
-                            "{}: {} set {sid} names grid {grid}, which is not in the model",
-                            path.display(),
+                            "{}: {} set {sid} field 2 (G): grid {grid} is not in the model",
+                            deck.sources.location(*span),
                             if *moment { "MOMENT" } else { "FORCE" }
                         ))
                     })?;
@@ -665,6 +666,12 @@ fn read_inp_cases(path: &Path, model: &Model) -> Result<DeckCases, LoadsError> {
                         )));
                     }
                     let v = field_real(&d.fields[2], "*CLOAD field 3 (magnitude)")?;
+                    if let Some(n) = nodes.iter().find(|&&n| model.node(n).is_none()) {
+                        return Err(LoadsError::Deck(format!(
+                            "{}: step {step}: *CLOAD field 1 (node): node {n} is not in the model",
+                            at(d.fields[0].span)
+                        )));
+                    }
                     for n in nodes {
                         *this.entry((n, dof as u8)).or_insert(0.0) += v;
                     }

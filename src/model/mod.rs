@@ -604,6 +604,8 @@ pub enum LoadCard {
         f: f64,
         /// Direction components.
         n: [f64; 3],
+        /// Where the card is.
+        span: Span,
     },
     /// GRAV: acceleration `a * n` in CID (m/s²).
     Grav {

@@ -42,7 +42,7 @@ pub fn spc1(c: &Card, m: &mut Model) -> FieldResult<()> {
 }
 
 /// `FORCE SID G CID F N1 N2 N3` and `MOMENT SID G CID M N1 N2 N3` (fields 1–7).
-pub fn force(c: &Card, m: &mut Model) -> FieldResult<()> {
+pub fn force(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     let sid = c.id(1, "SID")?;
     let g = c.id(2, "G")?;
     let cid = c.id_or(3, "CID", 0)?;
@@ -59,6 +59,7 @@ pub fn force(c: &Card, m: &mut Model) -> FieldResult<()> {
         cid,
         f,
         n,
+        span,
     });
     Ok(())
 }

@@ -52,7 +52,7 @@ fn reader_of(name: &str) -> Option<(Reader, Option<&'static str>)> {
         "PARAM" => (|c, _, m| grid::param(c, m), None),
         "SPC" => (|c, _, m| loads::spc(c, m), None),
         "SPC1" => (|c, _, m| loads::spc1(c, m), None),
-        "FORCE" | "MOMENT" => (|c, _, m| loads::force(c, m), None),
+        "FORCE" | "MOMENT" => (loads::force, None),
         "GRAV" => (|c, _, m| loads::grav(c, m), None),
         "LOAD" => (|c, _, m| loads::load(c, m), None),
         "RBE2" | "RBE3" => (loads::rigid, None),
