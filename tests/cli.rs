@@ -719,7 +719,8 @@ ENDDATA\n";
 
 /// Messages (issue 24 item 15): a binary deck's escape sequences are not echoed raw, a
 /// huge one-line deck is not echoed whole, a FORCE on a missing grid and a *CLOAD on a
-/// missing node are reported at their own lines.
+/// missing node are reported at their own lines, and a single plate is said to enclose
+/// no volume.
 #[test]
 fn messages_echo_safely_and_name_the_line() {
     let dir = std::env::temp_dir().join(format!("seaload-messages-{}", std::process::id()));
@@ -790,6 +791,24 @@ fn messages_echo_safely_and_name_the_line() {
     assert_ne!(out.status.code(), Some(0), "{err}");
     assert!(
         err.contains("l.inp:5:1") && err.contains("node 99"),
+        "{err}"
+    );
+
+    // a single plate: no volume to float on, said as such (it was "too heavy to float
+    // (OpenEdge { element: 1 })", exit 1)
+    std::fs::write(
+        dir.join("plate.bdf"),
+        "GRID    1               0.      0.      0.\nGRID    2               10.     0.      0.\n\
+         GRID    3               10.     10.     0.\nGRID    4               0.      10.     0.\n\
+         CQUAD4  1       1       1       2       3       4\nPSHELL  1       1       .01\n\
+         MAT1    1       2.1+11          .3      7850.\n",
+    )
+    .unwrap();
+    let out = run(&["balance", "plate.bdf"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("encloses no volume") && err.contains("element 1") && !err.contains('{'),
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&dir);

@@ -59,7 +59,9 @@ fn prepare_model(
     }
     let balanced = ship.balance(job.rho, job.g).map_err(|e| {
         let exit = match e.kind {
-            seaload::pipeline::ErrorKind::Balance(BalanceError::BadInput { .. }) => Exit::BadInput,
+            seaload::pipeline::ErrorKind::Balance(
+                BalanceError::BadInput { .. } | BalanceError::NoVolume { .. },
+            ) => Exit::BadInput,
             _ => Exit::CheckFailed,
         };
         CliError::new(format!("error: {file}: balance: {}", e.kind), exit)

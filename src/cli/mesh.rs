@@ -199,7 +199,9 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
     }
     let balanced = ship.balance(args.water.rho, args.water.g).map_err(|e| {
         let exit = match e.kind {
-            seaload::pipeline::ErrorKind::Balance(BalanceError::BadInput { .. }) => Exit::BadInput,
+            seaload::pipeline::ErrorKind::Balance(
+                BalanceError::BadInput { .. } | BalanceError::NoVolume { .. },
+            ) => Exit::BadInput,
             _ => Exit::CheckFailed,
         };
         CliError::new(format!("error: {file}: balance: {}", e.kind), exit)

@@ -152,6 +152,18 @@ pub enum Freeboard {
     },
 }
 
+impl std::fmt::Display for Freeboard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Freeboard::TopOfSurface => f.write_str("the top of the modelled surface"),
+            Freeboard::OpenEdge { element } => write!(
+                f,
+                "an open edge of the surface at element {element}, where water would pour in"
+            ),
+        }
+    }
+}
+
 /// Why there is no balanced position.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BalanceError {
@@ -172,13 +184,24 @@ pub enum BalanceError {
     /// Even with the water at the limit of the modelled freeboard (level) the buoyancy
     /// is less than the weight.
     #[error(
-        "too heavy to float with the modelled freeboard: mass {mass_kg:.6e} kg, but at most {max_displacement_kg:.6e} kg displaced level with the water at model z = {limit_z_model_m:.4} m ({limit:?})"
+        "too heavy to float with the modelled freeboard: mass {mass_kg:.6e} kg, but at most {max_displacement_kg:.6e} kg displaced level with the water at model z = {limit_z_model_m:.4} m ({limit})"
     )]
     TooHeavy {
         /// Mass (kg).
         mass_kg: f64,
         /// ρV with the water level at the limit (kg).
         max_displacement_kg: f64,
+        /// The limiting water level (m, model z, level).
+        limit_z_model_m: f64,
+        /// What limits it.
+        limit: Freeboard,
+    },
+    /// The surface encloses no volume below its freeboard: a single plate, or an open
+    /// surface (not an envelope of the ship).
+    #[error(
+        "the outer shell encloses no volume below {limit} (model z = {limit_z_model_m:.4} m): a single plate or an open surface cannot float; select the ship's whole envelope (hull and deck)"
+    )]
+    NoVolume {
         /// The limiting water level (m, model z, level).
         limit_z_model_m: f64,
         /// What limits it.
@@ -455,6 +478,12 @@ pub fn balance(
         }
     }
     let top = p.eval(FloatingPosition::level(limit.0));
+    if top.h.volume_m3 <= 1e-9 * tri.length_x_m().powi(3) {
+        return Err(BalanceError::NoVolume {
+            limit_z_model_m: limit.0,
+            limit: limit.1,
+        });
+    }
     if p.rho * top.h.volume_m3 < p.mass {
         return Err(BalanceError::TooHeavy {
             mass_kg: p.mass,

@@ -111,7 +111,9 @@ impl PipelineError {
     pub fn class(&self) -> ErrorClass {
         use crate::hydrostatics::BalanceError as B;
         match &self.kind {
-            ErrorKind::Balance(B::BadInput { .. } | B::Surface(_) | B::Mass(_)) => {
+            ErrorKind::Balance(
+                B::BadInput { .. } | B::NoVolume { .. } | B::Surface(_) | B::Mass(_),
+            ) => {
                 ErrorClass::BadInput
             }
             ErrorKind::Balance(_) => ErrorClass::CheckFailed,
