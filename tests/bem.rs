@@ -1138,3 +1138,38 @@ fn zero_frequency_limit_matches_hulme() {
         }
     }
 }
+
+/// A solve that fails on a singular system says what the mesh checks found (issue 24
+/// item 15: panels above the water failed as "overlapping panels?" although the check
+/// that names them had run): a hemisphere lifted 0.2 m out of the water, with one panel
+/// twice (two equal rows).
+#[test]
+fn a_singular_solve_names_what_the_checks_found() {
+    let mut panels = hemisphere(1.0, 8, 16);
+    panels.push(panels[5].clone());
+    let lifted: Vec<Panel> = panels
+        .iter()
+        .map(|p| {
+            let v: Vec<Point3<f64>> = p
+                .vertices()
+                .iter()
+                .map(|v| Point3::new(v.x, v.y, v.z + 0.2))
+                .collect();
+            Panel::new(&v).unwrap()
+        })
+        .collect();
+    let mesh = BemMesh {
+        hull: lifted,
+        lid: Vec::new(),
+        symmetry: Symmetry::None,
+    };
+    let o = SolveOptions {
+        linear_solver: LinearSolver::Lu,
+        ..options(vec![1.0])
+    };
+    let e = solve(&mesh, &o, None, &|_, _| {}).unwrap_err().to_string();
+    assert!(
+        e.contains("singular") && e.contains("reach above z = 0"),
+        "{e}"
+    );
+}

@@ -215,10 +215,13 @@ pub enum SolveError {
         y: f64,
     },
     /// The LU met a zero pivot.
-    #[error("singular BEM system at omega = {omega} rad/s (overlapping panels?)")]
+    #[error("singular BEM system at omega = {omega} rad/s ({})", if cause.is_empty() { "overlapping panels?" } else { cause.as_str() })]
     Singular {
         /// The frequency (rad/s; infinite for the A(∞) problem).
         omega: f64,
+        /// What the mesh checks found wrong before the solve ([`crate::bem::checks`]:
+        /// panels above the water, inward normals, normals that disagree), or empty.
+        cause: String,
     },
     /// A water depth that is not positive and finite.
     #[error("invalid water depth {depth} m (must be finite and > 0)")]
@@ -483,6 +486,25 @@ pub fn solve(
             cache.as_ref(),
             threads,
         )
+    })
+    .map_err(|e| match e {
+        SolveError::Singular { omega, .. } => SolveError::Singular {
+            omega,
+            cause: warnings
+                .iter()
+                .filter(|w| {
+                    matches!(
+                        w,
+                        Warning::PanelsAboveWater { .. }
+                            | Warning::NonPositiveVolume { .. }
+                            | Warning::InconsistentNormals { .. }
+                    )
+                })
+                .map(|w| w.to_string())
+                .collect::<Vec<_>>()
+                .join("; "),
+        },
+        e => e,
     })
     .map(|(results, sources, linear_solves)| Solution {
         results,
@@ -885,8 +907,12 @@ fn solve_systems(
                     lu_solve_mixed_with(k_mat, Storage::Transposed, k32, &mut rhs, par).is_ok()
                 });
                 if !mixed {
-                    lu_solve_stored(k_mat, Storage::Transposed, &mut rhs, par)
-                        .map_err(|_| SolveError::Singular { omega })?;
+                    lu_solve_stored(k_mat, Storage::Transposed, &mut rhs, par).map_err(|_| {
+                        SolveError::Singular {
+                            omega,
+                            cause: String::new(),
+                        }
+                    })?;
                 }
                 solved.push(Solved::Lu { after_gmres: tried });
             }

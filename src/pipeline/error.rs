@@ -113,9 +113,7 @@ impl PipelineError {
         match &self.kind {
             ErrorKind::Balance(
                 B::BadInput { .. } | B::NoVolume { .. } | B::Surface(_) | B::Mass(_),
-            ) => {
-                ErrorClass::BadInput
-            }
+            ) => ErrorClass::BadInput,
             ErrorKind::Balance(_) => ErrorClass::CheckFailed,
             ErrorKind::TimeDomain(e) if e.is_divergence() => ErrorClass::CheckFailed,
             _ => ErrorClass::BadInput,
