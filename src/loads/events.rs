@@ -3,8 +3,9 @@
 //! An [`EventSpec`] asks for the maximum or the minimum of a [`Quantity`] over the run,
 //! or for an explicit time. [`select_events`] takes the specifications in order; each
 //! extreme is the largest (smallest) sample at or after [`EventOptions::after_s`] that
-//! is at least [`EventOptions::min_spacing_s`] away from every event already chosen
-//! (explicit times are always taken and count for the spacing), so that the maximum of
+//! is at least [`EventOptions::min_spacing_s`] away from every extreme already chosen
+//! (explicit times are always taken and do not count for the spacing: an instant the
+//! user asks for does not take an extreme's place), so that the maximum of
 //! the vertical bending moment and the maximum of the heave force do not yield the same
 //! instant twice. `count` > 1 takes that many extremes of one quantity, each spaced from
 //! the others.
@@ -361,7 +362,7 @@ pub fn select_events(
     let stride = options.stride.max(1);
     let times: Vec<f64> = series.samples.iter().map(|s| s.t_s).collect();
     let mut events: Vec<Event> = Vec::new();
-    // explicit times first, so that extremes keep their distance from them
+    // explicit times first (checked against the run before any costly search)
     for spec in specs {
         if let EventSpec::Time(t) = *spec {
             let (t0, t1) = (times[0], times[n - 1]);
@@ -414,10 +415,12 @@ pub fn select_events(
         } else {
             1
         };
+        // spaced from the extremes already chosen only: an explicit time is the user's
+        // own instant and takes no extreme's place
         let far_from = |i: usize, chosen: &[Event]| {
             chosen
                 .iter()
-                .chain(time_events.as_slice())
+                .filter(|e| e.value.is_some())
                 .all(|e| (e.time_s - times[i]).abs() >= options.min_spacing_s)
         };
         let coarse: Vec<usize> = (first..n).step_by(stride).collect();
@@ -575,7 +578,8 @@ mod tests {
         assert_eq!(idx, vec![4, 20, 10, 30]);
         assert_eq!(e[0].value, Some(3.0));
         assert_eq!(e[3].label, "time:15");
-        // an explicit time keeps extremes away: time 10 s is sample 20
+        // an explicit time does not keep extremes away (issue 24 item 18: it had blocked
+        // them silently): time 10 s is sample 20, the third peak, which is still taken
         let e = select_events(
             &ts,
             &[
@@ -590,8 +594,11 @@ mod tests {
         )
         .unwrap();
         let idx: Vec<usize> = e.iter().map(|e| e.index).collect();
-        assert_eq!(idx[0], 4);
-        assert!(!idx[..3].contains(&20) && idx[3] == 20);
+        assert_eq!((idx[0], idx[1], idx[3]), (4, 20, 20));
+        // the third maximum (a zero sample) keeps 2 s (4 samples) from the first two
+        assert!(idx[2].abs_diff(4) >= 4 && idx[2].abs_diff(20) >= 4, "{idx:?}");
+        assert_eq!(e[1].value, Some(2.5));
+        assert_eq!(e[3].label, "time:10");
         // heave force = FK + radiation = v
         let e = select_events(
             &ts,

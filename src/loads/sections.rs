@@ -125,12 +125,22 @@ pub fn sectional_loads(
         if !x.is_finite() {
             return Err(LoadsError::Event(format!("station x {x} is not finite")));
         }
-        while k < items.len() && items[k].0.x > x {
+        // a load within round-off of the cut (a node on a frame at the station) is shared
+        // half and half by the two sides, so that a symmetric ship's midship section
+        // carries no still-water shear
+        let tol = 1e-9 * x.abs().max(1.0);
+        while k < items.len() && items[k].0.x > x + tol {
             let (p, fi, mi) = &items[k];
             f += fi;
             m0 += (p - origin).cross(fi) + mi;
             k += 1;
         }
+        let (mut f_here, mut m_here) = (f, m0);
+        for (p, fi, mi) in items[k..].iter().take_while(|it| it.0.x >= x - tol) {
+            f_here += fi * 0.5;
+            m_here += ((p - origin).cross(fi) + mi) * 0.5;
+        }
+        let (f, m0) = (f_here, m_here);
         let c = Vector3::new(x, 0.0, 0.0);
         let m = m0 - c.cross(&f);
         out[s] = SectionLoads {
@@ -215,6 +225,39 @@ mod tests {
         }
         m.build_indices();
         m
+    }
+
+    /// A load on a grid at the cut counts half on each side: at midspan of the beam
+    /// below, the shear is the mean of +500 N and −500 N, and the moment is continuous.
+    #[test]
+    fn a_load_at_the_cut_counts_half_on_each_side() {
+        let model = line_model();
+        let load = |node: u32, fz: f64| NodalLoad {
+            node,
+            force_model_n: Vector3::new(0.0, 0.0, fz),
+            moment_model_nm: Vector3::zeros(),
+        };
+        let case = LoadCase {
+            id: 1,
+            name: "beam".into(),
+            time_s: None,
+            gravity_model_m_s2: Vector3::zeros(),
+            nodal: vec![load(1, 500.0), load(3, -1000.0), load(5, 500.0)],
+        };
+        let s = sectional_loads(
+            &model,
+            &MassModel::default(),
+            &case,
+            &[2.0, 2.0 + 1e-6, 2.0 - 1e-6],
+            [0.0, 0.0],
+        )
+        .unwrap();
+        assert!(s[0].shear_z_n.abs() < 1e-9, "{}", s[0].shear_z_n);
+        assert!((s[1].shear_z_n - 500.0).abs() < 1e-9);
+        assert!((s[2].shear_z_n + 500.0).abs() < 1e-9);
+        for k in 0..3 {
+            assert!((s[k].vertical_bending_nm + 1000.0).abs() < 1e-2, "{:?}", s[k]);
+        }
     }
 
     #[test]
