@@ -360,3 +360,53 @@ fn a_hydro_mesh_too_far_off_the_hull_stops_the_run_unless_accepted() {
         out.warnings
     );
 }
+
+/// The stations and the moment height of the sectional loads are the user's
+/// (`events.sections`, `events.sections_x_m`, `events.moment_z_m`; issue 24 item 18):
+/// the stations come sorted, and the moments about z = 0 are those about the CG's height
+/// moved by `M_y(z) = M_y(z_G) − (z − z_G) F_x` (checked against the cut about the CG).
+#[test]
+fn the_sections_are_at_the_users_stations_and_height() {
+    let text = format!(
+        "{SMALL}\n[events]\nsections = [0.5, 0.25]\nsections_x_m = [10.0]\nmoment_z_m = 0.0\n"
+    );
+    let job = job(&text);
+    let mut pipeline = Pipeline::new(NullSink).with_cache(NoCache);
+    let out = pipeline.run(&job, Stage::Events, &mut Silent).unwrap();
+    let ship = out.ship.as_ref().unwrap();
+    let cg = ship.mass.cg_model;
+    let events = out.events.as_ref().unwrap();
+    assert!(!events.cases.is_empty());
+    for e in &events.cases {
+        let x: Vec<f64> = e.sections.iter().map(|s| s.x_m).collect();
+        // the barge's shell spans x = 0 … 60 m
+        assert_eq!(x, vec![10.0, 15.0, 30.0], "{x:?}");
+        let about_cg = seaload::loads::sections::sectional_loads(
+            &ship.model,
+            &ship.masses,
+            &e.case,
+            &x,
+            [cg.y, cg.z],
+        )
+        .unwrap();
+        for (s, c) in e.sections.iter().zip(&about_cg) {
+            let moved = c.vertical_bending_nm - (0.0 - cg.z) * c.axial_n;
+            let scale = c.vertical_bending_nm.abs().max(1.0);
+            assert!(
+                (s.vertical_bending_nm - moved).abs() <= 1e-9 * scale,
+                "x {}: {} against {moved}",
+                s.x_m,
+                s.vertical_bending_nm
+            );
+            assert_eq!(s.shear_z_n, c.shear_z_n);
+        }
+    }
+    // out of range: refused at the key
+    let e = try_job(&format!("{SMALL}\n[events]\nsections = [1.5]\n"), "s.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("s.toml:") && e.contains("events.sections"),
+        "{e}"
+    );
+}

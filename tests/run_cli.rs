@@ -285,7 +285,9 @@ fn configuration_errors_name_file_line_and_key() {
 /// time-domain outputs (time series, sections, check, summary, decks) as written since
 /// the excitation is interpolated about the CG between the frequencies (issue 24 item
 /// 17: on this 8-frequency grid the largest VBM moved −2.8 %; that fix is validated
-/// against BEM solves at the wave's frequency in tests/timedomain_bem.rs). The run
+/// against BEM solves at the wave's frequency in tests/timedomain_bem.rs), and the
+/// sections since a mass or load exactly at a cut counts half on each side (item 18:
+/// the element masses at the barge's odd stations; tested in src/loads/sections.rs). The run
 /// must write the same: every word the same, every number within 1e-6 of its value or
 /// 1e-9 of the file's largest (the last digits of a solve may differ between CPUs);
 /// `timings_s`, the version and the cache key (a hash of the bits of the inputs) are

@@ -596,7 +596,10 @@ mod tests {
         let idx: Vec<usize> = e.iter().map(|e| e.index).collect();
         assert_eq!((idx[0], idx[1], idx[3]), (4, 20, 20));
         // the third maximum (a zero sample) keeps 2 s (4 samples) from the first two
-        assert!(idx[2].abs_diff(4) >= 4 && idx[2].abs_diff(20) >= 4, "{idx:?}");
+        assert!(
+            idx[2].abs_diff(4) >= 4 && idx[2].abs_diff(20) >= 4,
+            "{idx:?}"
+        );
         assert_eq!(e[1].value, Some(2.5));
         assert_eq!(e[3].label, "time:10");
         // heave force = FK + radiation = v

@@ -256,7 +256,11 @@ mod tests {
         assert!((s[1].shear_z_n - 500.0).abs() < 1e-9);
         assert!((s[2].shear_z_n + 500.0).abs() < 1e-9);
         for k in 0..3 {
-            assert!((s[k].vertical_bending_nm + 1000.0).abs() < 1e-2, "{:?}", s[k]);
+            assert!(
+                (s[k].vertical_bending_nm + 1000.0).abs() < 1e-2,
+                "{:?}",
+                s[k]
+            );
         }
     }
 

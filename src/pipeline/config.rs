@@ -507,8 +507,17 @@ pub struct EventsConfig {
     pub select: Vec<EventSpec>,
     /// Explicit instants (s).
     pub times: Vec<f64>,
-    /// Minimum spacing between two events (s).
+    /// Minimum spacing between two extremes (s).
     pub min_spacing: f64,
+    /// Stations of the sectional loads as fractions of the hull's length (0 its aft end,
+    /// 1 its forward end).
+    pub sections: Vec<f64>,
+    /// More stations at these x (m, model frame).
+    pub sections_x_m: Vec<f64>,
+    /// Height (m, model z) of the point the sectional moments are taken about; absent:
+    /// the CG's height.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub moment_z_m: Option<f64>,
 }
 
 impl Default for EventsConfig {
@@ -520,6 +529,9 @@ impl Default for EventsConfig {
             ],
             times: Vec::new(),
             min_spacing: 5.0,
+            sections: crate::pipeline::loadcases::STATION_FRACTIONS.to_vec(),
+            sections_x_m: Vec::new(),
+            moment_z_m: None,
         }
     }
 }
@@ -1200,6 +1212,31 @@ fn validate(c: &RunConfig, set: &dyn Fn(&str) -> bool) -> Vec<(String, String)> 
     }
     if let Some(x) = ev.times.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
         bad("events.times", format!("{x} is not a time ≥ 0 (s)"));
+    }
+    if let Some(x) = ev
+        .sections
+        .iter()
+        .find(|x| !(x.is_finite() && (0.0..=1.0).contains(*x)))
+    {
+        bad(
+            "events.sections",
+            format!("{x} is not a fraction of the length from 0 to 1"),
+        );
+    }
+    if let Some(x) = ev.sections_x_m.iter().find(|x| !x.is_finite()) {
+        bad("events.sections_x_m", format!("{x} is not a position (m)"));
+    }
+    if ev.sections.len() + ev.sections_x_m.len() > 10_000 {
+        bad(
+            "events.sections",
+            format!(
+                "{} stations: at most 10000",
+                ev.sections.len() + ev.sections_x_m.len()
+            ),
+        );
+    }
+    if let Some(z) = ev.moment_z_m.filter(|z| !z.is_finite()) {
+        bad("events.moment_z_m", format!("{z} is not a height (m)"));
     }
 
     let o = &c.output;

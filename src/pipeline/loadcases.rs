@@ -61,7 +61,8 @@ fn warn_unread_cards(run: &mut Run<'_>, model: &crate::model::Model, deck: &str)
     ));
 }
 
-/// Stations of the sectional loads: every 5 % of the hull's length.
+/// The default stations of the sectional loads (`events.sections`): every 5 % of the
+/// hull's length.
 pub const STATION_FRACTIONS: [f64; 19] = [
     0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85,
     0.9, 0.95,
@@ -80,8 +81,12 @@ pub struct EventCase {
     pub case: LoadCase,
     /// Its nodal loads against the simulation's forces.
     pub diagnostics: EventDiagnostics,
-    /// Sectional loads at every 5 % of the hull's length (19 stations).
+    /// Sectional loads at the stations of `events.sections` and `events.sections_x_m`
+    /// (default every 5 % of the hull's length, 19 stations).
     pub sections: Vec<SectionLoads>,
+    /// The vertical bending moment at half the hull's length (N·m, about the sections'
+    /// moment height), for the summary.
+    pub midship_vbm_nm: f64,
 }
 
 /// Stage `events`' output.
@@ -207,20 +212,38 @@ pub(super) fn events(
             ),
         ));
     }
-    let stations = stations_at(&ship.hull, &STATION_FRACTIONS).map_err(bad)?;
+    let ev = &run.job.config().events;
+    let mut stations = stations_at(&ship.hull, &ev.sections).map_err(bad)?;
+    stations.extend(&ev.sections_x_m);
+    stations.sort_by(f64::total_cmp);
+    stations.dedup();
     let cg = ship.mass.cg_model;
+    let moment_z = ev.moment_z_m.unwrap_or(cg.z);
+    // the summary's midship VBM, whatever the stations asked for
+    let midship = stations_at(&ship.hull, &[0.5]).map_err(bad)?;
     let mut cases = Vec::new();
     for (k, e) in picked.into_iter().enumerate() {
         let name = format!("{} at t = {:.2} s", e.label, e.time_s);
         let (case, diagnostics) =
             event_load_case(&ctx, &from.series, e.index, k as u32 + 1, &name).map_err(bad)?;
-        let sections = sectional_loads(&ship.model, &ship.masses, &case, &stations, [cg.y, cg.z])
-            .map_err(bad)?;
+        let sections = sectional_loads(
+            &ship.model,
+            &ship.masses,
+            &case,
+            &stations,
+            [cg.y, moment_z],
+        )
+        .map_err(bad)?;
+        let midship_vbm_nm =
+            sectional_loads(&ship.model, &ship.masses, &case, &midship, [cg.y, moment_z])
+                .map_err(bad)?[0]
+                .vertical_bending_nm;
         cases.push(EventCase {
             event: e,
             case,
             diagnostics,
             sections,
+            midship_vbm_nm,
         });
     }
     // the summed nodal loads ("struct FEM") at about 100 instants of the run, for the
@@ -275,7 +298,7 @@ pub(super) fn events(
                 }),
                 acceleration: d.acceleration,
                 simulation_acceleration: d.simulation_acceleration,
-                midship_vbm_nm: e.sections[9].vertical_bending_nm,
+                midship_vbm_nm: e.midship_vbm_nm,
             }
         })
         .collect();
