@@ -1173,3 +1173,27 @@ fn a_singular_solve_names_what_the_checks_found() {
         "{e}"
     );
 }
+
+/// The solve has the same bits whatever the thread count (issue 24 item 8; formats/run.md
+/// promises the same bytes): a 2,048-panel hemisphere (1,024 unknowns a system: GMRES)
+/// and a lidded barge (LU), with 1 and 2 threads and twice with 2.
+#[test]
+fn the_solve_has_the_same_bits_whatever_the_threads() {
+    let hemi = BemMesh::new(hemisphere(1.0, 16, 128)).detect_symmetry(1e-9);
+    let (hull, lid) = barge((2.0, 1.0, 0.5), (16, 8, 4), 0.005);
+    let mut box_barge = BemMesh::new(hull);
+    box_barge.lid = lid;
+    let box_barge = box_barge.detect_symmetry(1e-9);
+    for mesh in [&hemi, &box_barge] {
+        let with = |threads: usize| {
+            let o = SolveOptions {
+                threads,
+                ..options(vec![0.7, 1.6])
+            };
+            run(mesh, &o).results
+        };
+        let one = with(1);
+        assert_eq!(one, with(2), "1 against 2 threads");
+        assert_eq!(with(2), with(2), "two runs with 2 threads");
+    }
+}

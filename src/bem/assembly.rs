@@ -297,6 +297,15 @@ unsafe impl Sync for SendPtr {}
 
 const TILE: usize = 32;
 
+/// How many accumulators of `bytes` each the assembly's `tasks` tiles are split into: 64
+/// (enough to keep every core busy on any machine), fewer when they would take more
+/// than 512 MB together; a function of the mesh alone, so that the sums are the same
+/// whatever the thread count.
+fn deterministic_chunks(tasks: usize, bytes: usize) -> usize {
+    let by_memory = (512usize << 20) / bytes.max(1);
+    64.min(by_memory).clamp(1, tasks.max(1))
+}
+
 /// Assemble the systems (one, or the symmetric and antisymmetric ones) in the current
 /// rayon pool. `cache` is used when given and the surface has image sign +1; otherwise
 /// the Rankine integrals are computed here.
@@ -389,120 +398,128 @@ pub fn assemble_into(
         (v - g1 * src.area, pa.normal.dot(&(grad - grad1 * src.area)))
     };
 
-    // few, large chunks: every chunk owns an N × 6 accumulator of Y
-    let min_len = (tasks.len() / (8 * rayon::current_num_threads())).max(1);
+    // few, large chunks: every chunk owns an N × 6 accumulator of Y. The chunks are
+    // fixed by the mesh alone (not by the threads or the work stealing) and summed in
+    // their order, so that Y, and with it the whole solve, has the same bits whatever
+    // the thread count and from run to run (a rayon `fold` groups the tasks as the
+    // threads happen to take them: the last bits of the results moved)
+    let chunks = deterministic_chunks(tasks.len(), ns * n * std::mem::size_of::<[C64; 6]>());
+    let chunk_len = tasks.len().div_ceil(chunks).max(1);
     let y_parts: Vec<Vec<[C64; 6]>> = tasks
-        .par_iter()
-        .with_min_len(min_len)
-        .fold(
-            || vec![[zero; 6]; ns * n],
-            |mut yacc, &(ti, tj)| {
-                let ia = ti * TILE..((ti + 1) * TILE).min(n);
-                for a in ia {
-                    let jb0 = if ti == tj { a } else { tj * TILE };
-                    for b in jb0..((tj + 1) * TILE).min(n) {
-                        let pa = &geo.panels[a];
-                        let pb = &geo.panels[b];
-                        // ordered pairs (a, b) and (b, a); per system sign: (S, K) sums
-                        let mut s_ab = [zero; 2];
-                        let mut k_ab = [zero; 2];
-                        let mut s_ba = [zero; 2];
-                        let mut k_ba = [zero; 2];
-                        for (mi, mirror) in [false, true].into_iter().enumerate() {
-                            if mirror && !geo.symmetric() {
-                                continue;
-                            }
-                            let (mut sab, mut kab) = rankine_of(a, b, mirror);
-                            let (mut sba, mut kba) = if a != b {
-                                rankine_of(b, a, mirror)
-                            } else {
-                                (0.0, 0.0)
-                            };
-                            let (mut wsab, mut wkab, mut wsba, mut wkba) = (zero, zero, zero, zero);
-                            if let Some(w) = wave {
-                                let (sa, sb) = if mirror {
-                                    (&geo.mirrors[a], &geo.mirrors[b])
-                                } else {
-                                    (pa, pb)
-                                };
-                                // source b (or b') seen from a; G symmetric: serves (b, a') too
-                                let cb = wave_point(pa.centroid, sb);
-                                let dx = pa.centroid.x - cb.x;
-                                let dy = pa.centroid.y - cb.y;
-                                let rh = (dx * dx + dy * dy).sqrt();
-                                let (g, dr, dz, dzeta) = w.eval_radial(rh, pa.centroid.z, cb.z);
-                                let inv_rh = 1.0 / rh;
-                                let (ex, ey) = if rh > 0.0 {
-                                    (dx * inv_rh, dy * inv_rh)
+        .par_chunks(chunk_len)
+        .map(|chunk| {
+            chunk
+                .iter()
+                .fold(vec![[zero; 6]; ns * n], |mut yacc, &(ti, tj)| {
+                    let ia = ti * TILE..((ti + 1) * TILE).min(n);
+                    for a in ia {
+                        let jb0 = if ti == tj { a } else { tj * TILE };
+                        for b in jb0..((tj + 1) * TILE).min(n) {
+                            let pa = &geo.panels[a];
+                            let pb = &geo.panels[b];
+                            // ordered pairs (a, b) and (b, a); per system sign: (S, K) sums
+                            let mut s_ab = [zero; 2];
+                            let mut k_ab = [zero; 2];
+                            let mut s_ba = [zero; 2];
+                            let mut k_ba = [zero; 2];
+                            for (mi, mirror) in [false, true].into_iter().enumerate() {
+                                if mirror && !geo.symmetric() {
+                                    continue;
+                                }
+                                let (mut sab, mut kab) = rankine_of(a, b, mirror);
+                                let (mut sba, mut kba) = if a != b {
+                                    rankine_of(b, a, mirror)
                                 } else {
                                     (0.0, 0.0)
                                 };
-                                let na = pa.normal;
-                                wsab = g * pb.area;
-                                wkab = (dr * (na.x * ex + na.y * ey) + dz * na.z) * pb.area;
-                                let (c1, c2) = log_correction(a, sb);
-                                sab += c1;
-                                kab += c2;
-                                if a != b {
-                                    // the field point b and the source a (or a'): for the
-                                    // mirror, |x_b − c_a'| = |x_a − c_b'| and the direction
-                                    // is that of x_b − c_a'
-                                    let ca = sa.centroid;
-                                    let dx2 = pb.centroid.x - ca.x;
-                                    let dy2 = pb.centroid.y - ca.y;
-                                    let (ex2, ey2) = if rh > 0.0 {
-                                        (dx2 * inv_rh, dy2 * inv_rh)
+                                let (mut wsab, mut wkab, mut wsba, mut wkba) =
+                                    (zero, zero, zero, zero);
+                                if let Some(w) = wave {
+                                    let (sa, sb) = if mirror {
+                                        (&geo.mirrors[a], &geo.mirrors[b])
+                                    } else {
+                                        (pa, pb)
+                                    };
+                                    // source b (or b') seen from a; G symmetric: serves (b, a') too
+                                    let cb = wave_point(pa.centroid, sb);
+                                    let dx = pa.centroid.x - cb.x;
+                                    let dy = pa.centroid.y - cb.y;
+                                    let rh = (dx * dx + dy * dy).sqrt();
+                                    let (g, dr, dz, dzeta) = w.eval_radial(rh, pa.centroid.z, cb.z);
+                                    let inv_rh = 1.0 / rh;
+                                    let (ex, ey) = if rh > 0.0 {
+                                        (dx * inv_rh, dy * inv_rh)
                                     } else {
                                         (0.0, 0.0)
                                     };
-                                    let nb = pb.normal;
-                                    wsba = g * pa.area;
-                                    wkba =
-                                        (dr * (nb.x * ex2 + nb.y * ey2) + dzeta * nb.z) * pa.area;
-                                    let (c1, c2) = log_correction(b, sa);
-                                    sba += c1;
-                                    kba += c2;
+                                    let na = pa.normal;
+                                    wsab = g * pb.area;
+                                    wkab = (dr * (na.x * ex + na.y * ey) + dz * na.z) * pb.area;
+                                    let (c1, c2) = log_correction(a, sb);
+                                    sab += c1;
+                                    kab += c2;
+                                    if a != b {
+                                        // the field point b and the source a (or a'): for the
+                                        // mirror, |x_b − c_a'| = |x_a − c_b'| and the direction
+                                        // is that of x_b − c_a'
+                                        let ca = sa.centroid;
+                                        let dx2 = pb.centroid.x - ca.x;
+                                        let dy2 = pb.centroid.y - ca.y;
+                                        let (ex2, ey2) = if rh > 0.0 {
+                                            (dx2 * inv_rh, dy2 * inv_rh)
+                                        } else {
+                                            (0.0, 0.0)
+                                        };
+                                        let nb = pb.normal;
+                                        wsba = g * pa.area;
+                                        wkba = (dr * (nb.x * ex2 + nb.y * ey2) + dzeta * nb.z)
+                                            * pa.area;
+                                        let (c1, c2) = log_correction(b, sa);
+                                        sba += c1;
+                                        kba += c2;
+                                    }
+                                }
+                                for (si, &s) in signs.iter().enumerate() {
+                                    let f = if mi == 1 { s } else { 1.0 };
+                                    s_ab[si] += (wsab + sab) * f;
+                                    k_ab[si] += (wkab + kab) * f;
+                                    s_ba[si] += (wsba + sba) * f;
+                                    k_ba[si] += (wkba + kba) * f;
                                 }
                             }
-                            for (si, &s) in signs.iter().enumerate() {
-                                let f = if mi == 1 { s } else { 1.0 };
-                                s_ab[si] += (wsab + sab) * f;
-                                k_ab[si] += (wkab + kab) * f;
-                                s_ba[si] += (wsba + sba) * f;
-                                k_ba[si] += (wkba + kba) * f;
-                            }
-                        }
-                        for si in 0..ns {
-                            let diag = if a == b { jump[a] } else { 0.0 };
-                            let kab = C64::new(diag, 0.0) - k_ab[si] * inv4pi;
-                            // SAFETY: every ordered pair (a, b) is written by exactly one
-                            // task, inside the matrix bounds; K_ab goes to (b, a) of Kᵀ
-                            unsafe {
-                                *ptrs[si].0.offset(b as isize + a as isize * col_stride[si]) = kab;
-                            }
-                            let sab = -s_ab[si] * inv4pi;
-                            let y = &mut yacc[si * n + b];
-                            for m in 0..6 {
-                                y[m] += sab * geo.weights[a][m];
-                            }
-                            if a != b {
-                                let kba = -k_ba[si] * inv4pi;
+                            for si in 0..ns {
+                                let diag = if a == b { jump[a] } else { 0.0 };
+                                let kab = C64::new(diag, 0.0) - k_ab[si] * inv4pi;
+                                // SAFETY: every ordered pair (a, b) is written by exactly one
+                                // task, inside the matrix bounds; K_ab goes to (b, a) of Kᵀ
                                 unsafe {
-                                    *ptrs[si].0.offset(a as isize + b as isize * col_stride[si]) =
-                                        kba;
+                                    *ptrs[si].0.offset(b as isize + a as isize * col_stride[si]) =
+                                        kab;
                                 }
-                                let sba = -s_ba[si] * inv4pi;
-                                let y = &mut yacc[si * n + a];
+                                let sab = -s_ab[si] * inv4pi;
+                                let y = &mut yacc[si * n + b];
                                 for m in 0..6 {
-                                    y[m] += sba * geo.weights[b][m];
+                                    y[m] += sab * geo.weights[a][m];
+                                }
+                                if a != b {
+                                    let kba = -k_ba[si] * inv4pi;
+                                    unsafe {
+                                        *ptrs[si]
+                                            .0
+                                            .offset(a as isize + b as isize * col_stride[si]) = kba;
+                                    }
+                                    let sba = -s_ba[si] * inv4pi;
+                                    let y = &mut yacc[si * n + a];
+                                    for m in 0..6 {
+                                        y[m] += sba * geo.weights[b][m];
+                                    }
                                 }
                             }
                         }
                     }
-                }
-                yacc
-            },
-        )
+                    yacc
+                })
+        })
         .collect();
     let mut y = vec![[zero; 6]; ns * n];
     for part in y_parts {
