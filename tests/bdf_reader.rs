@@ -460,7 +460,19 @@ fn assert_identical(a: &Model, b: &Model) {
         materials,
         rigid
     );
-    assert_eq!(a.loads, b.loads);
+    let loads = |m: &seaload::model::Model| -> Vec<seaload::model::LoadCard> {
+        m.loads
+            .iter()
+            .cloned()
+            .map(|mut l| {
+                if let seaload::model::LoadCard::Force { span: s, .. } = &mut l {
+                    *s = span;
+                }
+                l
+            })
+            .collect()
+    };
+    assert_eq!(loads(&a), loads(&b));
     assert_eq!(a.params, b.params);
     assert_eq!(a.nsm_set, b.nsm_set);
     assert_eq!(a.scalar_points, b.scalar_points);

@@ -76,8 +76,11 @@ fn events_are_spaced_extremes_and_their_cases_balance() {
     let events = select_events(&run.series, &specs(), &OPTIONS, Some(&ctx)).unwrap();
     assert_eq!(events.len(), 6, "{events:?}");
     for (i, a) in events.iter().enumerate() {
-        for b in &events[i + 1..] {
-            assert!((a.time_s - b.time_s).abs() >= 4.0 - 1e-9, "{a:?} {b:?}");
+        // the extremes keep 4 s from each other; an explicit time keeps none away
+        for b in events[i + 1..].iter().filter(|b| b.value.is_some()) {
+            if a.value.is_some() {
+                assert!((a.time_s - b.time_s).abs() >= 4.0 - 1e-9, "{a:?} {b:?}");
+            }
         }
         if a.value.is_some() {
             assert!(a.time_s >= 20.0);
@@ -85,14 +88,14 @@ fn events_are_spaced_extremes_and_their_cases_balance() {
     }
     assert!((events[5].time_s - 70.0).abs() < 1e-9);
     // the heave maximum is the largest of every sample after 20 s that is 4 s away from
-    // the other events
+    // the other extremes
     let idx: Vec<usize> = (200..run.series.samples.len())
         .filter(|&i| {
             let t = run.series.samples[i].t_s;
             events
                 .iter()
                 .enumerate()
-                .all(|(k, e)| k == 2 || (e.time_s - t).abs() >= 4.0)
+                .all(|(k, e)| k == 2 || e.value.is_none() || (e.time_s - t).abs() >= 4.0)
         })
         .collect();
     let heave = quantity_history(&run.series, &Quantity::HeaveForce, &idx, None).unwrap();
