@@ -472,7 +472,7 @@ fn assert_identical(a: &Model, b: &Model) {
             })
             .collect()
     };
-    assert_eq!(loads(&a), loads(&b));
+    assert_eq!(loads(a), loads(b));
     assert_eq!(a.params, b.params);
     assert_eq!(a.nsm_set, b.nsm_set);
     assert_eq!(a.scalar_points, b.scalar_points);
