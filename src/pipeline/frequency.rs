@@ -194,7 +194,7 @@ fn cache_names(
     }
 }
 
-/// Stage `hydro`: the database (solved or from the cache), `hydro.json`, `hydro.1/.3/.4`.
+/// Stage `hydro`: the database (solved or from the cache), `hydro.json`, `hydro.1/.3/.4/.hst`.
 pub(super) fn hydro(
     run: &mut Run<'_>,
     ship: &ShipModel,
@@ -295,7 +295,7 @@ pub(super) fn hydro(
         warnings,
     });
     let line = format!(
-        "{} panels, {} frequencies × {} headings{} -> hydro.json, hydro.1/.3/.4",
+        "{} panels, {} frequencies × {} headings{} -> hydro.json, hydro.1/.3/.4/.hst",
         results.panels,
         results.omega.len(),
         results.heading_deg.len(),
