@@ -926,11 +926,35 @@ pub mod limits {
     pub const MAX_STEPS: f64 = 1e7;
 }
 
+/// `message` with every number written in more than 20 characters (an f64 such as 1e300
+/// prints all its 301 digits) in scientific notation instead.
+fn short_numbers(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut token = String::new();
+    let flush = |token: &mut String, out: &mut String| {
+        match token.parse::<f64>() {
+            Ok(x) if token.len() > 20 => out.push_str(&format!("{x:e}")),
+            _ => out.push_str(token),
+        }
+        token.clear();
+    };
+    for c in message.chars() {
+        if c.is_ascii_digit() || c == '.' || (c == '-' && token.is_empty()) {
+            token.push(c);
+        } else {
+            flush(&mut token, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut token, &mut out);
+    out
+}
+
 /// Every problem of `c` as (dotted key, message); `set(key)` tells whether the file sets
 /// a key, so that a problem of two keys is reported at the one the user wrote.
 fn validate(c: &RunConfig, set: &dyn Fn(&str) -> bool) -> Vec<(String, String)> {
     let mut out: Vec<(String, String)> = Vec::new();
-    let mut bad = |key: &str, message: String| out.push((key.to_string(), message));
+    let mut bad = |key: &str, message: String| out.push((key.to_string(), short_numbers(&message)));
     let pick = |keys: &[&'static str]| -> &'static str {
         keys.iter().copied().find(|k| set(k)).unwrap_or(keys[0])
     };
@@ -1323,6 +1347,19 @@ decks = ["bdf", "inp"]
         assert_eq!(c.model.path.as_deref(), Some(Path::new("/data/ship.bdf")));
         let d = RunConfig::parse("[environment]\ndepth = 50\n", "x").unwrap();
         assert_eq!(d.environment.depth.metres(), Some(50.0));
+    }
+
+    #[test]
+    fn huge_values_are_shown_in_scientific_notation() {
+        assert_eq!(
+            short_numbers(&format!("{}: degrees between -720 and 720", 1e300)),
+            "1e300: degrees between -720 and 720"
+        );
+        assert_eq!(short_numbers("-2.5: at most 1-5"), "-2.5: at most 1-5");
+        let e = job("[hydro]\nheadings_deg = [1e300]\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("1e300: headings") && e.len() < 300, "{e}");
     }
 
     #[test]
