@@ -106,25 +106,30 @@ impl SourceFile {
     /// The line holding byte `offset` as a message echoes it, and the caret's column in
     /// that echo ([`echo_line`]: cut to [`ECHO_CHARS`], control characters as `?`).
     pub fn echo(&self, offset: u32) -> (String, usize) {
+        let (start, o) = self.line_start(offset);
+        // the column in characters (the line's own column counts bytes)
+        let col = String::from_utf8_lossy(&self.bytes()[start..o])
+            .chars()
+            .count()
+            + 1;
+        echo_line(&self.line_text(offset), col)
+    }
+
+    /// The start of the line holding byte `offset`, and the offset clamped to the file.
+    fn line_start(&self, offset: u32) -> (usize, usize) {
         let bytes = self.bytes();
         let o = (offset as usize).min(bytes.len());
         let start = bytes[..o]
             .iter()
             .rposition(|&b| b == b'\n')
             .map_or(0, |p| p + 1);
-        // the column in characters (the line's own column counts bytes)
-        let col = String::from_utf8_lossy(&bytes[start..o]).chars().count() + 1;
-        echo_line(&self.line_text(offset), col)
+        (start, o)
     }
 
     /// The text of the line holding byte `offset`, without its line end.
     pub fn line_text(&self, offset: u32) -> String {
         let bytes = self.bytes();
-        let o = (offset as usize).min(bytes.len());
-        let start = bytes[..o]
-            .iter()
-            .rposition(|&b| b == b'\n')
-            .map_or(0, |p| p + 1);
+        let (start, o) = self.line_start(offset);
         let end = bytes[o..]
             .iter()
             .position(|&b| b == b'\n')

@@ -772,13 +772,14 @@ fn messages_echo_safely_and_name_the_line() {
         "$ loads\nFORCE   1       2       0       1.0     1.      0.      0.\nFORCE   1       99      0       1.0     1.      0.      0.\n",
     )
     .unwrap();
-    let out = run(&["check", "m.bdf", "l.bdf"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_ne!(out.status.code(), Some(0), "{err}");
-    assert!(
-        err.contains("l.bdf:3:1") && err.contains("grid 99"),
-        "{err}"
-    );
+    // a bad input (exit 2) whose message has every one of `needles`
+    let refused = |args: &[&str], needles: &[&str]| {
+        let out = run(args);
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(needles.iter().all(|n| err.contains(n)), "{err}");
+    };
+    refused(&["check", "m.bdf", "l.bdf"], &["l.bdf:3:1", "grid 99"]);
 
     std::fs::write(dir.join("m.inp"), "*NODE\n1, 0., 0., 0.\n2, 1., 0., 0.\n").unwrap();
     std::fs::write(
@@ -786,13 +787,7 @@ fn messages_echo_safely_and_name_the_line() {
         "*STEP\n*STATIC\n*CLOAD\n1, 1, 5.\n99, 3, 5.\n*END STEP\n",
     )
     .unwrap();
-    let out = run(&["check", "m.inp", "l.inp"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_ne!(out.status.code(), Some(0), "{err}");
-    assert!(
-        err.contains("l.inp:5:1") && err.contains("node 99"),
-        "{err}"
-    );
+    refused(&["check", "m.inp", "l.inp"], &["l.inp:5:1", "node 99"]);
 
     // a single plate: no volume to float on, said as such (it was "too heavy to float
     // (OpenEdge { element: 1 })", exit 1)

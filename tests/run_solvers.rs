@@ -13,6 +13,40 @@ use std::process::Command;
 use serde_json::Value;
 use support::solvers::{Solver, ccx_node_forces, mystran_spc_forces, run_dir, solver_or_skip};
 
+/// The small barge run of these tests (Hs = 8 m head sea, 40 s) for the `[model]` line
+/// `model` and the events `select`.
+fn barge_config(model: &str, select: &str) -> String {
+    format!(
+        r#"[model]
+{model}
+
+[hydro]
+omega = {{ min = 0.2, max = 1.8, count = 10 }}
+panels = 300
+cache = ""
+
+[sea]
+hs = 8.0
+tp = 10.0
+components = 40
+ramp = 10.0
+
+[simulation]
+duration = 40.0
+dt = 0.1
+compare_linear = false
+compare_surfaces = false
+
+[events]
+select = [{select}]
+min_spacing = 3.0
+
+[output]
+plots = false
+"#
+    )
+}
+
 /// The largest support reaction of every case of `out_dir`'s decks, in MYSTRAN and
 /// CalculiX as written, below 1e-6 of the case's load magnitude (from check.json).
 fn decks_balance_in_the_solvers(
@@ -111,33 +145,10 @@ fn a_multi_file_deck_gives_decks_that_run_as_written() {
     .unwrap();
     std::fs::write(
         dir.join("barge.toml"),
-        r#"[model]
-path = "deck/barge.bdf"
-
-[hydro]
-omega = { min = 0.2, max = 1.8, count = 10 }
-panels = 300
-cache = ""
-
-[sea]
-hs = 8.0
-tp = 10.0
-components = 40
-ramp = 10.0
-
-[simulation]
-duration = 40.0
-dt = 0.1
-compare_linear = false
-compare_surfaces = false
-
-[events]
-select = ["max:vbm@0.5", "min:vbm@0.5"]
-min_spacing = 3.0
-
-[output]
-plots = false
-"#,
+        barge_config(
+            "path = \"deck/barge.bdf\"",
+            "\"max:vbm@0.5\", \"min:vbm@0.5\"",
+        ),
     )
     .unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_seaload"))
@@ -191,33 +202,10 @@ fn run_decks_balance_in_mystran_and_calculix() {
     let cfg = dir.join("barge.toml");
     std::fs::write(
         &cfg,
-        r#"[model]
-fixture = "barge"
-
-[hydro]
-omega = { min = 0.2, max = 1.8, count = 10 }
-panels = 300
-cache = ""
-
-[sea]
-hs = 8.0
-tp = 10.0
-components = 40
-ramp = 10.0
-
-[simulation]
-duration = 40.0
-dt = 0.1
-compare_linear = false
-compare_surfaces = false
-
-[events]
-select = ["max:vbm@0.5", "min:vbm@0.5", "max:heave"]
-min_spacing = 3.0
-
-[output]
-plots = false
-"#,
+        barge_config(
+            "fixture = \"barge\"",
+            "\"max:vbm@0.5\", \"min:vbm@0.5\", \"max:heave\"",
+        ),
     )
     .unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_seaload"))

@@ -227,6 +227,23 @@ pub fn cshear(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     )
 }
 
+/// The orientation of a line element in fields 5–7 (`X1 X2 X3` a vector, or `G0` a grid),
+/// `None` when field 5 is blank (CBAR, CBEAM, CBEND).
+fn line_orientation(c: &Card) -> FieldResult<Option<Orientation>> {
+    Ok(match c.number(5, "X1/G0")? {
+        None => None,
+        Some(Number::Int(g)) if g > 0 && g <= i32::MAX as i64 => Some(Orientation::Grid(g as Id)),
+        Some(Number::Int(g)) => {
+            return Err(c.error(5, "G0", format!("expected a positive grid id, found {g}")));
+        }
+        Some(Number::Real(x1)) => Some(Orientation::Vector([
+            x1,
+            c.real_or(6, "X2", 0.0)?,
+            c.real_or(7, "X3", 0.0)?,
+        ])),
+    })
+}
+
 /// `CBAR EID PID GA GB X1/G0 X2 X3 OFFT / PA PB W1A W2A W3A W1B W2B W3B` (fields 1–16);
 /// `CBEAM` the same with BIT (a real) in place of OFFT, and `/ SA SB` (fields 17–18).
 pub fn cbar(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
@@ -234,16 +251,7 @@ pub fn cbar(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     let pid = c.id_or(2, "PID", eid)?;
     let ga = c.id(3, "GA")?;
     let gb = c.id(4, "GB")?;
-    let orientation = match c.number(5, "X1/G0")? {
-        None => Orientation::None,
-        Some(Number::Int(g)) if g > 0 && g <= i32::MAX as i64 => Orientation::Grid(g as Id),
-        Some(Number::Int(g)) => {
-            return Err(c.error(5, "G0", format!("expected a positive grid id, found {g}")));
-        }
-        Some(Number::Real(x1)) => {
-            Orientation::Vector([x1, c.real_or(6, "X2", 0.0)?, c.real_or(7, "X3", 0.0)?])
-        }
-    };
+    let orientation = line_orientation(c)?.unwrap_or(Orientation::None);
     let is_beam = c.name() == "CBEAM";
     let offt = match c.number(8, "OFFT") {
         Ok(Some(Number::Real(_))) if is_beam => None, // BIT
@@ -318,20 +326,12 @@ pub fn cbend(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     if ga == gb {
         return Err(c.error(4, "GB", format!("GB must differ from GA, both are {ga}")));
     }
-    let orientation = match c.number(5, "X1/G0")? {
+    let orientation = match line_orientation(c)? {
         None => return Err(c.error(5, "X1/G0", "a vector v or a grid G0 is required".into())),
-        Some(Number::Int(g)) if g > 0 && g <= i32::MAX as i64 => {
-            if g as Id == ga || g as Id == gb {
-                return Err(c.error(5, "G0", format!("G0 must differ from GA and GB, found {g}")));
-            }
-            Orientation::Grid(g as Id)
+        Some(Orientation::Grid(g)) if g == ga || g == gb => {
+            return Err(c.error(5, "G0", format!("G0 must differ from GA and GB, found {g}")));
         }
-        Some(Number::Int(g)) => {
-            return Err(c.error(5, "G0", format!("expected a positive grid id, found {g}")));
-        }
-        Some(Number::Real(x1)) => {
-            Orientation::Vector([x1, c.real_or(6, "X2", 0.0)?, c.real_or(7, "X3", 0.0)?])
-        }
+        Some(o) => o,
     };
     let geom = match c.integer(8, "GEOM")? {
         g @ 1..=4 => g as u8,
