@@ -77,7 +77,7 @@ fn main() {
         bulk: BulkData::Include("frigate.bdf"),
         inertia_relief: false,
         title: "bench",
-        moments_as_forces: true,
+        carry_moments: true,
     };
     write_bdf_deck(&model, &cases, Some(&support), &opts, &mut f).unwrap();
     drop(f);
@@ -86,7 +86,7 @@ fn main() {
     let mut f = std::io::BufWriter::new(std::fs::File::create(dir.join("loads.inp")).unwrap());
     let opts = InpDeckOptions {
         model: InpModelData::Include("frigate.inp"),
-        moments_as_forces: true,
+        carry_moments: true,
     };
     write_inp_deck(&model, &cases, &support, &opts, &mut f).unwrap();
     drop(f);
@@ -170,6 +170,7 @@ fn events(
         field: &field,
         nodal: None,
         radiation_window_s: 60.0,
+        froude_krylov: seaload::timedomain::FroudeKrylov::Nonlinear,
     };
     let t = Instant::now();
     let cases: Vec<_> = (0..100)
@@ -194,7 +195,7 @@ fn events(
         bulk: BulkData::Include("frigate.bdf"),
         inertia_relief: false,
         title: "bench events",
-        moments_as_forces: true,
+        carry_moments: true,
     };
     write_bdf_deck(model, &cases, Some(support), &opts, &mut f).unwrap();
     drop(f);
@@ -203,7 +204,7 @@ fn events(
     let mut f = std::io::BufWriter::new(std::fs::File::create(dir.join("events.inp")).unwrap());
     let opts = InpDeckOptions {
         model: InpModelData::Include("frigate.inp"),
-        moments_as_forces: true,
+        carry_moments: true,
     };
     write_inp_deck(model, &cases, support, &opts, &mut f).unwrap();
     drop(f);

@@ -39,6 +39,7 @@ fn cases(run: &Run) -> Vec<LoadCase> {
         field: &run.field,
         nodal: None,
         radiation_window_s: 60.0,
+        froude_krylov: seaload::timedomain::FroudeKrylov::Nonlinear,
     };
     let specs: Vec<EventSpec> = ["max:vbm@0.5", "min:vbm@0.5", "max:heave"]
         .iter()
@@ -174,7 +175,7 @@ fn run_both(name: &str, tol_mystran: f64, tol_ccx: f64) {
             bulk: BulkData::Include(&inc),
             inertia_relief: false,
             title: name,
-            moments_as_forces: true,
+            carry_moments: true,
         };
         let mut f = std::fs::File::create(dir.join("loads.bdf")).unwrap();
         write_bdf_deck(model, &cases, Some(&support), &opts, &mut f).unwrap();
@@ -200,7 +201,7 @@ fn run_both(name: &str, tol_mystran: f64, tol_ccx: f64) {
                 nsm_as_density: true,
                 calculix: true,
             }),
-            moments_as_forces: true,
+            carry_moments: true,
         };
         let mut f = std::fs::File::create(dir.join("job.inp")).unwrap();
         let ground = write_inp_deck(model, &cases, &support, &opts, &mut f).unwrap();

@@ -29,6 +29,7 @@ fn context<'a>(run: &'a Run, nodal: Option<&'a NodalCoefficients>) -> EventConte
         field: &run.field,
         nodal,
         radiation_window_s: 30.0,
+        froude_krylov: seaload::timedomain::FroudeKrylov::Nonlinear,
     }
 }
 
@@ -247,5 +248,65 @@ fn nodal_coefficients_reproduce_the_simulation_forces() {
                 b[d]
             );
         }
+    }
+}
+
+/// `simulation.froude_krylov = "linear"` reaches the load case: the Froude–Krylov force
+/// comes from the same nodal table as the simulation's linear force (their sums agree to
+/// round-off), and the hydrostatic pressure is taken on the surface wetted at rest, whose
+/// sum is the simulation's `buoyancy − C ξ` to first order in the motion. Before, the
+/// case took the nonlinear pressure on the instantaneous wetted surface whatever the run.
+#[test]
+fn a_linear_run_gives_linear_load_cases() {
+    use seaload::timedomain::{FroudeKrylov, RadiationMethod, Ship, SimulationParams, simulate};
+    let run = barge();
+    let props = run.mass.properties();
+    let ship = Ship::from_mass(&props, &run.pose);
+    let params = SimulationParams {
+        dt_s: run.dt_s,
+        duration_s: 80.0,
+        radiation: RadiationMethod::Convolution { memory_s: 30.0 },
+        froude_krylov: FroudeKrylov::Linear,
+        ..SimulationParams::default()
+    };
+    let series = simulate(&ship, &run.hydro, &run.field, None, &params, &mut |_| {}).unwrap();
+    let coef = spread_coefficients(run);
+    let ctx = EventContext {
+        froude_krylov: FroudeKrylov::Linear,
+        ..context(run, Some(&coef))
+    };
+    let nonlinear_ctx = context(run, Some(&coef));
+    for index in [450, 650, 800] {
+        let (case, diag) = event_load_case(&ctx, &series, index, 1, "linear").unwrap();
+        let (fr, mr, _) = ratio(&case, run);
+        assert!(fr < 1e-9 && mr < 1e-9, "balance {fr} {mr}");
+        let (_, old) = event_load_case(&nonlinear_ctx, &series, index, 1, "old").unwrap();
+        let row = |d: &seaload::loads::hydro_case::EventDiagnostics, name: &str| {
+            *d.components.iter().find(|c| c.name == name).unwrap()
+        };
+        let fk = row(&diag, "froude_krylov");
+        let hs = row(&diag, "hydrostatic");
+        let (fk_f, _) = fk.relative();
+        let (old_fk_f, _) = row(&old, "froude_krylov").relative();
+        // the hydrostatic force against the simulation's, over the buoyancy's
+        let buoyancy = hs.simulation[2].abs();
+        let dz = (hs.nodal[2] - hs.simulation[2]).abs() / buoyancy;
+        let heave = series.samples[index].motion[2];
+        let pitch = series.samples[index].motion[4];
+        eprintln!(
+            "t = {:.1} s (heave {heave:.2} m, pitch {pitch:.4} rad): Froude–Krylov {fk_f:.2e} \
+             (nonlinear pressure: {old_fk_f:.2e}), hydrostatic Fz {dz:.2e} of the buoyancy",
+            diag.time_s
+        );
+        assert!(fk_f < 1e-6, "Froude–Krylov {fk_f}");
+        assert!(
+            old_fk_f > 1e-3,
+            "the nonlinear pressure differs: {old_fk_f}"
+        );
+        // second order in the motion: 1.2e-5 at t = 45 s (heave 1.1 m, pitch 0.013 rad);
+        // 1.1e-2 at t = 65 s, where the barge has risen 3.7 m (more than its 3 m draft)
+        // at a pitch of 0.07 rad, far outside linear theory
+        let bound = if heave.abs() < 1.5 { 1e-3 } else { 3e-2 };
+        assert!(dz < bound, "hydrostatic {dz}");
     }
 }

@@ -158,12 +158,16 @@ fn inertia_loads_sum_to_m_a_and_i_alpha() {
 }
 
 #[test]
-fn moments_as_forces_keep_the_resultant() {
+fn carried_moments_keep_the_resultant() {
     let (model, mass) = load("frigate");
     let case = synthetic(&model, &mass);
     assert!(case.nodal.iter().any(|l| l.moment_model_nm.norm() > 0.0));
-    let conv = moments_as_forces(&model, &case).unwrap();
-    assert!(conv.nodal.iter().all(|l| l.moment_model_nm.norm() == 0.0));
+    let (conv, carry) = carried_moments(&model, &case).unwrap();
+    // the frigate's point masses hang on grids stiff in every rotation (beams or plate
+    // junctions): every moment stays a moment, no force is added
+    assert!(carry.kept > 0 && carry.unsupported == 0, "{carry:?}");
+    assert_eq!(carry.spread + carry.drilling_spread, 0, "{carry:?}");
+    assert_eq!(conv.nodal.len(), case.nodal.len());
     let a = totals(&model, &mass, &case).unwrap();
     let b = totals(&model, &mass, &conv).unwrap();
     let s = a.load_magnitude_n;
@@ -263,7 +267,7 @@ fn loads_on_grids_with_a_cd_frame_are_written_in_that_frame() {
         bulk: BulkData::Include("cd.bdf"),
         inertia_relief: false,
         title: "cd",
-        moments_as_forces: false,
+        carry_moments: false,
     };
     write_bdf_deck(
         &model,
@@ -295,7 +299,7 @@ fn loads_on_grids_with_a_cd_frame_are_written_in_that_frame() {
     let mut inp = Vec::new();
     let iopts = InpDeckOptions {
         model: InpModelData::Whole(seaload::inp::InpOptions::default()),
-        moments_as_forces: false,
+        carry_moments: false,
     };
     write_inp_deck(
         &model,
@@ -377,7 +381,7 @@ fn check_passes_a_balanced_deck_and_fails_an_unbalanced_one() {
             bulk: BulkData::Include("barge.bdf"),
             inertia_relief: false,
             title: "t",
-            moments_as_forces: true,
+            carry_moments: true,
         };
         write_bdf_deck(&model, cases, Some(&support), &opts, &mut f).unwrap();
     };
@@ -509,9 +513,97 @@ fn solver_case(name: &str, mystran: bool, tol_mystran: f64, tol_ccx: f64) {
 /// With `triangulate`, MYSTRAN runs on the fixture with its quads split into triangles
 /// (see the curved-fixture tests below).
 fn solver_case_with(name: &str, mystran: bool, tol_mystran: f64, tol_ccx: f64, triangulate: bool) {
+    solver_case_full(
+        name,
+        mystran,
+        tol_mystran,
+        tol_ccx,
+        triangulate,
+        false,
+        true,
+    )
+}
+
+/// A grid of the fixture's flat bottom plating away from any junction (only coplanar
+/// shells around it, no beam: on the barge, the centre line between the longitudinals),
+/// near a quarter of the length.
+fn flat_plate_grid(model: &Model) -> u32 {
+    use std::collections::HashMap;
+    let zmin = model
+        .nodes
+        .iter()
+        .map(|n| n.position_model.z)
+        .fold(f64::INFINITY, f64::min);
+    let (x0, x1) = model
+        .nodes
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| {
+            (a.min(n.position_model.x), b.max(n.position_model.x))
+        });
+    let mut flat: HashMap<u32, (bool, usize)> = HashMap::new();
+    for e in &model.elements {
+        let on_bottom = e
+            .nodes
+            .iter()
+            .all(|&n| model.position(n).is_some_and(|p| (p.z - zmin).abs() < 1e-9));
+        for &n in e.nodes.iter() {
+            let v = flat.entry(n).or_insert((true, 0));
+            v.0 &= e.kind.is_shell() && on_bottom;
+            v.1 += 1;
+        }
+    }
+    let pick = |fx: f64| {
+        let target = x0 + fx * (x1 - x0);
+        flat.iter()
+            .filter(|(_, v)| v.0 && v.1 >= 4)
+            .map(|(&n, _)| n)
+            .min_by(|&a, &b| {
+                let d = |n: u32| (model.position(n).unwrap().x - target).abs();
+                d(a).total_cmp(&d(b)).then(a.cmp(&b))
+            })
+            .expect("a grid of flat plating")
+    };
+    pick(0.25)
+}
+
+/// `with_plate_moments`: both cases also carry a moment with all three components on a
+/// flat bottom grid and its opposite on a grid of a longitudinal (a CBAR, stiff in every
+/// rotation), so that the case stays balanced and a drilling moment (about the plating's
+/// normal) and two bending ones reach the solver where only the plating can take them: a
+/// moment the solver loses there shows in the support reactions. `carry`: the writers'
+/// `carry_moments`.
+fn solver_case_full(
+    name: &str,
+    mystran: bool,
+    tol_mystran: f64,
+    tol_ccx: f64,
+    triangulate: bool,
+    with_plate_moments: bool,
+    carry: bool,
+) {
     let (model, mass) = load(name);
     let support = choose_support(&model).unwrap();
-    let (good, bad, _) = balanced_and_unbalanced(&model, &mass, &support);
+    let (mut good, mut bad, _) = balanced_and_unbalanced(&model, &mass, &support);
+    if with_plate_moments {
+        let p = flat_plate_grid(&model);
+        let q = model
+            .elements
+            .iter()
+            .find(|e| e.kind == seaload::model::ElementKind::Bar)
+            .map(|e| e.nodes[0])
+            .expect("a CBAR");
+        let m = Vector3::new(2.0e5, -3.0e5, 4.0e5);
+        for case in [&mut good, &mut bad] {
+            for (node, sign) in [(p, 1.0), (q, -1.0)] {
+                case.nodal.push(NodalLoad {
+                    node,
+                    force_model_n: Vector3::zeros(),
+                    moment_model_nm: m * sign,
+                });
+            }
+            case.nodal = merge(std::mem::take(&mut case.nodal));
+        }
+    }
     let cases = [good, bad];
     let length = model_length_m(&model);
     let predicted: Vec<CheckedCase> = cases
@@ -541,7 +633,7 @@ fn solver_case_with(name: &str, mystran: bool, tol_mystran: f64, tol_ccx: f64, t
             bulk: BulkData::Include(&inc),
             inertia_relief: false,
             title: name,
-            moments_as_forces: true,
+            carry_moments: carry,
         };
         let mut f = std::fs::File::create(dir.join("loads.bdf")).unwrap();
         write_bdf_deck(&model, &cases, Some(&support), &opts, &mut f).unwrap();
@@ -569,7 +661,7 @@ fn solver_case_with(name: &str, mystran: bool, tol_mystran: f64, tol_ccx: f64, t
                 nsm_as_density: true,
                 calculix: true,
             }),
-            moments_as_forces: true,
+            carry_moments: carry,
         };
         let mut f = std::fs::File::create(dir.join("job.inp")).unwrap();
         let ground = write_inp_deck(&model, &cases, &support, &opts, &mut f).unwrap();
@@ -601,6 +693,45 @@ fn barge_cases_balance_in_mystran() {
 #[test]
 fn barge_cases_balance_in_calculix() {
     solver_case("barge", false, 1e-6, 1e-6);
+}
+
+// a moment on a flat plate: its two bending components go to the grid's rotations as
+// MOMENT / *CLOAD 4-5, its drilling one (about the plating's normal) is spread as forces
+// over the grid's shells (formats/loads.md, "Nodal moments")
+#[test]
+fn moments_on_a_flat_plate_balance_in_mystran() {
+    solver_case_full("barge", true, 1e-6, 1e-6, false, true, true);
+}
+
+#[test]
+fn moments_on_a_flat_plate_balance_in_calculix() {
+    solver_case_full("barge", false, 1e-6, 1e-6, false, true, true);
+}
+
+/// Why the drilling moment is spread: written as a MOMENT card, MYSTRAN's AUTOSPC takes
+/// it off the flat plating (the harness reads the AUTOSPC forces: the whole M_z = 4e5 N·m
+/// is there, none reaches the structure). If a later MYSTRAN carries drilling moments,
+/// this fails and the spread is no longer needed for it.
+#[test]
+fn mystran_loses_a_drilling_moment_written_as_a_moment() {
+    if solver_or_skip(Solver::Mystran, "loads").is_none() {
+        return;
+    }
+    let result = std::panic::catch_unwind(|| {
+        solver_case_full("barge", true, 1e-6, 1e-6, false, true, false)
+    });
+    let message = match result {
+        Ok(()) => panic!("MYSTRAN now carries a drilling moment on flat plating: see above"),
+        Err(e) => e
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_default(),
+    };
+    assert!(
+        message.contains("AUTOSPC took a force or moment") && message.contains("4.000000E+05"),
+        "failed for another reason: {message}"
+    );
 }
 
 // curved shells: MYSTRAN weighs warped quads by their projected area (≈1e-5 lighter),

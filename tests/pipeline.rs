@@ -410,3 +410,57 @@ fn the_sections_are_at_the_users_stations_and_height() {
         "{e}"
     );
 }
+
+/// `events.moment_reference = "neutral-axis"`: each cut's moments are about its own
+/// neutral axis, the centroid of the plating and longitudinals the cut crosses
+/// (`seaload::loads::neutral_axis`, validated on a box girder against the textbook
+/// centroid), so that `M_y(z_NA) = M_y(z_G) − (z_NA − z_G) F_x`; a height given too is
+/// refused at its key.
+#[test]
+fn the_sections_can_be_taken_about_the_neutral_axis() {
+    let text =
+        format!("{SMALL}\n[events]\nsections = [0.25, 0.5]\nmoment_reference = \"neutral-axis\"\n");
+    let job = job(&text);
+    let mut pipeline = Pipeline::new(NullSink).with_cache(NoCache);
+    let out = pipeline.run(&job, Stage::Events, &mut Silent).unwrap();
+    let ship = out.ship.as_ref().unwrap();
+    let cg = ship.mass.cg_model;
+    let events = out.events.as_ref().unwrap();
+    let x = [15.0, 30.0];
+    let props = seaload::loads::neutral_axis::section_properties(&ship.model, &x).unwrap();
+    for p in &props {
+        // the barge's deck and bottom plating and its sides: a neutral axis between
+        // keel (z = 0) and deck (6 m), on the centre line
+        eprintln!(
+            "x = {} m: neutral axis z = {:.4} m, area {:.4} m²",
+            p.x_m, p.z_m, p.area_m2
+        );
+        assert!(p.z_m > 0.5 && p.z_m < 5.5 && p.y_m.abs() < 1e-9, "{p:?}");
+    }
+    for e in &events.cases {
+        let about_cg = seaload::loads::sections::sectional_loads(
+            &ship.model,
+            &ship.masses,
+            &e.case,
+            &x,
+            [cg.y, cg.z],
+        )
+        .unwrap();
+        for ((s, c), p) in e.sections.iter().zip(&about_cg).zip(&props) {
+            assert_eq!((s.y_ref_m, s.z_ref_m), (p.y_m, p.z_m));
+            let moved = c.vertical_bending_nm - (p.z_m - cg.z) * c.axial_n;
+            let scale = c.vertical_bending_nm.abs().max(1.0);
+            assert!((s.vertical_bending_nm - moved).abs() <= 1e-9 * scale);
+        }
+    }
+    let e = try_job(
+        &format!("{SMALL}\n[events]\nmoment_reference = \"neutral-axis\"\nmoment_z_m = 2.0\n"),
+        "n.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("n.toml:") && e.contains("events.moment_z_m"),
+        "{e}"
+    );
+}

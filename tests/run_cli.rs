@@ -149,6 +149,66 @@ fn small_run_writes_the_output_folder_and_reuses_the_bem_cache() {
         // θ·z); formats/run.md
         assert!(m < 0.03, "{}: moment {m}", e["label"]);
     }
+    // the sections are cut from exactly the loads the decks hold: the run's check stage
+    // re-cuts the decks as read back, and so does `seaload check --compare-sections`
+    let ratio = s["check"]["sections_ratio"].as_f64().unwrap();
+    assert!(ratio <= 1e-6, "decks against sections.csv: {ratio}");
+    let fixture = run(&dir, &["fixture", "barge", "-o", "barge.bdf"]);
+    assert!(fixture.status.success());
+    for deck in ["a/loads.bdf", "a/loads.inp"] {
+        let out = run(
+            &dir,
+            &[
+                "check",
+                "barge.bdf",
+                deck,
+                "--compare-sections",
+                "a/sections.csv",
+                "--sections-csv",
+                "recut.csv",
+            ],
+        );
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{deck}: {text}");
+        assert!(text.contains("against a/sections.csv"), "{text}");
+        let recut = std::fs::read_to_string(dir.join("recut.csv")).unwrap();
+        let original = std::fs::read_to_string(a.join("sections.csv")).unwrap();
+        assert_eq!(recut.lines().count(), original.lines().count());
+    }
+    // a sections file that does not match the deck (one shear force 1 % of the largest
+    // off) fails the check, naming the station
+    let original = std::fs::read_to_string(a.join("sections.csv")).unwrap();
+    let mut lines: Vec<String> = original.lines().map(str::to_string).collect();
+    let (k, _) = lines
+        .iter()
+        .enumerate()
+        .skip(1)
+        .max_by(|x, y| {
+            let shear = |l: &String| l.split(',').nth(6).unwrap().parse::<f64>().unwrap().abs();
+            shear(x.1).total_cmp(&shear(y.1))
+        })
+        .unwrap();
+    let mut fields: Vec<String> = lines[k].split(',').map(str::to_string).collect();
+    let v: f64 = fields[6].parse().unwrap();
+    fields[6] = format!("{:.9e}", v * 1.01);
+    lines[k] = fields.join(",");
+    std::fs::write(dir.join("off.csv"), lines.join("\n") + "\n").unwrap();
+    let out = run(
+        &dir,
+        &[
+            "check",
+            "barge.bdf",
+            "a/loads.inp",
+            "--compare-sections",
+            "off.csv",
+        ],
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{text}");
+    assert!(
+        text.contains("FAIL") && text.contains("shear_z_n at x ="),
+        "{text}"
+    );
     // no temporary files left behind
     for e in std::fs::read_dir(&a).unwrap() {
         let n = e.unwrap().file_name().to_string_lossy().into_owned();
@@ -287,7 +347,13 @@ fn configuration_errors_name_file_line_and_key() {
 /// 17: on this 8-frequency grid the largest VBM moved −2.8 %; that fix is validated
 /// against BEM solves at the wave's frequency in tests/timedomain_bem.rs), and the
 /// sections since a mass or load exactly at a cut counts half on each side (item 18:
-/// the element masses at the barge's odd stations; tested in src/loads/sections.rs). The run
+/// the element masses at the barge's odd stations; tested in src/loads/sections.rs), and
+/// the decks, sections, check and summary since the nodal moments are written as MOMENT
+/// cards where the grid carries them (item 2: the barge's point masses hang on beam
+/// grids, so its decks hold 12 MOMENT cards instead of force couples; sections.csv gained
+/// its moment reference columns, check.json and the summary the sections' comparison,
+/// the sections' values are unchanged; tested in tests/loads.rs against MYSTRAN and
+/// CalculiX). The run
 /// must write the same: every word the same, every number within 1e-6 of its value or
 /// 1e-9 of the file's largest (the last digits of a solve may differ between CPUs);
 /// `timings_s`, the version and the cache key (a hash of the bits of the inputs) are

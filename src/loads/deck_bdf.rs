@@ -27,9 +27,11 @@ pub struct BdfDeckOptions<'a> {
     pub inertia_relief: bool,
     /// `TITLE =` of the case control (one line).
     pub title: &'a str,
-    /// Write nodal moments as statically equivalent forces on neighbouring grids
-    /// ([`super::moments_as_forces`]); MYSTRAN loses moments about a shell's normal.
-    pub moments_as_forces: bool,
+    /// Write each nodal moment as the model carries it ([`super::carried_moments`]): on
+    /// the grid's rotations where its elements are stiff in rotation, spread as forces
+    /// over its elements' nodes where not (MYSTRAN loses a moment about a flat shell's
+    /// normal to AUTOSPC). Off: every moment as a MOMENT card.
+    pub carry_moments: bool,
 }
 
 /// Set ids used by a written deck.
@@ -69,10 +71,10 @@ pub fn write_bdf_deck(
         validate_case(model, c).map_err(invalid)?;
     }
     let converted: Vec<LoadCase>;
-    let cases = if opts.moments_as_forces {
+    let cases = if opts.carry_moments {
         converted = cases
             .iter()
-            .map(|c| super::moments_as_forces(model, c))
+            .map(|c| super::carried_moments(model, c).map(|(c, _)| c))
             .collect::<Result<_, _>>()
             .map_err(invalid)?;
         &converted[..]

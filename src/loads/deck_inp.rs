@@ -27,10 +27,12 @@ pub enum InpModelData<'a> {
 pub struct InpDeckOptions<'a> {
     /// The model data.
     pub model: InpModelData<'a>,
-    /// Write nodal moments as statically equivalent forces on neighbouring grids
-    /// ([`super::moments_as_forces`]); CalculiX's expanded shells have no drilling
-    /// degree of freedom.
-    pub moments_as_forces: bool,
+    /// Write each nodal moment as the model carries it ([`super::carried_moments`]): on
+    /// the node's rotations (`*CLOAD` dofs 4–6) where its elements are stiff in rotation,
+    /// spread as forces over its elements' nodes where not (CalculiX's expanded shells
+    /// have no drilling rotation, its solids no rotation at all). Off: every moment on
+    /// dofs 4–6.
+    pub carry_moments: bool,
 }
 
 /// Name of the node set of the ground nodes.
@@ -56,10 +58,10 @@ pub fn write_inp_deck(
         validate_case(model, c).map_err(invalid)?;
     }
     let converted: Vec<LoadCase>;
-    let cases = if opts.moments_as_forces {
+    let cases = if opts.carry_moments {
         converted = cases
             .iter()
-            .map(|c| super::moments_as_forces(model, c))
+            .map(|c| super::carried_moments(model, c).map(|(c, _)| c))
             .collect::<Result<_, _>>()
             .map_err(invalid)?;
         &converted[..]

@@ -8,14 +8,24 @@
 //!
 //! Nodal loads, all in the model frame:
 //!
-//! - **Froude–Krylov and hydrostatic**: at every Gauss point of the hull (the points of
-//!   [`crate::timedomain::IntegrationSurface::from_hull`]) at its instantaneous earth
-//!   position, the head `h` of the incident wave ([`WaveField::dynamic_pressure_at`]
-//!   / ρg, ramp included) and, where `h − z > 0`, `p_hs = −ρ g z` and `p_FK = ρ g h`
-//!   (the simulation's formula); the force `−p n w` (n the outward normal in the model
-//!   frame, w the weight) goes to the element's nodes with the shape functions `N_i`.
-//!   The simulation evaluates the head by a Taylor series (error ≲ 2·10⁻⁴ of a wave
-//!   amplitude); this module evaluates it exactly.
+//! - **Froude–Krylov and hydrostatic**, as the simulation's [`FroudeKrylov`] mode:
+//!   - nonlinear: at every Gauss point of the hull (the points of
+//!     [`crate::timedomain::IntegrationSurface::from_hull`]) at its instantaneous earth
+//!     position, the head `h` of the incident wave ([`WaveField::dynamic_pressure_at`]
+//!     / ρg, ramp included) and, where `h − z > 0`, `p_hs = −ρ g z` and `p_FK = ρ g h`
+//!     (the simulation's formula); the force `−p n w` (n the outward normal in the model
+//!     frame, w the weight) goes to the element's nodes with the shape functions `N_i`.
+//!     The simulation evaluates the head by a Taylor series (error ≲ 2·10⁻⁴ of a wave
+//!     amplitude); this module evaluates it exactly.
+//!   - linear: on the Gauss points wet at rest (earth z < 0 in the balanced position),
+//!     whatever the wave and the motion: `p_hs = −ρ g z` with z the point's instantaneous
+//!     height (no clipping: linear theory's pressure, negative where the point has come
+//!     out of the water), force `−p n w` as above, whose sum is the simulation's
+//!     `buoyancy − C ξ` to first order in the motion; the Froude–Krylov force from the
+//!     nodal Froude–Krylov coefficients exactly as the diffraction below (the
+//!     simulation's linear Froude–Krylov force is the same table, so their sums agree).
+//!     Without nodal coefficients the linear Froude–Krylov pressure is the incident
+//!     pressure at the point's rest position moved by the ship's horizontal drift.
 //! - **Linear parts** (only with [`NodalCoefficients`]): diffraction from the wave
 //!   components with the phase at the ship's position, radiation memory by convolution of
 //!   the nodal retardation functions with the earth-axis velocity history
@@ -43,7 +53,7 @@ use crate::model::mass::MassModel;
 use crate::model::{Id, Model};
 use crate::timedomain::frames::rotation;
 use crate::timedomain::surface::Wrench;
-use crate::timedomain::{Sample, TimeSeries};
+use crate::timedomain::{FroudeKrylov, Sample, TimeSeries};
 use crate::transfer::NodalCoefficients;
 use crate::transfer::reconstruct::{self, Excitation, WaveTerm};
 use crate::waves::WaveField;
@@ -67,6 +77,10 @@ pub struct EventContext<'a> {
     /// history from t = 0 is used when it is shorter. The simulation's memory length
     /// (`RadiationMethod::Convolution::memory_s`), so that the memory is the same.
     pub radiation_window_s: f64,
+    /// The simulation's Froude–Krylov and hydrostatic model: nonlinear (the pressure on
+    /// the instantaneous wetted surface) or linear (on the surface wetted at rest; module
+    /// docs).
+    pub froude_krylov: FroudeKrylov,
 }
 
 /// One force component summed over the nodes against the simulation's, body axes about
@@ -181,6 +195,8 @@ struct Frames {
     /// balanced model axes → earth (the coefficients' rotation)
     r0: Matrix3<f64>,
     cg_earth: Point3<f64>,
+    /// the CG in the balanced position (earth)
+    cg_rest_earth: Point3<f64>,
 }
 
 fn frames(pose: &FloatingPosition, cg_model: &Point3<f64>, s: &Sample) -> Frames {
@@ -191,36 +207,73 @@ fn frames(pose: &FloatingPosition, cg_model: &Point3<f64>, s: &Sample) -> Frames
         q: r.matrix() * r0.matrix(),
         r0: *r0.matrix(),
         cg_earth: cg_rest + Vector3::new(s.motion[0], s.motion[1], s.motion[2]),
+        cg_rest_earth: cg_rest,
     }
 }
 
 /// Froude–Krylov and hydrostatic nodal forces (model frame) at a sample: per hull node
 /// (face, local node) accumulated into `fk`, `hs` keyed by node id; returns wetted count.
+///
+/// In the linear mode the points are those wet at rest, and with `fk_from_coefficients`
+/// no Froude–Krylov pressure is applied here (the nodal coefficients give it).
 fn pressure_loads(
     ctx: &EventContext,
     pts: &[Point],
     fr: &Frames,
     t_s: f64,
+    fk_from_coefficients: bool,
     fk: &mut Vec<NodalLoad>,
     hs: &mut Vec<NodalLoad>,
 ) -> usize {
     let w = ctx.field.water();
     let rg = w.rho_kg_m3 * w.g_m_s2;
     let earth: Vec<Point3<f64>> = pts.iter().map(|p| fr.cg_earth + fr.q * p.r_model).collect();
-    let pd: Vec<f64> = if ctx.field.components().is_empty() {
-        vec![0.0; earth.len()]
-    } else {
-        use rayon::prelude::*;
-        earth
-            .par_chunks(1024)
-            .flat_map_iter(|c| ctx.field.dynamic_pressure_at(c, t_s))
+    let pd: Vec<f64> =
+        if ctx.field.components().is_empty() || ctx.froude_krylov == FroudeKrylov::Linear {
+            vec![0.0; earth.len()]
+        } else {
+            use rayon::prelude::*;
+            earth
+                .par_chunks(1024)
+                .flat_map_iter(|c| ctx.field.dynamic_pressure_at(c, t_s))
+                .collect()
+        };
+    let linear = ctx.froude_krylov == FroudeKrylov::Linear;
+    // linear: the points wet at rest, and (without nodal coefficients) the incident
+    // pressure at their rest position carried by the ship's horizontal drift
+    let rest: Vec<Point3<f64>> = if linear {
+        pts.iter()
+            .map(|p| fr.cg_rest_earth + fr.r0 * p.r_model)
             .collect()
+    } else {
+        Vec::new()
+    };
+    let pd: Vec<f64> = if linear {
+        let drift = fr.cg_earth - fr.cg_rest_earth;
+        let at: Vec<Point3<f64>> = rest
+            .iter()
+            .map(|p| Point3::new(p.x + drift.x, p.y + drift.y, p.z))
+            .collect();
+        if fk_from_coefficients || ctx.field.components().is_empty() {
+            vec![0.0; at.len()]
+        } else {
+            use rayon::prelude::*;
+            at.par_chunks(1024)
+                .flat_map_iter(|c| ctx.field.dynamic_pressure_at(c, t_s))
+                .collect()
+        }
+    } else {
+        pd
     };
     let mut wet = 0;
     for (k, p) in pts.iter().enumerate() {
         let h = pd[k] / rg;
         let z = earth[k].z;
-        if h - z <= 0.0 {
+        if linear {
+            if rest[k].z >= 0.0 {
+                continue;
+            }
+        } else if h - z <= 0.0 {
             continue;
         }
         wet += 1;
@@ -290,8 +343,10 @@ pub fn event_load_case(
     let t_s = s.t_s;
     let pts = points(ctx.hull, &cg);
     let (mut fk, mut hs) = (Vec::new(), Vec::new());
-    let wet = pressure_loads(ctx, &pts, &fr, t_s, &mut fk, &mut hs);
-    let (fk, hs) = (merge(fk), merge(hs));
+    let linear = ctx.froude_krylov == FroudeKrylov::Linear;
+    let fk_from_coefficients = linear && ctx.nodal.is_some();
+    let wet = pressure_loads(ctx, &pts, &fr, t_s, fk_from_coefficients, &mut fk, &mut hs);
+    let (mut fk, hs) = (merge(fk), merge(hs));
     let g = ctx.field.water().g_m_s2;
     let gravity_model = fr.q.transpose() * Vector3::new(0.0, 0.0, -g);
     let omega_model = fr.r0.transpose() * Vector3::from(s.omega_body);
@@ -335,6 +390,18 @@ pub fn event_load_case(
         )
         .map_err(coef_err)?;
         diffraction = coefficient_loads(c, &f, &coef_to_model);
+        if fk_from_coefficients {
+            let f = reconstruct::nodal_excitation(
+                c,
+                Excitation::FroudeKrylov,
+                &terms,
+                t_s,
+                field.ramp_factor(t_s),
+                [s.motion[0], s.motion[1]],
+            )
+            .map_err(coef_err)?;
+            fk = coefficient_loads(c, &f, &coef_to_model);
+        }
         // velocity history (earth axes), the last sample at the event
         let dt = if series.samples.len() > 1 {
             series.samples[1].t_s - series.samples[0].t_s

@@ -32,6 +32,8 @@ mod deck_bdf;
 mod deck_inp;
 pub mod events;
 pub mod hydro_case;
+mod moments;
+pub mod neutral_axis;
 pub mod sections;
 mod support;
 
@@ -45,6 +47,7 @@ pub use deck_bdf::{BdfDeckOptions, BdfDeckSets, BulkData, has_control_section, w
 pub use deck_inp::{
     GRAVITY_SET, GROUND_SET, GroundNodes, InpDeckOptions, InpModelData, write_inp_deck,
 };
+pub use moments::{MomentCarry, carried_moments};
 pub use support::{Constraint, Support, choose_support, support_from_constraints, support_on};
 
 use crate::model::mass::MassModel;
@@ -322,107 +325,6 @@ pub fn gravity_as_nodal_forces(
     Ok(LoadCase {
         gravity_model_m_s2: Vector3::zeros(),
         nodal: merge(all),
-        ..case.clone()
-    })
-}
-
-/// The same case with every nodal moment replaced by a statically equivalent set of
-/// forces: on the grid and two of its neighbours (grids that share an element with it,
-/// the farthest one and the one that makes the largest triangle with both), the forces
-/// of least Euclidean norm whose sum is zero and whose moment about the grid is the
-/// moment (N). Resultant force and moment about any point are unchanged (to round-off).
-///
-/// Why: a moment on a grid of coplanar shells about their normal acts on the drilling
-/// degree of freedom, which MYSTRAN removes by AUTOSPC (the moment then goes into the
-/// AUTOSPC force, not the structure) and which CalculiX's expanded shells do not have.
-/// Grids without two non-collinear neighbours keep their moment.
-pub fn moments_as_forces(model: &Model, case: &LoadCase) -> Result<LoadCase, LoadsError> {
-    use nalgebra::{SMatrix, SVector};
-    use std::collections::HashMap;
-    let needed: HashMap<Id, Vec<Id>> = case
-        .nodal
-        .iter()
-        .filter(|l| l.moment_model_nm != Vector3::zeros())
-        .map(|l| (l.node, Vec::new()))
-        .collect();
-    if needed.is_empty() {
-        return Ok(case.clone());
-    }
-    let mut neighbours = needed;
-    for e in &model.elements {
-        for &n in e.nodes.iter() {
-            if let Some(list) = neighbours.get_mut(&n) {
-                list.extend(e.nodes.iter().copied().filter(|&m| m != n && m != 0));
-            }
-        }
-    }
-    let mut out: Vec<NodalLoad> = Vec::with_capacity(case.nodal.len() + 2 * neighbours.len());
-    for l in &case.nodal {
-        let Some(list) = neighbours.get(&l.node) else {
-            out.push(*l);
-            continue;
-        };
-        let g = model.position(l.node).ok_or(LoadsError::MissingNode {
-            case: case.id,
-            node: l.node,
-        })?;
-        let mut ids: Vec<Id> = list.clone();
-        ids.sort_unstable();
-        ids.dedup();
-        let pos: Vec<(Id, Vector3<f64>)> = ids
-            .iter()
-            .filter_map(|&i| model.position(i).map(|p| (i, p - g)))
-            .collect();
-        let Some(&(n1, r1)) = pos.iter().max_by(|a, b| a.1.norm().total_cmp(&b.1.norm())) else {
-            out.push(*l);
-            continue;
-        };
-        let Some(&(n2, r2)) = pos
-            .iter()
-            .max_by(|a, b| r1.cross(&a.1).norm().total_cmp(&r1.cross(&b.1).norm()))
-        else {
-            out.push(*l);
-            continue;
-        };
-        if r1.cross(&r2).norm() <= 1e-6 * r1.norm_squared() {
-            out.push(*l);
-            continue;
-        }
-        // unknowns: f_g, f_1, f_2; rows: Σ f = 0, r1 × f_1 + r2 × f_2 = M
-        let mut a = SMatrix::<f64, 6, 9>::zeros();
-        let skew = |r: Vector3<f64>| {
-            nalgebra::Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
-        };
-        for k in 0..3 {
-            a.fixed_view_mut::<3, 3>(0, 3 * k)
-                .copy_from(&nalgebra::Matrix3::identity());
-        }
-        a.fixed_view_mut::<3, 3>(3, 3).copy_from(&skew(r1));
-        a.fixed_view_mut::<3, 3>(3, 6).copy_from(&skew(r2));
-        let m = l.moment_model_nm;
-        let b = SVector::<f64, 6>::new(0.0, 0.0, 0.0, m.x, m.y, m.z);
-        let aat = a * a.transpose();
-        let Some(y) = aat.lu().solve(&b) else {
-            out.push(*l);
-            continue;
-        };
-        let f = a.transpose() * y;
-        let fv = |k: usize| Vector3::new(f[3 * k], f[3 * k + 1], f[3 * k + 2]);
-        out.push(NodalLoad {
-            node: l.node,
-            force_model_n: l.force_model_n + fv(0),
-            moment_model_nm: Vector3::zeros(),
-        });
-        for (n, k) in [(n1, 1), (n2, 2)] {
-            out.push(NodalLoad {
-                node: n,
-                force_model_n: fv(k),
-                moment_model_nm: Vector3::zeros(),
-            });
-        }
-    }
-    Ok(LoadCase {
-        nodal: merge(out),
         ..case.clone()
     })
 }

@@ -26,6 +26,13 @@ use crate::hull::Hull;
 use crate::model::Model;
 use crate::model::mass::MassModel;
 
+/// The default stations of the sectional loads (a run's `events.sections`, `seaload
+/// check --sections`): every 5 % of the hull's length from 5 % to 95 %.
+pub const STATION_FRACTIONS: [f64; 19] = [
+    0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85,
+    0.9, 0.95,
+];
+
 /// The sectional loads at one station (module docs for the components and signs).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SectionLoads {
@@ -43,6 +50,89 @@ pub struct SectionLoads {
     pub vertical_bending_nm: f64,
     /// Horizontal bending moment M_z (N·m).
     pub horizontal_bending_nm: f64,
+    /// The moment reference's y (m, model frame): the moments are about
+    /// `(x_m, y_ref_m, z_ref_m)`.
+    pub y_ref_m: f64,
+    /// The moment reference's z (m, model frame).
+    pub z_ref_m: f64,
+}
+
+impl SectionLoads {
+    /// The six components with their names, in CSV order.
+    pub fn components(&self) -> [(&'static str, f64); 6] {
+        [
+            ("axial_n", self.axial_n),
+            ("shear_y_n", self.shear_y_n),
+            ("shear_z_n", self.shear_z_n),
+            ("torsion_nm", self.torsion_nm),
+            ("vertical_bending_nm", self.vertical_bending_nm),
+            ("horizontal_bending_nm", self.horizontal_bending_nm),
+        ]
+    }
+}
+
+/// Where two sets of sectional loads at the same stations differ most.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SectionsDifference {
+    /// The largest difference over its scale: forces over the largest force component
+    /// of `expected` at any station, moments over the largest moment component (each
+    /// scale at least 1 N or 1 N·m).
+    pub ratio: f64,
+    /// Station of the largest one (m).
+    pub x_m: f64,
+    /// Its component (`shear_z_n`, `vertical_bending_nm`, ...).
+    pub component: &'static str,
+    /// The difference there, `actual − expected` (N or N·m).
+    pub difference: f64,
+}
+
+/// How far `actual` is from `expected`, station by station (the same stations in the
+/// same order; [`SectionsDifference`]). Stations present in only one are an error.
+pub fn compare_sections(
+    expected: &[SectionLoads],
+    actual: &[SectionLoads],
+) -> Result<SectionsDifference, LoadsError> {
+    if expected.len() != actual.len()
+        || expected
+            .iter()
+            .zip(actual)
+            .any(|(a, b)| (a.x_m - b.x_m).abs() > 1e-9 * a.x_m.abs().max(1.0))
+    {
+        return Err(LoadsError::Event(format!(
+            "the sections compared are not at the same stations ({} and {})",
+            expected.len(),
+            actual.len()
+        )));
+    }
+    let scale = |moments: bool| {
+        expected
+            .iter()
+            .flat_map(|s| s.components()[if moments { 3..6 } else { 0..3 }].to_vec())
+            .fold(1.0f64, |m, (_, v)| m.max(v.abs()))
+    };
+    let (fs, ms) = (scale(false), scale(true));
+    let mut worst = SectionsDifference {
+        ratio: 0.0,
+        x_m: expected.first().map_or(0.0, |s| s.x_m),
+        component: "shear_z_n",
+        difference: 0.0,
+    };
+    for (a, b) in expected.iter().zip(actual) {
+        for (k, ((name, va), (_, vb))) in a.components().into_iter().zip(b.components()).enumerate()
+        {
+            let d = vb - va;
+            let r = d.abs() / if k < 3 { fs } else { ms };
+            if r.is_nan() || r > worst.ratio {
+                worst = SectionsDifference {
+                    ratio: r,
+                    x_m: a.x_m,
+                    component: name,
+                    difference: d,
+                };
+            }
+        }
+    }
+    Ok(worst)
 }
 
 /// The x of the stations at `fractions` of the hull's length (0 = its aft end, 1 = its
@@ -82,6 +172,36 @@ pub fn sectional_loads(
     stations_x_m: &[f64],
     axis_yz_m: [f64; 2],
 ) -> Result<Vec<SectionLoads>, LoadsError> {
+    sectional_loads_about(model, mass, case, stations_x_m, &[axis_yz_m])
+}
+
+/// [`sectional_loads`] with a moment reference per station: `axes_yz_m[k] = [y, z]` of
+/// station k (m), or one `[y, z]` for all (e.g. each cut's neutral axis,
+/// [`super::neutral_axis::section_properties`]).
+pub fn sectional_loads_about(
+    model: &Model,
+    mass: &MassModel,
+    case: &LoadCase,
+    stations_x_m: &[f64],
+    axes_yz_m: &[[f64; 2]],
+) -> Result<Vec<SectionLoads>, LoadsError> {
+    if !(axes_yz_m.len() == 1 || axes_yz_m.len() == stations_x_m.len()) {
+        return Err(LoadsError::Event(format!(
+            "{} moment references for {} stations",
+            axes_yz_m.len(),
+            stations_x_m.len()
+        )));
+    }
+    if let Some(a) = axes_yz_m
+        .iter()
+        .find(|a| !(a[0].is_finite() && a[1].is_finite()))
+    {
+        return Err(LoadsError::Event(format!(
+            "moment reference {a:?} is not finite"
+        )));
+    }
+    let axis = |k: usize| axes_yz_m[if axes_yz_m.len() == 1 { 0 } else { k }];
+    let axis_yz_m = axes_yz_m[0];
     // every applied force as (point, force, moment)
     let mut items: Vec<(Point3<f64>, Vector3<f64>, Vector3<f64>)> =
         Vec::with_capacity(case.nodal.len() + mass.nodal.len() + mass.attached.len());
@@ -112,6 +232,8 @@ pub fn sectional_loads(
             torsion_nm: 0.0,
             vertical_bending_nm: 0.0,
             horizontal_bending_nm: 0.0,
+            y_ref_m: axis_yz_m[0],
+            z_ref_m: axis_yz_m[1],
         };
         stations_x_m.len()
     ];
@@ -141,7 +263,8 @@ pub fn sectional_loads(
             m_here += ((p - origin).cross(fi) + mi) * 0.5;
         }
         let (f, m0) = (f_here, m_here);
-        let c = Vector3::new(x, 0.0, 0.0);
+        let [y_ref, z_ref] = axis(s);
+        let c = Vector3::new(x, y_ref - axis_yz_m[0], z_ref - axis_yz_m[1]);
         let m = m0 - c.cross(&f);
         out[s] = SectionLoads {
             x_m: x,
@@ -151,6 +274,8 @@ pub fn sectional_loads(
             torsion_nm: m.x,
             vertical_bending_nm: m.y,
             horizontal_bending_nm: m.z,
+            y_ref_m: y_ref,
+            z_ref_m: z_ref,
         };
     }
     Ok(out)
@@ -158,14 +283,14 @@ pub fn sectional_loads(
 
 /// The sectional loads of several cases as CSV: a header row, then one row per case and
 /// station: `case, name, time_s, x_m, axial_n, shear_y_n, shear_z_n, torsion_nm,
-/// vertical_bending_nm, horizontal_bending_nm` (SI). Names are quoted.
+/// vertical_bending_nm, horizontal_bending_nm, y_ref_m, z_ref_m` (SI). Names are quoted.
 pub fn write_sections_csv(
     rows: &[(&LoadCase, &[SectionLoads])],
     out: &mut impl Write,
 ) -> io::Result<()> {
     writeln!(
         out,
-        "case,name,time_s,x_m,axial_n,shear_y_n,shear_z_n,torsion_nm,vertical_bending_nm,horizontal_bending_nm"
+        "case,name,time_s,x_m,axial_n,shear_y_n,shear_z_n,torsion_nm,vertical_bending_nm,horizontal_bending_nm,y_ref_m,z_ref_m"
     )?;
     for (case, sections) in rows {
         let name = case.name.replace('"', "\"\"").replace('\n', " ");
@@ -173,7 +298,7 @@ pub fn write_sections_csv(
         for s in *sections {
             writeln!(
                 out,
-                "{},\"{name}\",{t},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
+                "{},\"{name}\",{t},{},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{}",
                 case.id,
                 s.x_m,
                 s.axial_n,
@@ -181,11 +306,203 @@ pub fn write_sections_csv(
                 s.shear_z_n,
                 s.torsion_nm,
                 s.vertical_bending_nm,
-                s.horizontal_bending_nm
+                s.horizontal_bending_nm,
+                s.y_ref_m,
+                s.z_ref_m
             )?;
         }
     }
     Ok(())
+}
+
+/// One case of a sections file read back by [`read_sections_csv`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionsOfCase {
+    /// Load case id.
+    pub case: crate::model::Id,
+    /// Its name.
+    pub name: String,
+    /// Its sectional loads, in the file's order.
+    pub sections: Vec<SectionLoads>,
+}
+
+/// Splits one CSV line into fields: commas separate, a field in double quotes may hold
+/// commas and doubled quotes. Returns (field, its 1-based column) pairs.
+fn csv_fields(line: &str) -> Result<Vec<(String, usize)>, usize> {
+    let mut out = Vec::new();
+    let mut chars = line.char_indices().peekable();
+    loop {
+        let start = chars.peek().map_or(line.len(), |&(i, _)| i);
+        let mut field = String::new();
+        if chars.peek().map(|&(_, c)| c) == Some('"') {
+            chars.next();
+            loop {
+                match chars.next() {
+                    Some((_, '"')) if chars.peek().map(|&(_, c)| c) == Some('"') => {
+                        chars.next();
+                        field.push('"');
+                    }
+                    Some((_, '"')) => break,
+                    Some((_, c)) => field.push(c),
+                    None => return Err(start + 1),
+                }
+            }
+            match chars.next() {
+                None => {
+                    out.push((field, start + 1));
+                    return Ok(out);
+                }
+                Some((_, ',')) => out.push((field, start + 1)),
+                Some((i, _)) => return Err(i + 1),
+            }
+        } else {
+            loop {
+                match chars.next() {
+                    None => {
+                        out.push((field, start + 1));
+                        return Ok(out);
+                    }
+                    Some((_, ',')) => break,
+                    Some((_, c)) => field.push(c),
+                }
+            }
+            out.push((field, start + 1));
+        }
+    }
+}
+
+/// Reads a sections file as [`write_sections_csv`] writes it (`sections.csv` of a run).
+/// Also returns whether the file has the `y_ref_m, z_ref_m` columns: files written
+/// before they were added read with NaN references, and the caller must say where the
+/// moments are taken. Errors name the file, line, column and field.
+pub fn read_sections_csv(
+    path: &std::path::Path,
+) -> Result<(Vec<SectionsOfCase>, bool), LoadsError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| LoadsError::Deck(format!("{}: {e}", path.display())))?;
+    let at = |line: usize, col: usize, what: &str| {
+        LoadsError::Deck(format!("{}:{line}:{col}: {what}", path.display()))
+    };
+    let mut lines = text.lines().enumerate();
+    let Some((_, header)) = lines.next() else {
+        return Err(at(
+            1,
+            1,
+            "empty file: expected the header of a sections file",
+        ));
+    };
+    let names: Vec<String> = csv_fields(header)
+        .map_err(|c| at(1, c, "unterminated quote"))?
+        .into_iter()
+        .map(|(f, _)| f.trim().to_string())
+        .collect();
+    const NEEDED: [&str; 10] = [
+        "case",
+        "name",
+        "time_s",
+        "x_m",
+        "axial_n",
+        "shear_y_n",
+        "shear_z_n",
+        "torsion_nm",
+        "vertical_bending_nm",
+        "horizontal_bending_nm",
+    ];
+    let mut index = [0usize; 12];
+    for (k, want) in NEEDED.iter().chain(&["y_ref_m", "z_ref_m"]).enumerate() {
+        match names.iter().position(|n| n == want) {
+            Some(i) => index[k] = i,
+            None if k >= 10 => index[k] = usize::MAX,
+            None => {
+                return Err(at(
+                    1,
+                    1,
+                    &format!(
+                        "the header has no column {want:?} (a sections file starts with \"case,name,time_s,x_m,...\")"
+                    ),
+                ));
+            }
+        }
+    }
+    let with_reference = index[10] != usize::MAX && index[11] != usize::MAX;
+    let mut out: Vec<SectionsOfCase> = Vec::new();
+    for (i, line) in lines {
+        let n = i + 1;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let fields = csv_fields(line).map_err(|c| at(n, c, "unterminated quote"))?;
+        let get = |k: usize| -> Result<&(String, usize), LoadsError> {
+            fields.get(index[k]).ok_or_else(|| {
+                at(
+                    n,
+                    line.len() + 1,
+                    &format!(
+                        "the row has no field {:?} ({} fields)",
+                        NEEDED.get(k).unwrap_or(&"y_ref_m/z_ref_m"),
+                        fields.len()
+                    ),
+                )
+            })
+        };
+        let number = |k: usize, name: &str| -> Result<f64, LoadsError> {
+            let (f, col) = get(k)?;
+            f.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    at(
+                        n,
+                        *col,
+                        &format!(
+                            "{name}: expected a finite number, found {}",
+                            crate::source::quoted(f.as_bytes())
+                        ),
+                    )
+                })
+        };
+        let (case_text, col) = get(0)?;
+        let case: crate::model::Id = case_text.trim().parse().map_err(|_| {
+            at(
+                n,
+                *col,
+                &format!(
+                    "case: expected a load case id, found {}",
+                    crate::source::quoted(case_text.as_bytes())
+                ),
+            )
+        })?;
+        let name = get(1)?.0.clone();
+        let v: Vec<f64> = (3..10)
+            .map(|k| number(k, NEEDED[k]))
+            .collect::<Result<_, _>>()?;
+        let (y_ref_m, z_ref_m) = if with_reference {
+            (number(10, "y_ref_m")?, number(11, "z_ref_m")?)
+        } else {
+            (f64::NAN, f64::NAN)
+        };
+        let loads = SectionLoads {
+            x_m: v[0],
+            axial_n: v[1],
+            shear_y_n: v[2],
+            shear_z_n: v[3],
+            torsion_nm: v[4],
+            vertical_bending_nm: v[5],
+            horizontal_bending_nm: v[6],
+            y_ref_m,
+            z_ref_m,
+        };
+        match out.iter_mut().find(|c| c.case == case) {
+            Some(c) => c.sections.push(loads),
+            None => out.push(SectionsOfCase {
+                case,
+                name,
+                sections: vec![loads],
+            }),
+        }
+    }
+    Ok((out, with_reference))
 }
 
 /// The same as JSON: `{"cases": [{"id", "name", "time_s", "stations": [SectionLoads…]}]}`.
@@ -343,5 +660,94 @@ mod tests {
         assert!(text.lines().nth(1).unwrap().starts_with("1,\"g\",1,2,"));
         let j = sections_json(&[(&case, &s)]);
         assert_eq!(j["cases"][0]["stations"][0]["x_m"], 2.0);
+    }
+
+    #[test]
+    fn a_sections_file_reads_back_and_names_its_bad_field() {
+        let model = line_model();
+        let case = LoadCase {
+            id: 7,
+            name: "a \"quoted\", name".into(),
+            time_s: Some(2.5),
+            gravity_model_m_s2: Vector3::zeros(),
+            nodal: vec![NodalLoad {
+                node: 5,
+                force_model_n: Vector3::new(0.0, 0.0, 10.0),
+                moment_model_nm: Vector3::new(0.0, 1.0, 0.0),
+            }],
+        };
+        let s = sectional_loads(
+            &model,
+            &MassModel::default(),
+            &case,
+            &[1.0, 3.0],
+            [0.0, 0.5],
+        )
+        .unwrap();
+        let dir = std::env::temp_dir().join(format!("seaload-sections-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("s.csv");
+        let mut csv = Vec::new();
+        write_sections_csv(&[(&case, &s)], &mut csv).unwrap();
+        std::fs::write(&path, &csv).unwrap();
+        let (back, with_reference) = read_sections_csv(&path).unwrap();
+        assert!(with_reference);
+        assert_eq!(back.len(), 1);
+        assert_eq!(back[0].case, 7);
+        assert_eq!(back[0].name, case.name);
+        assert_eq!(back[0].sections, s);
+        let d = compare_sections(&s, &back[0].sections).unwrap();
+        assert_eq!(d.ratio, 0.0);
+        // a moment 1 % of the largest off: found, with its station and component
+        let mut off = s.clone();
+        off[1].vertical_bending_nm += 0.01 * s[0].vertical_bending_nm.abs();
+        let d = compare_sections(&s, &off).unwrap();
+        assert!((d.ratio - 0.01).abs() < 1e-12, "{d:?}");
+        assert_eq!((d.x_m, d.component), (3.0, "vertical_bending_nm"));
+        // a bad number names line and column
+        let text = String::from_utf8(csv)
+            .unwrap()
+            .replacen("1.000000000e1", "ten", 1);
+        std::fs::write(&path, text).unwrap();
+        let e = read_sections_csv(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("s.csv:2:") && e.contains("shear_z_n") && e.contains("\"ten\""),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_moment_reference_per_station_moves_the_moment_by_the_axial_force() {
+        let model = line_model();
+        let case = LoadCase {
+            id: 1,
+            name: "axial".into(),
+            time_s: None,
+            gravity_model_m_s2: Vector3::zeros(),
+            nodal: vec![NodalLoad {
+                node: 5,
+                force_model_n: Vector3::new(100.0, 20.0, -30.0),
+                moment_model_nm: Vector3::zeros(),
+            }],
+        };
+        let mass = MassModel::default();
+        let stations = [1.0, 2.5];
+        let base = sectional_loads(&model, &mass, &case, &stations, [0.0, 0.0]).unwrap();
+        let axes = [[0.0, 0.7], [-0.2, 1.5]];
+        let about = sectional_loads_about(&model, &mass, &case, &stations, &axes).unwrap();
+        for k in 0..2 {
+            let (b, a) = (&base[k], &about[k]);
+            let [y, z] = axes[k];
+            // M(c') = M(c) − (c' − c) × F with c' − c = (0, y, z)
+            let f = Vector3::new(b.axial_n, b.shear_y_n, b.shear_z_n);
+            let m = Vector3::new(b.torsion_nm, b.vertical_bending_nm, b.horizontal_bending_nm)
+                - Vector3::new(0.0, y, z).cross(&f);
+            assert!((a.torsion_nm - m.x).abs() < 1e-9);
+            assert!((a.vertical_bending_nm - m.y).abs() < 1e-9);
+            assert!((a.horizontal_bending_nm - m.z).abs() < 1e-9);
+            assert_eq!((a.y_ref_m, a.z_ref_m), (y, z));
+        }
+        assert!(sectional_loads_about(&model, &mass, &case, &stations, &axes[..0]).is_err());
     }
 }

@@ -515,9 +515,23 @@ pub struct EventsConfig {
     /// More stations at these x (m, model frame).
     pub sections_x_m: Vec<f64>,
     /// Height (m, model z) of the point the sectional moments are taken about; absent:
-    /// the CG's height.
+    /// the CG's height, or the neutral axis with `moment_reference = "neutral-axis"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub moment_z_m: Option<f64>,
+    /// The point of each cut the sectional moments are taken about.
+    pub moment_reference: MomentReference,
+}
+
+/// The point of a cut the sectional moments are taken about (`events.moment_reference`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MomentReference {
+    /// `(x, y_G, z_G)`: the centre line of gravity (or `events.moment_z_m`).
+    #[default]
+    Cg,
+    /// `(x, y_NA, z_NA)`: each cut's neutral axis, from the model's own shells and beams
+    /// ([`crate::loads::neutral_axis::section_properties`]).
+    NeutralAxis,
 }
 
 impl Default for EventsConfig {
@@ -529,9 +543,10 @@ impl Default for EventsConfig {
             ],
             times: Vec::new(),
             min_spacing: 5.0,
-            sections: crate::pipeline::loadcases::STATION_FRACTIONS.to_vec(),
+            sections: crate::loads::sections::STATION_FRACTIONS.to_vec(),
             sections_x_m: Vec::new(),
             moment_z_m: None,
+            moment_reference: MomentReference::Cg,
         }
     }
 }
@@ -1261,6 +1276,14 @@ fn validate(c: &RunConfig, set: &dyn Fn(&str) -> bool) -> Vec<(String, String)> 
     }
     if let Some(z) = ev.moment_z_m.filter(|z| !z.is_finite()) {
         bad("events.moment_z_m", format!("{z} is not a height (m)"));
+    }
+    if ev.moment_z_m.is_some() && ev.moment_reference == MomentReference::NeutralAxis {
+        bad(
+            "events.moment_z_m",
+            "a height cannot be given with moment_reference = \"neutral-axis\" (each \
+             cut's own)"
+                .into(),
+        );
     }
 
     let o = &c.output;

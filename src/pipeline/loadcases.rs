@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use super::config::{DeckKind, GravityOutput, ModelOutput};
+use super::config::{DeckKind, GravityOutput, ModelOutput, MomentReference};
 use super::summary::{
     AgreementFigure, CheckFigures, ComponentFigure, DecksFigures, EventFigure, EventsFigures,
 };
@@ -14,12 +14,14 @@ use super::{ErrorKind, PipelineError, Run, ShipModel, Stage, TimeDomainOutput};
 use crate::hydrostatics::BalanceResult;
 use crate::loads::events::{Event, EventOptions, EventSpec, select_events};
 use crate::loads::hydro_case::{EventContext, EventDiagnostics, event_load_case};
+use crate::loads::neutral_axis::section_properties;
 use crate::loads::sections::{
-    SectionLoads, sectional_loads, sections_json, stations_at, write_sections_csv,
+    SectionLoads, compare_sections, sectional_loads, sectional_loads_about, sections_json,
+    stations_at, write_sections_csv,
 };
 use crate::loads::{
-    BdfDeckOptions, BulkData, CheckReport, InpDeckOptions, InpModelData, LoadCase, Support,
-    choose_support, write_bdf_deck, write_inp_deck,
+    BdfDeckOptions, BulkData, CheckReport, InpDeckOptions, InpModelData, LoadCase, MomentCarry,
+    Support, carried_moments, choose_support, write_bdf_deck, write_inp_deck,
 };
 use crate::model::{DeckFormat, Id};
 use crate::transfer::NodalCoefficients;
@@ -61,13 +63,6 @@ fn warn_unread_cards(run: &mut Run<'_>, model: &crate::model::Model, deck: &str)
     ));
 }
 
-/// The default stations of the sectional loads (`events.sections`): every 5 % of the
-/// hull's length.
-pub const STATION_FRACTIONS: [f64; 19] = [
-    0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85,
-    0.9, 0.95,
-];
-
 /// The tolerance of the check: largest imbalance and reaction ratio that pass.
 pub const CHECK_TOLERANCE: f64 = 1e-6;
 
@@ -77,8 +72,12 @@ pub const CHECK_TOLERANCE: f64 = 1e-6;
 pub struct EventCase {
     /// The instant.
     pub event: Event,
-    /// Its balanced load case (model frame).
+    /// Its balanced load case (model frame) as the decks write it: gravity as GRAV or as
+    /// nodal forces (`output.gravity`), each nodal moment as the model carries it
+    /// ([`crate::loads::carried_moments`]). The sections are cut from exactly these loads.
     pub case: LoadCase,
+    /// What was done with its nodal moments.
+    pub moments: MomentCarry,
     /// Its nodal loads against the simulation's forces.
     pub diagnostics: EventDiagnostics,
     /// Sectional loads at the stations of `events.sections` and `events.sections_x_m`
@@ -115,7 +114,7 @@ pub struct DeckFile {
 pub struct DecksOutput {
     /// The 3-2-1 support.
     pub support: Support,
-    /// The cases as written (gravity as nodal forces with `output.gravity = "nodal"`).
+    /// The cases as written (the events' cases).
     pub cases: Vec<LoadCase>,
     /// The decks.
     pub files: Vec<DeckFile>,
@@ -193,6 +192,8 @@ pub(super) fn events(
         // the memory of the simulation's convolution, so that the nodal radiation memory
         // is its own
         radiation_window_s: c.simulation.memory.min(duration),
+        // the cases take the run's Froude–Krylov and hydrostatic model
+        froude_krylov: c.simulation.froude_krylov,
     };
     let options = EventOptions {
         min_spacing_s: c.events.min_spacing,
@@ -221,26 +222,54 @@ pub(super) fn events(
     let moment_z = ev.moment_z_m.unwrap_or(cg.z);
     // the summary's midship VBM, whatever the stations asked for
     let midship = stations_at(&ship.hull, &[0.5]).map_err(bad)?;
+    // the moments' reference of each cut, and of the midship one
+    let (axes, midship_axis): (Vec<[f64; 2]>, [f64; 2]) = match ev.moment_reference {
+        MomentReference::Cg => (vec![[cg.y, moment_z]], [cg.y, moment_z]),
+        MomentReference::NeutralAxis => {
+            let all: Vec<f64> = stations.iter().chain(&midship).copied().collect();
+            let props = section_properties(&ship.model, &all).map_err(bad)?;
+            let solids: usize = props.iter().map(|p| p.solids_cut).sum();
+            let no_modulus: usize = props.iter().map(|p| p.without_modulus).sum();
+            if solids > 0 || no_modulus > 0 {
+                run.warn(super::Warning::new(
+                    Stage::Events,
+                    "neutral_axis_approximate",
+                    format!(
+                        "the neutral axes leave out {solids} solid elements the cuts cross, \
+                         and weigh {no_modulus} members without a Young's modulus by their \
+                         area (formats/loads.md, \"Neutral axis\")"
+                    ),
+                ));
+            }
+            let mut axes: Vec<[f64; 2]> = props.iter().map(|p| [p.y_m, p.z_m]).collect();
+            let mid = axes.pop().unwrap_or([cg.y, moment_z]);
+            (axes, mid)
+        }
+    };
     let mut cases = Vec::new();
     for (k, e) in picked.into_iter().enumerate() {
         let name = format!("{} at t = {:.2} s", e.label, e.time_s);
-        let (case, diagnostics) =
+        let (balanced, diagnostics) =
             event_load_case(&ctx, &from.series, e.index, k as u32 + 1, &name).map_err(bad)?;
-        let sections = sectional_loads(
-            &ship.model,
-            &ship.masses,
-            &case,
-            &stations,
-            [cg.y, moment_z],
-        )
-        .map_err(bad)?;
+        // the loads as the decks write them, so that the sections are those of the decks
+        let with_gravity = match c.output.gravity {
+            GravityOutput::Nodal => {
+                crate::loads::gravity_as_nodal_forces(&ship.model, &ship.masses, &balanced)
+                    .map_err(bad)?
+            }
+            GravityOutput::Grav => balanced,
+        };
+        let (case, moments) = carried_moments(&ship.model, &with_gravity).map_err(bad)?;
+        let sections = sectional_loads_about(&ship.model, &ship.masses, &case, &stations, &axes)
+            .map_err(bad)?;
         let midship_vbm_nm =
-            sectional_loads(&ship.model, &ship.masses, &case, &midship, [cg.y, moment_z])
+            sectional_loads(&ship.model, &ship.masses, &case, &midship, midship_axis)
                 .map_err(bad)?[0]
                 .vertical_bending_nm;
         cases.push(EventCase {
             event: e,
             case,
+            moments,
             diagnostics,
             sections,
             midship_vbm_nm,
@@ -343,15 +372,24 @@ pub(super) fn decks(
     let c = run.job.config();
     let support =
         choose_support(&ship.model).map_err(|e| PipelineError::new(Stage::Decks, "support", e))?;
-    let cases: Vec<LoadCase> = match c.output.gravity {
-        GravityOutput::Nodal => events
-            .cases
-            .iter()
-            .map(|e| crate::loads::gravity_as_nodal_forces(&ship.model, &ship.masses, &e.case))
-            .collect::<Result<_, _>>()
-            .map_err(|e| PipelineError::new(Stage::Decks, "gravity as nodal forces", e))?,
-        GravityOutput::Grav => events.cases.iter().map(|e| e.case.clone()).collect(),
-    };
+    // the events' cases are already as written (gravity, moments)
+    let cases: Vec<LoadCase> = events.cases.iter().map(|e| e.case.clone()).collect();
+    let mut moments = MomentCarry::default();
+    for e in &events.cases {
+        moments.add(&e.moments);
+    }
+    if moments.unsupported > 0 {
+        run.warn(super::Warning::new(
+            Stage::Decks,
+            "moment_not_carried",
+            format!(
+                "{} nodal moments sit on grids with no element stiff in rotation and no two \
+                 non-collinear neighbours to spread them over: they are written as moments, \
+                 which the FE solve may lose (formats/loads.md, \"Nodal moments\")",
+                moments.unsupported
+            ),
+        ));
+    }
     let model_path = c
         .model
         .path
@@ -416,7 +454,7 @@ pub(super) fn decks(
                     },
                     inertia_relief: false,
                     title: "seaload event load cases",
-                    moments_as_forces: true,
+                    carry_moments: false,
                 };
                 write_bdf_deck(&ship.model, &cases, Some(&support), &opts, &mut bytes).map(|_| ())
             }
@@ -433,7 +471,7 @@ pub(super) fn decks(
                             calculix: true,
                         }),
                     },
-                    moments_as_forces: true,
+                    carry_moments: false,
                 };
                 write_inp_deck(&ship.model, &cases, &support, &opts, &mut bytes).map(|_| ())
             }
@@ -466,6 +504,7 @@ pub(super) fn decks(
             .collect(),
         support_condition_number: support.condition_number,
         files: files.iter().map(|f| f.name.clone()).collect(),
+        moments,
     });
     run.end(&line)?;
     Ok(DecksOutput {
@@ -532,6 +571,8 @@ pub(super) fn check(
     let mut lines = Vec::new();
     let mut pass = true;
     let mut cases = Vec::new();
+    let mut sections = Vec::new();
+    let mut worst_sections = 0.0f64;
     for (k, deck) in decks.files.iter().enumerate() {
         let file = on_disk(run, deck, k).map_err(|e| {
             PipelineError::new(
@@ -558,14 +599,45 @@ pub(super) fn check(
             read.notes.clone(),
         )
         .map_err(|e| PipelineError::new(Stage::Check, deck.name.clone(), e))?;
+        // the deck's sections, cut from the loads as read back, against sections.csv
+        let mut deck_sections = 0.0f64;
+        for read_case in &read.cases {
+            let Some(e) = events.cases.iter().find(|e| e.case.id == read_case.id) else {
+                continue;
+            };
+            if e.sections.is_empty() {
+                continue;
+            }
+            let stations: Vec<f64> = e.sections.iter().map(|s| s.x_m).collect();
+            let axes: Vec<[f64; 2]> = e.sections.iter().map(|s| [s.y_ref_m, s.z_ref_m]).collect();
+            let cut = sectional_loads_about(&ship.model, &ship.masses, read_case, &stations, &axes)
+                .and_then(|cut| compare_sections(&e.sections, &cut))
+                .map_err(|err| PipelineError::new(Stage::Check, deck.name.clone(), err))?;
+            deck_sections = deck_sections.max(cut.ratio);
+            sections.push(serde_json::json!({
+                "deck": deck.name,
+                "case": read_case.id,
+                "ratio": cut.ratio,
+                "x_m": cut.x_m,
+                "component": cut.component,
+                "difference": cut.difference,
+            }));
+        }
+        let sections_pass = deck_sections <= tolerance;
+        worst_sections = worst_sections.max(deck_sections);
         lines.push(format!(
-            "{}: {} cases, worst ratio {:.2e} ({})",
+            "{}: {} cases, worst ratio {:.2e}, sections against sections.csv {:.1e} ({})",
             deck.name,
             report.load_cases.len(),
             report.worst_ratio(),
-            if report.pass { "pass" } else { "FAIL" }
+            deck_sections,
+            if report.pass && sections_pass {
+                "pass"
+            } else {
+                "FAIL"
+            }
         ));
-        pass &= report.pass;
+        pass &= report.pass && sections_pass;
         for c in &report.load_cases {
             cases.push(CaseLine {
                 deck: deck.name.clone(),
@@ -578,11 +650,17 @@ pub(super) fn check(
         }
         reports.push(report);
     }
-    let value = serde_json::json!({"tolerance": tolerance, "decks": reports, "pass": pass});
+    let value = serde_json::json!({
+        "tolerance": tolerance,
+        "decks": reports,
+        "sections": sections,
+        "pass": pass,
+    });
     run.write(Stage::Check, "check.json", json_writer(&value))?;
     run.summary.check = Some(CheckFigures {
         pass,
         file: "check.json".into(),
+        sections_ratio: worst_sections,
     });
     run.end(&lines.join("; "))?;
     Ok(CheckOutput {

@@ -424,6 +424,10 @@ pub struct DecksFigures {
     pub support_condition_number: f64,
     /// The deck files.
     pub files: Vec<String>,
+    /// What was done with the cases' nodal moments (summed over the cases): kept as
+    /// MOMENT / `*CLOAD` 4–6, drilling part spread, wholly spread, kept on a grid that
+    /// may not carry it (formats/loads.md, "Nodal moments").
+    pub moments: crate::loads::MomentCarry,
 }
 
 /// Stage `check`.
@@ -433,6 +437,10 @@ pub struct CheckFigures {
     pub pass: bool,
     /// The report's file.
     pub file: String,
+    /// How far the sections cut from the decks as read back are from `sections.csv`:
+    /// the largest difference over the largest value of its kind (forces, moments) at
+    /// any station, over every case and deck (`check.json` has each).
+    pub sections_ratio: f64,
 }
 
 /// Stage `plots`.
