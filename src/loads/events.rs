@@ -29,7 +29,10 @@
 //! `min:shear@0.25`, `max:heave`, `min:pitch`, `max:relmotion@X,Y,Z`, `max:motion@2`,
 //! `time:120.5`, and a count as `max:vbm@0.5*3`.
 
+use std::collections::HashMap;
+
 use nalgebra::{Point3, Vector3};
+use rayon::prelude::*;
 
 use super::LoadsError;
 use super::hydro_case::{EventContext, event_load_case};
@@ -332,8 +335,9 @@ pub fn quantity_history(
             let ctx = need()?;
             let x = stations_at(ctx.hull, &[x_fraction])?[0];
             let shear = matches!(quantity, Quantity::VerticalShearForce { .. });
+            // one whole case per sample: the samples side by side
             indices
-                .iter()
+                .par_iter()
                 .map(|&i| sectional_value(ctx, series, i, x, shear))
                 .collect()
         }
@@ -391,6 +395,25 @@ pub fn select_events(
     }
     let mut out: Vec<Event> = Vec::new();
     let mut time_events = events.into_iter();
+    // the values already evaluated, per quantity and sample: `max:` and `min:` of one
+    // quantity share its history (a sectional value builds a whole case per sample)
+    let mut known: HashMap<String, HashMap<usize, f64>> = HashMap::new();
+    let mut history = |quantity: &Quantity, indices: &[usize]| -> Result<Vec<f64>, LoadsError> {
+        let memo = known.entry(quantity.label()).or_default();
+        let missing: Vec<usize> = indices
+            .iter()
+            .copied()
+            .filter(|i| !memo.contains_key(i))
+            .collect();
+        if !missing.is_empty() {
+            let values = quantity_history(series, quantity, &missing, ctx)?;
+            memo.extend(missing.into_iter().zip(values));
+        }
+        Ok(indices
+            .iter()
+            .map(|i| memo.get(i).copied().unwrap_or(f64::NAN))
+            .collect())
+    };
     for spec in specs {
         let (quantity, count, sign, kind) = match *spec {
             EventSpec::Time(_) => {
@@ -424,7 +447,7 @@ pub fn select_events(
                 .all(|e| (e.time_s - times[i]).abs() >= options.min_spacing_s)
         };
         let coarse: Vec<usize> = (first..n).step_by(stride).collect();
-        let mut values = quantity_history(series, &quantity, &coarse, ctx)?;
+        let mut values = history(&quantity, &coarse)?;
         let mut indices = coarse;
         if stride > 1 {
             // refine: every sample within a stride of the best coarse candidates that are
@@ -442,7 +465,7 @@ pub fn select_events(
             }
             extra.sort_unstable();
             extra.dedup();
-            let v = quantity_history(series, &quantity, &extra, ctx)?;
+            let v = history(&quantity, &extra)?;
             indices.extend(extra);
             values.extend(v);
         }
