@@ -658,28 +658,66 @@ fn line_ends(model: &Model, e: &Element) -> Result<(Point3<f64>, Point3<f64>), M
     Ok((ends[0], ends[1]))
 }
 
-/// Length (m) of a line element between its ends `a` and `b` (m, basic), and where the
-/// centroid of its line lies relative to the chord's midpoint (m, basic): the chord and
-/// no shift for straight elements; for a CBEND the arc its GEOM option defines (MSC/NX
-/// QRG): 1, the centre of curvature on the line from A along v; 2, the tangent at A
-/// parallel to v, the arc on v's side of the chord; 3, the radius RB of the PBEND; 4,
-/// the angle THETAB of the PBEND (3 and 4: the centre on the side of the chord away
-/// from v). v is X1–X3 (basic) or the vector GA → G0. A circular arc of radius r and
-/// half-angle α has length 2rα and its centroid r·sin α/α from the centre, on the
-/// bisector. `Err` says why the geometry defines no arc.
-pub fn line_arc(
+/// The circular arc of a CBEND between its ends, in the basic frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BendArcGeometry {
+    /// Centre of curvature (m).
+    pub centre: Point3<f64>,
+    /// Radius (m).
+    pub radius: f64,
+    /// Half the angle the arc subtends (rad), in (0, π).
+    pub half_angle: f64,
+    /// Unit vector along the chord, from end A to end B.
+    pub along: Vector3<f64>,
+    /// Unit vector from the centre to the arc's midpoint (perpendicular to the chord,
+    /// in the arc's plane).
+    pub bulge: Vector3<f64>,
+}
+
+impl BendArcGeometry {
+    /// The point of the arc at angle `theta` (rad) from its midpoint, positive towards
+    /// end B; `scale` times the radius from the centre (1 on the arc).
+    pub fn point(&self, theta: f64, scale: f64) -> Point3<f64> {
+        self.centre + self.radius * scale * (theta.cos() * self.bulge + theta.sin() * self.along)
+    }
+
+    /// Length of the arc (m): 2·r·α.
+    pub fn length(&self) -> f64 {
+        2.0 * self.radius * self.half_angle
+    }
+
+    /// Centroid of the arc's line (m): r·sin α/α from the centre, on the bisector.
+    pub fn centroid(&self) -> Point3<f64> {
+        let a = self.half_angle;
+        self.centre + self.bulge * (self.radius * a.sin() / a)
+    }
+
+    /// Unit normal of the arc's plane, `along × bulge`.
+    pub fn normal(&self) -> Vector3<f64> {
+        self.along.cross(&self.bulge)
+    }
+}
+
+/// The arc of a CBEND between its ends `a` and `b` (m, basic), as its GEOM option defines
+/// it (MSC/NX QRG): 1, the centre of curvature on the line from A along v; 2, the tangent
+/// at A parallel to v, the arc on v's side of the chord; 3, the radius RB of the PBEND;
+/// 4, the angle THETAB of the PBEND (3 and 4: the centre on the side of the chord away
+/// from v). v is X1–X3 (basic) or the vector GA → G0. `Ok(None)` for a straight element
+/// (not a CBEND, or an arc too flat to tell from its chord); `Err` says why the geometry
+/// defines no arc.
+pub fn bend_arc(
     model: &Model,
     e: &Element,
     a: Point3<f64>,
     b: Point3<f64>,
-) -> Result<(f64, Vector3<f64>), String> {
+) -> Result<Option<BendArcGeometry>, String> {
     let d = b - a;
     let chord = d.norm();
     let ElementData::Line(ld) = &e.data else {
-        return Ok((chord, Vector3::zeros()));
+        return Ok(None);
     };
     let Some(geom) = ld.bend_geom else {
-        return Ok((chord, Vector3::zeros()));
+        return Ok(None);
     };
     if chord == 0.0 {
         return Err("GA and GB are at the same place".into());
@@ -748,14 +786,37 @@ pub fn line_arc(
         }
     };
     if half <= 1e-12 {
-        return Ok((chord, Vector3::zeros()));
+        return Ok(None);
     }
     if half.sin() < 1e-9 {
         return Err("the arc closes on itself (360 degrees)".into());
     }
     let radius = 0.5 * chord / half.sin();
-    let shift = w * (side * radius * (half.sin() / half - half.cos()));
-    Ok((2.0 * radius * half, shift))
+    let bulge = w * side;
+    Ok(Some(BendArcGeometry {
+        centre: a + d * 0.5 - bulge * (radius * half.cos()),
+        radius,
+        half_angle: half,
+        along: u,
+        bulge,
+    }))
+}
+
+/// Length (m) of a line element between its ends `a` and `b` (m, basic), and where the
+/// centroid of its line lies relative to the chord's midpoint (m, basic): the chord and
+/// no shift for straight elements; for a CBEND its arc ([`bend_arc`]). A circular arc
+/// of radius r and half-angle α has length 2rα and its centroid r·sin α/α from the
+/// centre, on the bisector. `Err` says why the geometry defines no arc.
+pub fn line_arc(
+    model: &Model,
+    e: &Element,
+    a: Point3<f64>,
+    b: Point3<f64>,
+) -> Result<(f64, Vector3<f64>), String> {
+    Ok(match bend_arc(model, e, a, b)? {
+        None => ((b - a).norm(), Vector3::zeros()),
+        Some(arc) => (arc.length(), arc.centroid() - (a + (b - a) * 0.5)),
+    })
 }
 
 fn line_mass(
