@@ -42,43 +42,89 @@ pub const READ_BACK_TOLERANCE: f64 = 1e-9;
 /// 1e-6 (1.6e-6 of the mass of pyNastran's iSat deck).
 pub const READ_BACK_TOLERANCE_SMALL_FIELD: f64 = 1e-5;
 
+/// What [`read_back_differences`] allows for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReadBackCheck {
+    /// Relative tolerance on the total mass and on the CG (relative to the model's
+    /// size).
+    pub tolerance: f64,
+    /// The deck is a fragment read with `partial`: its masses are compared only when
+    /// both the input and the deck read back can be weighed (references outside a
+    /// fragment may leave either without a mass).
+    pub partial: bool,
+    /// Nodes the writer added, which the deck read back has beyond the input's (an INP
+    /// writer's chain of beams along a CBEND arc: [`crate::inp::InpReport`]).
+    pub added_nodes: usize,
+    /// Elements the writer added, likewise.
+    pub added_elements: usize,
+}
+
+impl ReadBackCheck {
+    /// A whole deck, nothing added, to `tolerance`.
+    pub fn new(tolerance: f64) -> ReadBackCheck {
+        ReadBackCheck {
+            tolerance,
+            partial: false,
+            added_nodes: 0,
+            added_elements: 0,
+        }
+    }
+}
+
 /// How `output` (a converted deck, read back) differs from `input` (the model that was
-/// converted): node, element and point-mass counts, total mass (relative to the
-/// input's) and centre of gravity (relative to the model's size, the diagonal of its
-/// nodes' bounding box), each beyond `rel_tol`. One line per difference; empty when the
-/// conversion kept the model. Masses are compared only when the input can be weighed
-/// (a fragment read with `partial` may not be); `Err` holds why it could not.
+/// converted): node, element and point-mass counts (the output's less what the writer
+/// added), total mass (relative to the input's) and centre of gravity (relative to the
+/// model's size, the diagonal of its nodes' bounding box), each beyond the tolerance.
+/// One line per difference; empty when the conversion kept the model. `Err` holds why
+/// the input could not be weighed (then masses are not compared; for a fragment, see
+/// [`ReadBackCheck::partial`], that is not an error and `Ok` is returned).
 pub fn read_back_differences(
     input: &Model,
     output: &Model,
-    rel_tol: f64,
+    check: &ReadBackCheck,
 ) -> (Vec<String>, Result<(), crate::model::mass::MassError>) {
     use crate::model::mass::mass_model;
+    let rel_tol = check.tolerance;
     let mut out = Vec::new();
-    let count = |what: &str, a: usize, b: usize, out: &mut Vec<String>| {
-        if a != b {
-            out.push(format!("{what}: {a} in the input, {b} read back"));
+    let count = |what: &str, a: usize, added: usize, b: usize, out: &mut Vec<String>| {
+        if a + added != b {
+            let also = if added > 0 {
+                format!(" (and {added} the writer added)")
+            } else {
+                String::new()
+            };
+            out.push(format!("{what}: {a} in the input{also}, {b} read back"));
         }
     };
-    count("nodes", input.nodes.len(), output.nodes.len(), &mut out);
+    count(
+        "nodes",
+        input.nodes.len(),
+        check.added_nodes,
+        output.nodes.len(),
+        &mut out,
+    );
     count(
         "elements",
         input.elements.len(),
+        check.added_elements,
         output.elements.len(),
         &mut out,
     );
     count(
         "point masses",
         input.point_masses.len(),
+        0,
         output.point_masses.len(),
         &mut out,
     );
     let a = match mass_model(input) {
         Ok(m) => m.properties(),
+        Err(_) if check.partial => return (out, Ok(())),
         Err(e) => return (out, Err(e)),
     };
     let b = match mass_model(output) {
         Ok(m) => m.properties(),
+        Err(_) if check.partial => return (out, Ok(())),
         Err(e) => {
             out.push(format!("mass: the deck read back cannot be weighed: {e}"));
             return (out, Ok(()));

@@ -235,9 +235,9 @@ fn convert_bdf_to_inp_and_back() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
-    // all_cards holds what INP cannot say (CONM1, tapered beams, offsets): the INP would
-    // not read back to the same model, so convert refuses (a failed check, exit 1),
-    // names what differs and what could not be carried, and leaves no file
+    // all_cards holds what INP cannot say (CONM1, pyramids, offsets): convert refuses (a
+    // failed check, exit 1), names each card with its place, what differs when read
+    // back, and leaves no file
     let out = seaload()
         .current_dir(root())
         .args(["convert", "fixtures/all_cards.bdf"])
@@ -247,9 +247,9 @@ fn convert_bdf_to_inp_and_back() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("does not read back to the same model")
+        err.contains("would not hold the same model")
             && err.contains("total mass")
-            && err.contains("CONM1"),
+            && err.contains("fixtures/all_cards.bdf:84:1: CONM1 902: CONM1 mass matrices"),
         "{err}"
     );
     let left: Vec<_> = std::fs::read_dir(&dir)

@@ -190,20 +190,22 @@ fn fixtures_round_trip() {
             assert!((mx.total - ma.total).abs() <= 1e-9 * ma.total);
             assert!((mx.cg_model - ma.cg_model).norm() <= 1e-9 * ma.cg_model.coords.norm());
         } else {
-            // all_cards has what INP cannot say (tapered beams, offsets, CONM1, pyramids):
-            // the writer lists it, and the mass differs
+            // all_cards has what INP cannot say (offsets, CONM1, CMASS2, pyramids): the
+            // writer refuses it, naming each card kind with its file, line and column
             let mut buf = Vec::new();
             let report = write_inp_with(&a, &mut buf, InpOptions::default()).unwrap();
-            assert!(
-                report.lost.iter().any(|l| l.contains("CONM1")),
-                "{:?}",
-                report.lost
-            );
-            assert!(
-                report.lost.iter().any(|l| l.contains("pyramid")),
-                "{:?}",
-                report.lost
-            );
+            for needle in [
+                "all_cards.bdf:84:1: CONM1 902: CONM1 mass matrices",
+                "all_cards.bdf:59:1: CPYRAM 17: pyramid elements",
+                "all_cards.bdf:87:1: CMASS2 903: CMASS2 scalar masses",
+                "all_cards.bdf:47:1: CBAR 8: bar and beam end offsets",
+            ] {
+                assert!(
+                    report.refused.iter().any(|l| l.contains(needle)),
+                    "{needle:?} not in {:#?}",
+                    report.refused
+                );
+            }
         }
     }
 }
@@ -457,4 +459,221 @@ fn keywords_ignore_blanks_and_rect_with_one_dimension_is_a_square() {
         other => panic!("{other:?}"),
     }
     assert_eq!(m.unsupported.get("*STEP"), Some(&2), "{:?}", m.unsupported);
+}
+
+/// Line elements INP has no card for, and a shell of its own thickness (GA (0,0,0),
+/// GB (2,0,0) for the bends, as in tests/bdf_reader.rs `cbend_mass_along_its_arc`):
+/// four CBENDs (GEOM 1–4; a general PBEND, a pipe with NSM, one with THETAB), a CONROD
+/// with its own area and NSM, a PBEAM whose area and NSM taper (mass per length 10.1 +
+/// 10.2 s over its 2 m), a PBEAM whose second moments taper but not its mass, and a
+/// CQUAD4 whose corner thicknesses are all 0.02 (its PSHELL says 0.01).
+const LINES: &str = "\
+BEGIN BULK
+GRID,1,,0.,0.,0.
+GRID,2,,2.,0.,0.
+GRID,3,,1.,1.,0.
+GRID,4,,0.,0.,2.
+GRID,5,,2.,0.,2.
+CBEND,1,1,1,2,1.,1.,0.,2
+CBEND,2,2,1,2,0.,0.,1.,3
+CBEND,3,3,1,2,0.,-1.,0.,4
+CBEND,4,1,1,2,3,,,1
+PBEND,1,1,0.01,1.e-6,1.e-6,2.e-6
+PBEND,2,1,1,0.05,0.01,,1.0
+,,,0.5
+PBEND,3,1,0.02,1.e-6,1.e-6,2.e-6,,60.
+,,,,,,,,
+,,,0.2
+CONROD,10,2,4,1,0.003,1.e-7,,0.25
+CBAR,11,11,1,4,1.,0.,0.
+PBEAM,11,1,0.01,1.e-5,2.e-5,,3.e-5,0.1
+,,,,,,,,
+,NO,1.,0.02,3.e-5,4.e-5,,5.e-5,0.3
+CBAR,12,12,4,5,0.,1.,0.
+PBEAM,12,1,0.01,1.e-5,2.e-5,,3.e-5
+,,,,,,,,
+,NO,1.,0.01,3.e-5,4.e-5,,5.e-5
+CQUAD4,20,20,1,2,5,4
+,,,0.02,0.02,0.02,0.02
+PSHELL,20,1,0.01,1
+MAT1,1,2.1+11,,0.3,1000.
+ENDDATA
+";
+
+/// The mass of LINES by hand: (kg, centroid).
+fn lines_by_hand() -> Vec<(f64, [f64; 3])> {
+    use std::f64::consts::PI;
+    let s2 = 2f64.sqrt();
+    // the tapered bar: ∫ μ = 2 (10.1 + 10.2/2), ∫ s μ = 2 (10.1/2 + 10.2/3)
+    let (m0, m1) = (2.0 * (10.1 + 5.1), 2.0 * (10.1 / 2.0 + 10.2 / 3.0));
+    vec![
+        (10.0 * s2 * PI / 2.0, [1.0, 4.0 / PI - 1.0, 0.0]),
+        ((PI + 0.5) * PI, [1.0, 0.0, 2.0 / PI]),
+        (
+            20.2 * 2.0 * PI / 3.0,
+            [1.0, -2.0 * (3.0 / PI - 3f64.sqrt() / 2.0), 0.0],
+        ),
+        (10.0 * s2 * PI / 2.0, [1.0, -(4.0 / PI - 1.0), 0.0]),
+        (3.25 * 2.0 * s2, [1.0, 0.0, 1.0]),
+        (m0, [0.0, 0.0, 2.0 * m1 / m0]),
+        (20.0, [1.0, 0.0, 2.0]),
+        (1000.0 * 0.02 * 4.0, [1.0, 0.0, 1.0]),
+    ]
+}
+
+fn mass_and_cg(parts: &[(f64, [f64; 3])]) -> (f64, [f64; 3]) {
+    let total: f64 = parts.iter().map(|p| p.0).sum();
+    let cg = [0, 1, 2].map(|k| parts.iter().map(|p| p.0 * p.1[k]).sum::<f64>() / total);
+    (total, cg)
+}
+
+/// CONROD, CBEND arcs, tapered beams and uniform corner thicknesses go into INP with the
+/// model's mass and CG (1e-9; here 1e-12 of the mass by hand): a CONROD as a truss with a
+/// section of its own, each CBEND as a chain of straight B31 beams whose inner nodes sit
+/// where the chain's centroid is the arc's and whose mass per length makes up the
+/// difference in length, the tapered beam as two uniform halves with its mass and first
+/// moment, the beam tapered in stiffness only as its mean section, the quad with a
+/// section of its own thickness. Before, the writer left CONROD and PBEND sections out
+/// (14 % of this deck's mass) and wrote PBEAMs with stations and corner thicknesses as
+/// if they were not there.
+#[test]
+fn conrod_cbend_tapered_beams_and_corner_thickness_keep_their_mass_in_inp() {
+    let a = read_bdf_bytes("lines.bdf", LINES.as_bytes(), &ReadOptions::default()).unwrap();
+    let (total, cg) = mass_and_cg(&lines_by_hand());
+    let ma = mass(&a);
+    assert!(
+        (ma.total - total).abs() <= 1e-12 * total,
+        "{} vs {total}",
+        ma.total
+    );
+    for nsm_as_density in [false, true] {
+        let mut buf = Vec::new();
+        let o = InpOptions {
+            nsm_as_density,
+            calculix: false,
+        };
+        let report = write_inp_with(&a, &mut buf, o).unwrap();
+        assert!(report.refused.is_empty(), "{:?}", report.refused);
+        let b = read_inp_text(&buf, a.units);
+        let mb = mass(&b);
+        let rel = (mb.total - total).abs() / total;
+        let d = (0..3)
+            .map(|k| (mb.cg_model[k] - cg[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        eprintln!(
+            "LINES → INP (nsm_as_density {nsm_as_density}): mass {} (by hand {total}, rel. {rel:.1e}), CG off by {d:.1e} m; {} nodes and {} elements added",
+            mb.total, report.added_nodes, report.added_elements
+        );
+        assert!(rel <= 1e-12, "mass {} vs {total} by hand", mb.total);
+        assert!(d <= 1e-12, "CG {} vs {cg:?} by hand", mb.cg_model);
+        // 90°, 180°, 60° and 90° arcs in segments of at most 15°: 6, 12, 4 and 6; the
+        // tapered bar in two
+        assert_eq!(report.added_elements, 5 + 11 + 3 + 5 + 1);
+        assert_eq!(report.added_nodes, report.added_elements);
+        assert_eq!(b.nodes.len(), a.nodes.len() + report.added_nodes);
+        assert_eq!(b.elements.len(), a.elements.len() + report.added_elements);
+        // the CONROD is a rod of its own section; no negative non-structural mass
+        let rod = b.element(10).unwrap();
+        assert_eq!(rod.kind, seaload::model::ElementKind::Rod);
+        let text = String::from_utf8_lossy(&buf);
+        for block in text.split("*NONSTRUCTURAL MASS").skip(1) {
+            let v: f64 = block.lines().nth(1).unwrap().trim().parse().unwrap();
+            assert!(v >= 0.0, "negative NSM {v}");
+        }
+        assert!(
+            report
+                .lost
+                .iter()
+                .any(|l| l.contains("CBEND arcs written as chains")),
+            "{:?}",
+            report.lost
+        );
+        // back to BDF: the same mass and CG again
+        let c = to_bdf(&b);
+        let mc = mass(&c);
+        assert!((mc.total - total).abs() <= 1e-12 * total);
+        assert!((mc.cg_model - ma.cg_model).norm() <= 1e-12);
+    }
+}
+
+/// Runs `bdf` converted for CalculiX under gravity on a 3-2-1 support of the nodes its
+/// elements use: CalculiX's element mass (EMAS) and the reaction against seaload's mass.
+fn calculix_weighs(ccx: &Path, name: &str, bdf: &str) -> (f64, f64, f64) {
+    let a = read_bdf_bytes("ccx.bdf", bdf.as_bytes(), &ReadOptions::default()).unwrap();
+    let total = mass(&a).total;
+    let dir = run_dir(name);
+    let inp = dir.join(format!("{name}.inp"));
+    let mut buf = Vec::new();
+    let o = InpOptions {
+        nsm_as_density: true,
+        calculix: true,
+    };
+    let report = write_inp_with(&a, &mut buf, o).unwrap();
+    assert!(report.refused.is_empty(), "{:?}", report.refused);
+    std::fs::write(&inp, &buf).unwrap();
+    // the support on the structure's nodes (a grid that only orients is not one)
+    let nodes: Vec<(u32, [f64; 3])> = a
+        .nodes
+        .iter()
+        .filter(|n| a.elements.iter().any(|e| e.nodes.contains(&n.id)))
+        .map(|n| (n.id, n.position_model.into()))
+        .collect();
+    let support = choose_321(&nodes).unwrap();
+    let g = [0.0, 0.0, -9.81];
+    let r = ccx_gravity(ccx, &inp, &support, g, &dir).unwrap();
+    let theirs = support::solvers::ccx_element_mass(&dir).unwrap();
+    (total, theirs, weight_error(r, total, g))
+}
+
+/// LINES written for CalculiX and run under gravity: its own element mass (EMAS, printed
+/// to 7 digits) of the CBEND chains and the tapered halves is seaload's, and the
+/// reaction is their weight. The CBEND chains are written in segments of up to 45° for
+/// CalculiX: with 15° segments it averaged the section directions at the joints and
+/// weighed the chains 0.75 % light (22.04 kg of 22.21 for CBEND 1). The quad and the
+/// CONROD are left out of that deck (CalculiX 2.20 mishandles a truss joined to shell
+/// or beam nodes: the reaction came out 6 % short with the CONROD joined to the beams)
+/// and the CONROD is run on its own, in a tetrahedron of CONRODs.
+#[test]
+fn conrod_cbend_and_tapered_beams_weigh_the_same_in_calculix() {
+    let Some(ccx) = solver_or_skip(
+        Solver::Ccx,
+        "conrod_cbend_and_tapered_beams_weigh_the_same_in_calculix",
+    ) else {
+        return;
+    };
+    let beams: String = LINES
+        .lines()
+        .filter(|l| {
+            !l.starts_with("CQUAD4") && !l.starts_with(",,,0.02") && !l.starts_with("CONROD")
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    const TRUSSES: &str = "\
+BEGIN BULK
+GRID,1,,0.,0.,0.
+GRID,2,,2.,0.,0.
+GRID,3,,0.,3.,0.
+GRID,4,,0.,0.,1.5
+CONROD,1,1,2,1,0.003,,,0.25
+CONROD,2,2,3,1,0.003,,,0.25
+CONROD,3,3,1,1,0.003,,,0.25
+CONROD,4,1,4,1,0.002
+CONROD,5,2,4,1,0.002
+CONROD,6,3,4,1,0.002,,,1.5
+MAT1,1,2.1+11,,0.3,1000.
+ENDDATA
+";
+    for (name, deck) in [("lines_beams", beams.as_str()), ("conrods", TRUSSES)] {
+        let (ours, theirs, err) = calculix_weighs(&ccx, name, deck);
+        eprintln!(
+            "{name}: CalculiX element mass {theirs} kg, seaload {ours} kg (rel. {:.1e}); reaction vs weight {err:.1e}",
+            (theirs - ours).abs() / ours
+        );
+        assert!(
+            (theirs - ours).abs() <= 1e-6 * ours,
+            "{name}: CalculiX element mass {theirs} vs seaload {ours}"
+        );
+        assert!(err < 1e-6, "{name}: CalculiX reaction vs weight {err:e}");
+    }
 }

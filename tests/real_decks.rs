@@ -8,6 +8,8 @@
 //! user's clone. Where it is absent the test is reported as ignored, with that reason
 //! (see build.rs); in CI (`CI` set) it always runs, and a missing folder fails it.
 
+mod support;
+
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
@@ -491,49 +493,50 @@ fn real_decks_read_and_match_the_oracle() {
     );
 }
 
-/// Decks whose INP conversion must be refused, with why: the INP cannot carry what they
-/// hold, so the deck read back differs from the model and `seaload convert` writes
-/// nothing (exit 1). Each was checked on the deck (the writer's list of what it could
-/// not carry names the cards).
-const INP_REFUSALS: &[(&str, &str)] = &[
+/// Decks whose INP conversion must be refused, with why: INP cannot say what they hold
+/// without changing the model, so the writer names the card (file:line:column) in
+/// `InpReport::refused` and `seaload convert` writes nothing (exit 1). (deck, a
+/// substring of a refusal, why.) Each was checked on the deck.
+const INP_REFUSALS: &[(&str, &str, &str)] = &[
     (
         "pynastran/iSat/ISat_Launch_Sm_4pt.dat",
-        "8 PSHELLs with different membrane and bending materials, kept only as fields: 13 % of the mass",
+        "ISat_Launch_Sm_4pt.dat:17902:1: PSHELL 1: PSHELL with a bending (MID2), transverse-shear (MID3)",
+        "honeycomb PSHELLs with 12I/T³ = 615…5794 and a core material for transverse shear (MID3); \
+         INP's *SHELL SECTION has one material and the plate's own bending stiffness",
     ),
     (
         "pynastran/iSat/iSat_launch.inc",
+        "iSat_launch.inc:",
         "as ISat_Launch_Sm_4pt.dat (7 such PSHELLs)",
     ),
     (
-        "pynastran/other/api3.bdf",
-        "CBENDs: INP has no curved beam, and a straight B31 puts their mass on the chord",
-    ),
-    (
         "pynastran/other/randvar2.bdf",
-        "CONM1 mass matrices, a CMASS2, a CONROD, CBENDs and PSHELLs kept as fields",
-    ),
-    (
-        "pynastran/sol_101_elements/static_solid_shell_bar.bdf",
-        "a tapered PBEAM (kept only as fields): 2.8 % of the mass",
-    ),
-    (
-        "pynastran/sol_101_elements/static_solid_shell_bar_global_radial_cd.bdf",
-        "as static_solid_shell_bar.bdf",
-    ),
-    (
-        "pynastran/support_structure/W1000BOstat.dat",
-        "a CONROD (the INP writer has no section for it): 0.38 % of the mass",
+        "randvar2.bdf:160:1: CONM1 2901: CONM1 mass matrices",
+        "CONM1 mass matrices, CMASS2s, PSHELLs with 12I/T³ = 120, shell corner thicknesses that vary, \
+         beam end offsets",
     ),
     (
         "pynastran/other/dbxdra2.bdf",
-        "a CONROD, PSHELLs kept as fields, beam end offsets and corner thicknesses",
+        "dbxdra2.bdf:193:1: PSHELL 3301",
+        "PSHELLs with MID2 ≠ MID1 or 12I/T³ ≠ 1, corner thicknesses, beam end offsets",
+    ),
+    (
+        "pynastran/Satellite_V02/BULK/CONM2/Satellite_V02_CONM2.blk",
+        "Satellite_V02_CONM2.blk:35:1: CONM2 1675 on grid 651: point masses on a grid that is not in the deck",
+        "a fragment: CONM2s on grids of other files",
     ),
 ];
 
+/// Fragments whose INP conversion is refused because their sections name materials in
+/// another file (an INP section must name a `*MATERIAL` of its deck for seaload's reader).
+const INP_FRAGMENT_MATERIALS: &str = "sections naming a material that is not in the deck";
+
 /// Every deck seaload reads converts BDF → BDF (large and small field) and BDF → INP,
-/// and the deck read back has the same node, element and point-mass counts, total mass
-/// and CG (1e-9 relative) — or, for INP, the conversion is refused for the reason listed
-/// in `INP_REFUSALS`. This is the check `seaload convert` makes before it writes a file.
+/// and the deck read back has the same node, element and point-mass counts (less what
+/// the INP writer added: CBEND arcs and tapered beams as several beams), total mass and
+/// CG (1e-9 relative; a fragment's mass is compared where both weigh) — or, for INP,
+/// the writer refuses, naming the card and where it is, for the reason listed in
+/// `INP_REFUSALS`. This is the check `seaload convert` makes before it writes a file.
 #[test]
 #[cfg_attr(
     not(shared_decks),
@@ -542,7 +545,7 @@ const INP_REFUSALS: &[(&str, &str)] = &[
 fn real_decks_convert_and_read_back_to_the_same_model() {
     use seaload::bdf::{FieldWidth, read_bdf_bytes, write_bdf};
     use seaload::deck::{
-        READ_BACK_TOLERANCE, READ_BACK_TOLERANCE_SMALL_FIELD, read_back_differences,
+        READ_BACK_TOLERANCE, READ_BACK_TOLERANCE_SMALL_FIELD, ReadBackCheck, read_back_differences,
     };
     use seaload::inp::{InpOptions, read_inp_bytes, write_inp_with};
 
@@ -552,7 +555,7 @@ fn real_decks_convert_and_read_back_to_the_same_model() {
     let symbols = symbols(&root);
     let mut failures = Vec::new();
     let mut converted = 0;
-    let mut weighed = 0;
+    let mut to_inp = Vec::new();
     let mut refused = Vec::new();
     for (rel, o) in files {
         if EXPECTED_ERRORS.iter().any(|e| e.0 == rel) {
@@ -577,19 +580,20 @@ fn real_decks_convert_and_read_back_to_the_same_model() {
             ..Default::default()
         };
         converted += 1;
-        if !partial {
-            weighed += 1;
-        }
         for (width, tol) in [
             (FieldWidth::Large, READ_BACK_TOLERANCE),
             (FieldWidth::Small, READ_BACK_TOLERANCE_SMALL_FIELD),
         ] {
             let mut buf = Vec::new();
             write_bdf(&model, &mut buf, width).unwrap();
+            let check = ReadBackCheck {
+                partial,
+                ..ReadBackCheck::new(tol)
+            };
             match read_bdf_bytes("converted.bdf", &buf, &back_opts) {
                 Ok(back) => {
-                    let (diffs, w) = read_back_differences(&model, &back, tol);
-                    if !diffs.is_empty() || (w.is_err() && !partial) {
+                    let (diffs, w) = read_back_differences(&model, &back, &check);
+                    if !diffs.is_empty() || w.is_err() {
                         failures.push(format!(
                             "{rel}: BDF → BDF ({width:?}) differs: {diffs:?} {w:?}"
                         ));
@@ -600,40 +604,78 @@ fn real_decks_convert_and_read_back_to_the_same_model() {
                 )),
             }
         }
-        if partial {
-            // a fragment's sections name materials outside it: INP cannot say that
-            continue;
-        }
         let mut buf = Vec::new();
         let report = write_inp_with(&model, &mut buf, InpOptions::default()).unwrap();
-        let expected = INP_REFUSALS.iter().find(|r| r.0 == rel);
-        let diffs = match read_inp_bytes("converted.inp", &buf, &back_opts) {
-            Ok(back) => read_back_differences(&model, &back, READ_BACK_TOLERANCE).0,
+        let check = ReadBackCheck {
+            partial,
+            added_nodes: report.added_nodes,
+            added_elements: report.added_elements,
+            ..ReadBackCheck::new(READ_BACK_TOLERANCE)
+        };
+        let back = read_inp_bytes("converted.inp", &buf, &back_opts);
+        let diffs = match &back {
+            Ok(back) => read_back_differences(&model, back, &check).0,
             Err(e) => vec![format!("does not read back: {e}")],
         };
-        match (diffs.is_empty(), expected) {
-            (true, None) => {}
+        let expected = INP_REFUSALS
+            .iter()
+            .find(|r| r.0 == rel)
+            .map(|r| (r.1, r.2))
+            .or_else(|| {
+                // a fragment whose sections name materials of another file
+                let outside = partial
+                    && report
+                        .refused
+                        .iter()
+                        .any(|r| r.contains(INP_FRAGMENT_MATERIALS));
+                outside.then_some((
+                    INP_FRAGMENT_MATERIALS,
+                    "a fragment naming materials of another file",
+                ))
+            });
+        match (report.refused.is_empty(), expected) {
+            (true, None) if diffs.is_empty() => to_inp.push(format!(
+                "{rel}{}",
+                if report.added_elements > 0 {
+                    format!(
+                        " ({} nodes and {} elements added)",
+                        report.added_nodes, report.added_elements
+                    )
+                } else {
+                    String::new()
+                }
+            )),
+            (true, None) => failures.push(format!(
+                "{rel}: BDF → INP differs and the writer refused nothing: {diffs:?}; not carried: {:?}",
+                report.lost
+            )),
             (true, Some(r)) => failures.push(format!(
-                "{rel}: BDF → INP reads back the same, but a refusal is listed ({})",
+                "{rel}: BDF → INP is not refused, but a refusal is listed ({})",
                 r.1
             )),
             (false, None) => failures.push(format!(
-                "{rel}: BDF → INP differs: {diffs:?}; not carried: {:?}",
-                report.lost
+                "{rel}: BDF → INP refused: {:?}",
+                report.refused
             )),
-            (false, Some(r)) => {
-                if report.lost.is_empty() {
+            (false, Some((needle, why))) => {
+                if !report.refused.iter().any(|r| r.contains(needle)) {
                     failures.push(format!(
-                        "{rel}: BDF → INP refused ({diffs:?}) but the writer lists nothing it could not carry"
+                        "{rel}: BDF → INP refused, but no refusal contains {needle:?}: {:?}",
+                        report.refused
                     ));
                 }
-                refused.push(format!("{rel}: INP refused as expected ({})", r.1));
+                refused.push(format!("{rel}: INP refused as expected ({why})"));
             }
         }
     }
     eprintln!("{}", refused.join("\n"));
     eprintln!(
-        "{converted} decks converted BDF → BDF and read back, {weighed} of them (the others are fragments) also BDF → INP"
+        "converted to INP and read back the same:\n  {}",
+        to_inp.join("\n  ")
+    );
+    eprintln!(
+        "{converted} decks converted BDF → BDF and read back, {} of them BDF → INP too",
+        to_inp.len()
     );
     assert!(
         failures.is_empty(),
@@ -698,4 +740,54 @@ fn api3_cbend_mass_by_hand() {
         props.cg_model
     );
     assert!(!model.unsupported.contains_key("CBEND"));
+}
+
+/// The real decks whose INP conversion needed CBEND arcs and CONRODs (api3.bdf: two
+/// quarter-circle CBENDs, one a pipe; W1000BOstat.dat: a CONROD), written for CalculiX:
+/// CalculiX's element mass (EMAS, point masses aside) is seaload's, to its seven printed
+/// digits for api3 (21.52105 kg) and to 4e-6 for W1000BOstat, whose warped quads
+/// CalculiX weighs by its expanded solids (formats/inp.md). Needs ../shared and
+/// CalculiX (`SEALOAD_CCX` or `ccx`; a missing one fails in CI).
+#[test]
+#[cfg_attr(
+    not(shared_decks),
+    ignore = "../shared/real-decks is not beside this checkout"
+)]
+fn real_decks_with_cbends_and_conrods_weigh_the_same_in_calculix() {
+    use seaload::inp::{InpOptions, write_inp_with};
+    use support::solvers::{Solver, ccx_mass_only, run_dir, solver_or_skip};
+    let Some(ccx) = solver_or_skip(
+        Solver::Ccx,
+        "real_decks_with_cbends_and_conrods_weigh_the_same_in_calculix",
+    ) else {
+        return;
+    };
+    let root = shared();
+    for (rel, tol) in [
+        ("pynastran/other/api3.bdf", 1e-6),
+        ("pynastran/support_structure/W1000BOstat.dat", 1e-5),
+    ] {
+        let model = read_bdf(&root.join(rel), &ReadOptions::default()).unwrap();
+        let masses = mass_model(&model).unwrap();
+        let points: f64 = ["CONM2", "CONM1", "CMASS2"]
+            .iter()
+            .filter_map(|k| masses.breakdown.get(k))
+            .sum();
+        let ours = masses.properties().total - points;
+        let name = rel.rsplit('/').next().unwrap().replace('.', "_");
+        let dir = run_dir(&format!("real_ccx_{name}"));
+        let inp = dir.join("deck.inp");
+        let mut buf = Vec::new();
+        let o = InpOptions {
+            nsm_as_density: true,
+            calculix: true,
+        };
+        let report = write_inp_with(&model, &mut buf, o).unwrap();
+        assert!(report.refused.is_empty(), "{rel}: {:?}", report.refused);
+        std::fs::write(&inp, &buf).unwrap();
+        let theirs = ccx_mass_only(&ccx, &inp, &dir).unwrap();
+        let rel_err = (theirs - ours).abs() / ours;
+        eprintln!("{rel}: CalculiX element mass {theirs:e}, seaload {ours:e} (rel. {rel_err:.1e})");
+        assert!(rel_err <= tol, "{rel}: CalculiX {theirs} vs seaload {ours}");
+    }
 }

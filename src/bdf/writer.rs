@@ -754,6 +754,28 @@ fn property_fields(
             c.real_or_blank(nsm / f.line_mass(), cw);
             "PBARL"
         }
+        Section::TaperedBeam { mid, stations } => {
+            // end A, its (blank) stress points, then each further station with SO = NO
+            let beam = |c: &mut CardOut, s: &crate::model::BeamStation| {
+                c.real(s.area / f.area(), cw)
+                    .real(s.i1 / l4, cw)
+                    .real(s.i2 / l4, cw)
+                    .real(s.i12 / l4, cw)
+                    .real(s.j / l4, cw)
+                    .real(s.nsm / f.line_mass(), cw);
+            };
+            c.int(*mid as i64);
+            beam(&mut c, &stations[0]);
+            c.next_line();
+            for _ in 0..8 {
+                c.blank();
+            }
+            for s in &stations[1..] {
+                c.text("NO").real(s.x_rel, cw);
+                beam(&mut c, s);
+            }
+            "PBEAM"
+        }
         Section::Rod { mid, area, j, nsm } => {
             c.int(*mid as i64)
                 .real(area / f.area(), cw)

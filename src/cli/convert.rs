@@ -7,7 +7,8 @@ use super::{Cli, CliError, DeckArgs, Exit, write_atomically};
 
 use seaload::bdf::{FieldWidth, ReadOptions, read_bdf_bytes, write_bdf};
 use seaload::deck::{
-    READ_BACK_TOLERANCE, READ_BACK_TOLERANCE_SMALL_FIELD, format_of, read_back_differences,
+    READ_BACK_TOLERANCE, READ_BACK_TOLERANCE_SMALL_FIELD, ReadBackCheck, format_of,
+    read_back_differences,
 };
 use seaload::inp::{InpOptions, read_inp_bytes, write_inp_with};
 use seaload::model::DeckFormat;
@@ -55,6 +56,15 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
         }
     }
     let mut lost: Vec<String> = Vec::new();
+    let mut refused: Vec<String> = Vec::new();
+    let mut check = ReadBackCheck {
+        partial: args.deck.partial,
+        ..ReadBackCheck::new(if format == DeckFormat::Bdf && args.small_field {
+            READ_BACK_TOLERANCE_SMALL_FIELD
+        } else {
+            READ_BACK_TOLERANCE
+        })
+    };
     // the deck is written into memory, read back and compared with the model before it
     // goes to disk (atomically): a conversion that would not read back to the same model
     // leaves no file
@@ -65,7 +75,11 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
                 nsm_as_density: args.nsm_as_density,
                 calculix: args.calculix,
             };
-            lost = write_inp_with(&model, &mut bytes, opts)?.lost;
+            let report = write_inp_with(&model, &mut bytes, opts)?;
+            lost = report.lost;
+            refused = report.refused;
+            check.added_nodes = report.added_nodes;
+            check.added_elements = report.added_elements;
         }
         DeckFormat::Bdf => {
             let width = if args.small_field {
@@ -99,7 +113,7 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
             }
         }
     }
-    verify_read_back(args, &model, format, &bytes, &lost)?;
+    verify_read_back(args, &model, format, &bytes, &lost, &refused, &check)?;
     write_atomically(&args.out, |w| w.write_all(&bytes))?;
     if !cli.quiet {
         let mut err = std::io::stderr().lock();
@@ -125,15 +139,18 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
 }
 
 /// Reads the written deck back (from memory, with the input's units) and compares it
-/// with the model converted: counts, mass and CG ([`read_back_differences`]). A
-/// difference, or a deck that does not read, is a failed check (exit 1) naming what
-/// differs and what the output format could not carry.
+/// with the model converted: counts, mass and CG ([`read_back_differences`]). What the
+/// writer could not say without changing the model (`refused`), a difference, or a
+/// deck that does not read, is a failed check (exit 1) naming the cards, what differs
+/// and what the output format could not carry.
 fn verify_read_back(
     args: &ConvertArgs,
     model: &seaload::model::Model,
     format: DeckFormat,
     bytes: &[u8],
     lost: &[String],
+    refused: &[String],
+    check: &ReadBackCheck,
 ) -> Result<(), CliError> {
     let units: seaload::units::UnitSystem = args
         .deck
@@ -151,49 +168,68 @@ fn verify_read_back(
         DeckFormat::Bdf => read_bdf_bytes(&name, bytes, &opts),
     };
     let listed = || {
-        if lost.is_empty() {
-            String::new()
-        } else {
-            format!(
-                "\nwhat the output format cannot carry:\n  {}",
-                lost.join("\n  ")
-            )
-        }
-    };
-    let back = match back {
-        Ok(m) => m,
-        Err(e) => {
-            return Err(CliError::new(
-                format!(
-                    "error: {}: the converted deck does not read back, so it was not written:\n{}{}",
-                    args.out.display(),
-                    super::render_read_error(&e),
-                    listed()
-                ),
-                Exit::CheckFailed,
+        let mut s = String::new();
+        if !refused.is_empty() {
+            s.push_str(&format!(
+                "\nwhat the output format cannot say without changing the model:\n  {}",
+                refused.join("\n  ")
             ));
         }
+        if !lost.is_empty() {
+            s.push_str(&format!(
+                "\nwhat it leaves out as well:\n  {}",
+                lost.join("\n  ")
+            ));
+        }
+        s
     };
-    let tolerance = if format == DeckFormat::Bdf && args.small_field {
-        READ_BACK_TOLERANCE_SMALL_FIELD
-    } else {
-        READ_BACK_TOLERANCE
+    let (diffs, weighed) = match &back {
+        Ok(m) => read_back_differences(model, m, check),
+        Err(_) => (Vec::new(), Ok(())),
     };
-    let (diffs, weighed) = read_back_differences(model, &back, tolerance);
+    if !refused.is_empty() {
+        let differs = match &back {
+            Err(_) => "; it does not read back either".to_string(),
+            Ok(_) if !diffs.is_empty() => format!(
+                "; read back, it differs (tolerance {:e}):\n  {}",
+                check.tolerance,
+                diffs.join("\n  ")
+            ),
+            Ok(_) => String::new(),
+        };
+        return Err(CliError::new(
+            format!(
+                "error: {}: the converted deck would not hold the same model, so it was not written{differs}{}",
+                args.out.display(),
+                listed()
+            ),
+            Exit::CheckFailed,
+        ));
+    }
+    if let Err(e) = &back {
+        return Err(CliError::new(
+            format!(
+                "error: {}: the converted deck does not read back, so it was not written:\n{}{}",
+                args.out.display(),
+                super::render_read_error(e),
+                listed()
+            ),
+            Exit::CheckFailed,
+        ));
+    }
     if !diffs.is_empty() {
         return Err(CliError::new(
             format!(
-                "error: {}: the converted deck does not read back to the same model (tolerance {tolerance:e}), so it was not written:\n  {}{}",
+                "error: {}: the converted deck does not read back to the same model (tolerance {:e}), so it was not written:\n  {}{}",
                 args.out.display(),
+                check.tolerance,
                 diffs.join("\n  "),
                 listed()
             ),
             Exit::CheckFailed,
         ));
     }
-    if let Err(e) = weighed
-        && !args.deck.partial
-    {
+    if let Err(e) = weighed {
         return Err(CliError::input(format!(
             "error: {}: the model cannot be weighed ({e}), so its conversion cannot be checked",
             args.deck.model.display()

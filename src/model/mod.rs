@@ -16,7 +16,7 @@ use std::collections::{BTreeMap, HashMap};
 use nalgebra::Point3;
 
 pub use coord::{CoordDef, CoordKind, CoordSystem, Frame};
-pub use section::{Section, SectionPly};
+pub use section::{BeamStation, Section, SectionPly};
 
 use crate::source::{SourceMap, Span};
 use crate::units::{SiFactors, UnitSystem};

@@ -82,6 +82,14 @@ pub enum Section {
         /// Non-structural mass per length (kg/m).
         nsm: f64,
     },
+    /// Beam whose constants vary along it, linear between stations (PBEAM with
+    /// stations that differ from end A).
+    TaperedBeam {
+        /// Material.
+        mid: Id,
+        /// Stations sorted by `x_rel`, end A first (at 0); at least two.
+        stations: Vec<BeamStation>,
+    },
     /// Axial rod (PROD, a truss `*SOLID SECTION`).
     Rod {
         /// Material.
@@ -101,6 +109,25 @@ pub enum Section {
     /// Something seaload keeps only as the fields it was read from (tapered beams,
     /// PSHELL with several materials, ...): it cannot be written in another format.
     Other,
+}
+
+/// The constants of a beam at one station along it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BeamStation {
+    /// Position as a fraction of the length from end A.
+    pub x_rel: f64,
+    /// Area (m²).
+    pub area: f64,
+    /// Second moment I1 (m⁴).
+    pub i1: f64,
+    /// Second moment I2 (m⁴).
+    pub i2: f64,
+    /// Product I12 (m⁴).
+    pub i12: f64,
+    /// Torsion constant (m⁴).
+    pub j: f64,
+    /// Non-structural mass per length (kg/m).
+    pub nsm: f64,
 }
 
 impl Section {
@@ -140,6 +167,15 @@ impl Section {
                 dims.iter_mut().for_each(|d| *d *= l);
                 *nsm *= f.line_mass();
             }
+            Section::TaperedBeam { stations, .. } => {
+                for s in stations {
+                    s.area *= f.area();
+                    for v in [&mut s.i1, &mut s.i2, &mut s.i12, &mut s.j] {
+                        *v *= l4;
+                    }
+                    s.nsm *= f.line_mass();
+                }
+            }
             Section::Rod { area, j, nsm, .. } => {
                 *area *= f.area();
                 *j *= l4;
@@ -157,6 +193,7 @@ impl Section {
             | Section::BeamGeneral { mid, .. }
             | Section::BeamShape { mid, .. }
             | Section::Rod { mid, .. }
+            | Section::TaperedBeam { mid, .. }
             | Section::Solid { mid } => vec![*mid],
             Section::Composite { plies, .. } => plies.iter().map(|p| p.mid).collect(),
             Section::Other => Vec::new(),
@@ -230,6 +267,17 @@ impl Section {
                     .ok_or_else(|| format!("no area formula for beam section {shape}"))?;
                 line(*mid, area, *nsm)
             }
+            Section::TaperedBeam { mid, stations } => PropertyMass::Line {
+                mid: *mid,
+                stations: stations
+                    .iter()
+                    .map(|s| Station {
+                        x_rel: s.x_rel,
+                        area: s.area,
+                        nsm: s.nsm,
+                    })
+                    .collect(),
+            },
             Section::Solid { mid } => PropertyMass::Solid { mid: *mid },
             Section::Other => PropertyMass::None,
         })

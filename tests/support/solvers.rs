@@ -716,6 +716,50 @@ pub fn ccx_element_mass(workdir: &Path) -> Result<f64, String> {
     Err(format!("{}/job.dat has no {header:?}", workdir.display()))
 }
 
+/// CalculiX's mass of the elements of `inp` (MASS elements aside), without a static
+/// solution: the model data, an element set of its elements and a one-mode `*FREQUENCY`
+/// step that prints `EMAS`, for models that no 3-2-1 support holds (several parts) or
+/// that have their own `*TRANSFORM`s. Kilograms in the deck's units, to CalculiX's seven
+/// printed digits.
+pub fn ccx_mass_only(exe: &Path, inp: &Path, workdir: &Path) -> Result<f64, String> {
+    let model = scan_inp_model(inp, false)?;
+    let mut job = String::from("** seaload solver harness: element mass\n");
+    for line in &model.lines {
+        job.push_str(line);
+        job.push('\n');
+    }
+    let _ = writeln!(job, "*ELSET, ELSET={CCX_GRAVITY}");
+    for chunk in model.element_ids.chunks(16) {
+        let ids: Vec<String> = chunk.iter().map(u32::to_string).collect();
+        let _ = writeln!(job, "{}", ids.join(", "));
+    }
+    let _ = writeln!(
+        job,
+        "*STEP\n*FREQUENCY\n1\n*EL PRINT, ELSET={CCX_GRAVITY}, TOTALS=ONLY\nEMAS\n*END STEP"
+    );
+    std::fs::write(workdir.join("job.inp"), &job)
+        .map_err(|e| format!("{}: {e}", workdir.display()))?;
+    let out = Command::new(exe)
+        .args(["-i", "job"])
+        .current_dir(workdir)
+        .output()
+        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+    let log = String::from_utf8_lossy(&[out.stdout.as_slice(), out.stderr.as_slice()].concat())
+        .into_owned();
+    let _ = std::fs::write(workdir.join("ccx.log"), &log);
+    let errors: Vec<&str> = log.lines().filter(|l| l.contains("*ERROR")).collect();
+    if !out.status.success() || !errors.is_empty() {
+        return Err(format!(
+            "CalculiX on {} (job in {}): exit status {:?}\n{}",
+            inp.display(),
+            workdir.display(),
+            out.status.code(),
+            errors.join("\n")
+        ));
+    }
+    ccx_element_mass(workdir)
+}
+
 /// The `total force` line of `*NODE PRINT, TOTALS=YES` for node set `set` in a job.dat.
 fn parse_ccx_totals(dat: &str, set: &str) -> Result<[f64; 3], String> {
     let header = format!("total force (fx,fy,fz) for set {set} and time");
@@ -798,6 +842,12 @@ pub fn inp_nodes(path: &Path) -> Result<Vec<(u32, [f64; 3])>, String> {
 /// Scans the model data of an INP deck: the keyword lines and the data of `*NODE`,
 /// `*ELEMENT` and `*ELASTIC`. Refuses `*BOUNDARY` and `*TRANSFORM` in the model data.
 pub fn read_inp_model(path: &Path) -> Result<InpModel, String> {
+    scan_inp_model(path, true)
+}
+
+/// As [`read_inp_model`], with the model's own `*BOUNDARY` and `*TRANSFORM` allowed
+/// (`strict` false): for runs that do not sum reactions.
+fn scan_inp_model(path: &Path, strict: bool) -> Result<InpModel, String> {
     let mut model = InpModel::default();
     let mut lines = Vec::new();
     inp_lines(path, 0, &mut lines)?;
@@ -826,7 +876,7 @@ pub fn read_inp_model(path: &Path) -> Result<InpModel, String> {
             if keyword == "STEP" {
                 break;
             }
-            if keyword == "BOUNDARY" || keyword == "TRANSFORM" {
+            if strict && (keyword == "BOUNDARY" || keyword == "TRANSFORM") {
                 return Err(format!(
                     "{}:{number}: the model has its own *{keyword}, which the harness cannot account for",
                     file.display()

@@ -4,7 +4,7 @@
 
 use crate::bdf::card::{Card, FieldResult};
 use crate::model::section::section_area;
-use crate::model::{Id, Model, Property, PropertyMass, Section, SectionPly, Station};
+use crate::model::{BeamStation, Id, Model, Property, PropertyMass, Section, SectionPly, Station};
 use crate::source::Span;
 
 #[allow(clippy::too_many_arguments)]
@@ -261,18 +261,30 @@ pub fn pbar(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
 /// A a real), or the pipe form `PBEND PID MID FSI RM T P RB THETAB / _ _ NSM RC ZC`
 /// (FSI an integer 1–6, NSM field 11), whose area is that of the pipe wall,
 /// 2π·RM·T (exact for an annulus of mean radius RM). Mass per length ρA + NSM along the
-/// arc; RB and THETAB go to [`Model::bend_arcs`] for the arc of the CBENDs.
+/// arc; RB and THETAB go to [`Model::bend_arcs`] for the arc of the CBENDs. Its
+/// section, for writing in another format, is a general beam (A, I1, I2, J) or, for the
+/// pipe form, a TUBE of the same wall.
 pub fn pbend(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     use crate::bdf::number::Number;
     let pid = c.id(1, "PID")?;
     let mid = c.id(2, "MID")?;
-    let (area, nsm) = match c.number(3, "A/FSI")? {
+    let (area, nsm, section) = match c.number(3, "A/FSI")? {
         Some(Number::Real(_)) => {
             let area = c.real(3, "A")?;
-            for (i, name) in [(4, "I1"), (5, "I2"), (6, "J")] {
-                c.real_opt(i, name)?;
-            }
-            (area, c.real_or(19, "NSM", 0.0)?)
+            let i1 = c.real_or(4, "I1", 0.0)?;
+            let i2 = c.real_or(5, "I2", 0.0)?;
+            let j = c.real_or(6, "J", 0.0)?;
+            let nsm = c.real_or(19, "NSM", 0.0)?;
+            let section = Section::BeamGeneral {
+                mid,
+                area,
+                i1,
+                i2,
+                i12: 0.0,
+                j,
+                nsm,
+            };
+            (area, nsm, section)
         }
         Some(Number::Int(fsi)) => {
             if !(1..=6).contains(&fsi) {
@@ -280,10 +292,16 @@ pub fn pbend(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
             }
             let rm = c.real(4, "RM")?;
             let t = c.real(5, "T")?;
-            (
-                2.0 * std::f64::consts::PI * rm * t,
-                c.real_or(11, "NSM", 0.0)?,
-            )
+            let nsm = c.real_or(11, "NSM", 0.0)?;
+            // the wall as a TUBE of outer radius RM + T/2 and inner RM − T/2, whose area
+            // π((RM + T/2)² − (RM − T/2)²) is the pipe's 2π·RM·T
+            let section = Section::BeamShape {
+                mid,
+                shape: "TUBE".into(),
+                dims: vec![rm + 0.5 * t, rm - 0.5 * t],
+                nsm,
+            };
+            (2.0 * std::f64::consts::PI * rm * t, nsm, section)
         }
         None => {
             return Err(c.error(
@@ -317,7 +335,7 @@ pub fn pbend(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
         "PBEND",
         uniform(mid, area, nsm),
         vec![mid],
-        Section::Other,
+        section,
         span,
     )
 }
@@ -498,11 +516,16 @@ pub fn pbeam(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     let j = c.real_or(7, "J(A)", 0.0)?;
     let nsm = c.real_or(8, "NSM(A)", 0.0)?;
     let mut uniform_section = true;
-    let mut stations = vec![Station {
+    let end_a = BeamStation {
         x_rel: 0.0,
         area: a,
+        i1,
+        i2,
+        i12,
+        j,
         nsm,
-    }];
+    };
+    let mut constants = vec![end_a];
     let is_so = |i: usize| {
         matches!(
             c.text(i).to_ascii_uppercase().as_slice(),
@@ -517,25 +540,31 @@ pub fn pbeam(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
     while i < c.len() && is_so(i) {
         let so = c.text(i).to_ascii_uppercase();
         let x = c.real_or(i + 1, "X/XB", 1.0)?;
-        let ai = c.real_or(i + 2, "A", a)?;
-        let nsm_i = c.real_or(i + 7, "NSM", nsm)?;
-        uniform_section &= ai == a
-            && nsm_i == nsm
-            && c.real_or(i + 3, "I1", i1)? == i1
-            && c.real_or(i + 4, "I2", i2)? == i2
-            && c.real_or(i + 5, "I12", i12)? == i12
-            && c.real_or(i + 6, "J", j)? == j;
-        stations.push(Station {
+        let here = BeamStation {
             x_rel: x,
-            area: ai,
-            nsm: nsm_i,
-        });
+            area: c.real_or(i + 2, "A", a)?,
+            i1: c.real_or(i + 3, "I1", i1)?,
+            i2: c.real_or(i + 4, "I2", i2)?,
+            i12: c.real_or(i + 5, "I12", i12)?,
+            j: c.real_or(i + 6, "J", j)?,
+            nsm: c.real_or(i + 7, "NSM", nsm)?,
+        };
+        uniform_section &= BeamStation { x_rel: 0.0, ..here } == end_a;
+        constants.push(here);
         i += 8;
         if so == b"YES" {
             i += 8;
         }
     }
-    stations.sort_by(|a, b| a.x_rel.total_cmp(&b.x_rel));
+    constants.sort_by(|a, b| a.x_rel.total_cmp(&b.x_rel));
+    let stations = constants
+        .iter()
+        .map(|s| Station {
+            x_rel: s.x_rel,
+            area: s.area,
+            nsm: s.nsm,
+        })
+        .collect();
     let section = if uniform_section {
         Section::BeamGeneral {
             mid,
@@ -547,7 +576,10 @@ pub fn pbeam(c: &Card, span: Span, m: &mut Model) -> FieldResult<()> {
             nsm,
         }
     } else {
-        Section::Other
+        Section::TaperedBeam {
+            mid,
+            stations: constants,
+        }
     };
     push(
         m,
