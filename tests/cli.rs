@@ -717,6 +717,114 @@ ENDDATA\n";
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// `convert` does not drop mass it cannot read: a deck with a CTUBE of a dense material
+/// and a CMASS1 converts to neither format (exit 1, no file, the cards named) unless
+/// `--allow-unread-mass` is given. Before, BDF → BDF dropped both and exited 0, and
+/// `info` on the output then reported a mass short of theirs without a word.
+#[test]
+fn convert_refuses_to_drop_unread_mass_unless_allowed() {
+    let dir = std::env::temp_dir().join(format!("seaload-cli-conv-unread-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let barge = std::fs::read_to_string(root().join("fixtures/barge.bdf")).unwrap();
+    let extra = "CTUBE   990001  990001  1       2\n\
+PTUBE   990001  990001  .1      .01\n\
+MAT1    990001  2.1+11          .3      7850.\n\
+CMASS1  990002  990002  1       3\n\
+PMASS   990002  1000.\n\
+ENDDATA\n";
+    let path = dir.join("barge-tube.bdf");
+    std::fs::write(&path, barge.replace("ENDDATA\n", extra)).unwrap();
+    for out_name in ["out.bdf", "out.inp"] {
+        let target = dir.join(out_name);
+        let out = seaload()
+            .arg("convert")
+            .arg(&path)
+            .arg(&target)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{out_name}: {err}");
+        assert!(
+            err.contains("barge-tube.bdf")
+                && err.contains("1 × CTUBE")
+                && err.contains("1 × CMASS1")
+                && err.contains("--allow-unread-mass"),
+            "{err}"
+        );
+        assert!(!target.exists(), "{out_name} was written");
+        let out = seaload()
+            .args(["convert", "--allow-unread-mass"])
+            .arg(&path)
+            .arg(&target)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{out_name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(target.exists());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// An INP element without a section converts to INP (it carries no mass either way) but
+/// not to a whole BDF, where an element must name a property: `convert` refuses (exit 1,
+/// no file) naming the element's line, and with `--partial` writes the fragment. Before,
+/// the BDF was refused by seaload's own reader ("element 1 names property 1, which does
+/// not exist", pointing into the output) — pyNastran's test_xform.inp has 700 such beams.
+#[test]
+fn inp_elements_without_a_section_convert_to_bdf_only_as_a_fragment() {
+    let dir = std::env::temp_dir().join(format!("seaload-cli-bare-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let inp = dir.join("bare.inp");
+    std::fs::write(
+        &inp,
+        "*NODE\n1, 0., 0., 0.\n2, 1., 0., 0.\n3, 1., 1., 0.\n\
+         *ELEMENT, TYPE=B31, ELSET=FRAME\n1, 1, 2\n2, 2, 3\n\
+         *ELEMENT, TYPE=MASS, ELSET=M\n3, 3\n*MASS, ELSET=M\n10.\n",
+    )
+    .unwrap();
+    let bdf = dir.join("bare.bdf");
+    let out = seaload()
+        .arg("convert")
+        .arg(&inp)
+        .arg(&bdf)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("bare.inp:6:1: CBAR 1: 2 elements have no section")
+            && err.contains("--partial"),
+        "{err}"
+    );
+    assert!(!bdf.exists());
+    let out = seaload()
+        .args(["convert", "--partial"])
+        .arg(&inp)
+        .arg(&bdf)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = seaload()
+        .arg("convert")
+        .arg(&inp)
+        .arg(dir.join("back.inp"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// Messages (issue 24 item 15): a binary deck's escape sequences are not echoed raw, a
 /// huge one-line deck is not echoed whole, a FORCE on a missing grid and a *CLOAD on a
 /// missing node are reported at their own lines, and a single plate is said to enclose

@@ -12,6 +12,7 @@ use seaload::deck::{
 };
 use seaload::inp::{InpOptions, read_inp_bytes, write_inp_with};
 use seaload::model::DeckFormat;
+use seaload::model::mass::check_unread_mass;
 
 /// Arguments of `convert`.
 #[derive(Debug, clap::Args)]
@@ -34,6 +35,11 @@ pub struct ConvertArgs {
     /// then keep fewer digits.
     #[arg(long)]
     small_field: bool,
+    /// Convert even though cards that carry mass are not read (and so not written):
+    /// the output then weighs less than the input. Without it the conversion is refused
+    /// (exit 1) and names them.
+    #[arg(long)]
+    allow_unread_mass: bool,
 }
 
 /// Runs `convert`.
@@ -54,6 +60,17 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
                 args.out.display()
             )));
         }
+    }
+    // mass that seaload does not read is not written either
+    if let Err(e) = check_unread_mass(&model, args.allow_unread_mass) {
+        return Err(CliError::new(
+            format!(
+                "error: {}: {e}; the converted deck would not have them either, so it was not \
+                 written; --allow-unread-mass converts without them",
+                args.deck.model.display()
+            ),
+            Exit::CheckFailed,
+        ));
     }
     let mut lost: Vec<String> = Vec::new();
     let mut refused: Vec<String> = Vec::new();
@@ -88,15 +105,38 @@ pub fn run(args: &ConvertArgs, cli: &Cli) -> Result<Exit, CliError> {
                 FieldWidth::Large
             };
             write_bdf(&model, &mut bytes, width)?;
-            let bare: usize = model
+            // elements without a section (from an INP deck) name a property that the
+            // BDF does not define: a fragment's business, not a whole deck's
+            let written = |pid: u32| {
+                model.foreign_cards.iter().any(|(_, raw)| {
+                    raw.first().and_then(|f| f.trim().parse::<u32>().ok()) == Some(pid)
+                })
+            };
+            let bare: Vec<&seaload::model::Element> = model
                 .elements
                 .iter()
-                .filter(|e| model.foreign.contains_key(&e.pid) && model.property(e.pid).is_none())
-                .count();
-            if bare > 0 {
-                lost.push(format!(
-                    "{bare} × elements without a section (written naming a property that is not in the deck)"
-                ));
+                .filter(|e| {
+                    model.foreign.contains_key(&e.pid)
+                        && model.property(e.pid).is_none()
+                        && !written(e.pid)
+                })
+                .collect();
+            if let Some(first) = bare.first() {
+                let (card, id, n, pid) = (first.card.name(), first.id, bare.len(), first.pid);
+                if args.deck.partial {
+                    lost.push(format!(
+                        "{n} × elements without a section (the first {card} {id}), written \
+                         naming property {pid}, which the fragment does not define"
+                    ));
+                } else {
+                    refused.push(format!(
+                        "{}: {card} {id}: {n} elements have no section, and a Nastran element \
+                         must name a property (the BDF would name property {pid}, which it \
+                         does not define); give them a section, or convert with --partial to \
+                         write a fragment",
+                        model.sources.location(first.span)
+                    ));
+                }
             }
             let sets = model.sets.len();
             if sets > 0 {
