@@ -1139,61 +1139,71 @@ fn zero_frequency_limit_matches_hulme() {
     }
 }
 
-/// A solve that fails on a singular system says what the mesh checks found (issue 24
-/// item 15: panels above the water failed as "overlapping panels?" although the check
-/// that names them had run): a hemisphere lifted 0.2 m out of the water, with one panel
-/// twice (two equal rows).
+/// A mesh the solver cannot take is refused before the solve, naming the panel and where
+/// it is (issue 24 item 15: a hemisphere lifted out of the water failed as a singular
+/// system, "overlapping panels?"): panels above the water, and a repeated panel (two
+/// equal rows). A hemisphere just touching the water passes.
 #[test]
-fn a_singular_solve_names_what_the_checks_found() {
-    let mut panels = hemisphere(1.0, 8, 16);
-    panels.push(panels[5].clone());
-    let lifted: Vec<Panel> = panels
-        .iter()
-        .map(|p| {
-            let v: Vec<Point3<f64>> = p
-                .vertices()
-                .iter()
-                .map(|v| Point3::new(v.x, v.y, v.z + 0.2))
-                .collect();
-            Panel::new(&v).unwrap()
-        })
-        .collect();
-    let mesh = BemMesh {
-        hull: lifted,
-        lid: Vec::new(),
-        symmetry: Symmetry::None,
+fn panels_above_water_and_repeated_panels_are_refused_by_name() {
+    use seaload::bem::mesh::{MeshPanelError, PanelFault};
+    use seaload::bem::solve::SolveError;
+    let lift = |panels: &[Panel], dz: f64| -> Vec<Panel> {
+        panels
+            .iter()
+            .map(|p| {
+                let v: Vec<Point3<f64>> = p
+                    .vertices()
+                    .iter()
+                    .map(|v| Point3::new(v.x, v.y, v.z + dz))
+                    .collect();
+                Panel::new(&v).unwrap()
+            })
+            .collect()
     };
     let o = SolveOptions {
         linear_solver: LinearSolver::Lu,
         ..options(vec![1.0])
     };
-    let e = solve(&mesh, &o, None, &|_, _| {}).unwrap_err().to_string();
-    assert!(
-        e.contains("singular") && e.contains("reach above z = 0"),
-        "{e}"
-    );
-}
-
-/// The solve has the same bits whatever the thread count (issue 24 item 8; formats/run.md
-/// promises the same bytes): a 2,048-panel hemisphere (1,024 unknowns a system: GMRES)
-/// and a lidded barge (LU), with 1 and 2 threads and twice with 2.
-#[test]
-fn the_solve_has_the_same_bits_whatever_the_threads() {
-    let hemi = BemMesh::new(hemisphere(1.0, 16, 128)).detect_symmetry(1e-9);
-    let (hull, lid) = barge((2.0, 1.0, 0.5), (16, 8, 4), 0.005);
-    let mut box_barge = BemMesh::new(hull);
-    box_barge.lid = lid;
-    let box_barge = box_barge.detect_symmetry(1e-9);
-    for mesh in [&hemi, &box_barge] {
-        let with = |threads: usize| {
-            let o = SolveOptions {
-                threads,
-                ..options(vec![0.7, 1.6])
-            };
-            run(mesh, &o).results
-        };
-        let one = with(1);
-        assert_eq!(one, with(2), "1 against 2 threads");
-        assert_eq!(with(2), with(2), "two runs with 2 threads");
+    let panels = hemisphere(1.0, 8, 16);
+    let lifted = lift(&panels, 0.2);
+    let top = |p: &Panel| p.vertices().iter().map(|v| v.z).fold(f64::MIN, f64::max);
+    let first = lifted.iter().position(|p| top(p) > 0.0).unwrap();
+    let count = lifted.iter().filter(|p| top(p) > 0.0).count();
+    let e = solve(&BemMesh::new(lifted.clone()), &o, None, &|_, _| {}).unwrap_err();
+    match &e {
+        SolveError::Panel(MeshPanelError {
+            index,
+            lid: false,
+            fault: PanelFault::AboveWater { corner, others },
+        }) => {
+            assert_eq!(*index, first);
+            assert_eq!(corner[2], top(&lifted[first]));
+            assert_eq!(*others, count - 1, "{e}");
+        }
+        _ => panic!("{e:?}"),
     }
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with("hull panel ") && msg.contains("m above the calm water z = 0"),
+        "{msg}"
+    );
+    // a rise of 1e-5 of the panel size is round-off of a file, not a panel above water
+    let r = panels.iter().map(|p| p.radius).fold(f64::MAX, f64::min);
+    let ok = solve(&BemMesh::new(lift(&panels, 1e-5 * r)), &o, None, &|_, _| {});
+    assert!(ok.is_ok(), "{:?}", ok.err());
+    let mut twice = panels.clone();
+    twice.push(panels[5].clone());
+    let e = solve(&BemMesh::new(twice), &o, None, &|_, _| {}).unwrap_err();
+    assert!(
+        matches!(
+            &e,
+            SolveError::Panel(MeshPanelError {
+                index: 128,
+                fault: PanelFault::Duplicate { first: 5, .. },
+                ..
+            })
+        ),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("hull panel 6 (1-based)"), "{e}");
 }

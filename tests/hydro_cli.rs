@@ -296,6 +296,67 @@ fn finite_depth_goes_into_the_results() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A mesh file with a panel above the water is refused before the solve (exit 2, bad
+/// input), naming the panel and where its corner is, not as a singular system (issue 24
+/// item 15); the fixtures' own meshes, written and read back, pass.
+#[test]
+fn a_mesh_file_with_a_panel_above_water_is_refused_by_name() {
+    let dir = temp_dir("above");
+    let gdf = dir.join("h.gdf");
+    hemisphere_gdf(&gdf, 3, 8);
+    // the last panel is in the top ring: its two corners on z = 0 go up to z = 0.25
+    let text = std::fs::read_to_string(&gdf).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let n = lines.len();
+    for line in &mut lines[n - 4..] {
+        let v: Vec<f64> = line
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect();
+        if v[2].abs() < 1e-12 {
+            *line = format!("{} {} 0.25", v[0], v[1]);
+        }
+    }
+    let lifted = dir.join("lifted.gdf");
+    std::fs::write(&lifted, lines.join("\n") + "\n").unwrap();
+    let l = lifted.to_str().unwrap();
+    let out = run(&["hydro", "--mesh", l, "--omega", "1"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(&format!(
+            "error: {l}: hull panel 24 (1-based): its corner at ("
+        )) && err.contains("2.500e-1 m above the calm water z = 0")
+            && !err.contains("singular"),
+        "{err}"
+    );
+    // seaload's own meshes: coarse, trimmed, through a file
+    for name in ["wigley", "frigate"] {
+        let own = dir.join(format!("{name}.gdf"));
+        let o = own.to_str().unwrap();
+        let out = run(&[
+            "--quiet",
+            "mesh",
+            &format!("fixtures/{name}.bdf"),
+            "-o",
+            o,
+            "--panels",
+            "150",
+            "--max-volume-error",
+            "inf",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        ok_json(&run(&[
+            "--quiet", "hydro", "--mesh", o, "--omega", "1", "--json",
+        ]));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn bad_flags_exit_2_naming_flag_and_value() {
     let dir = temp_dir("flags");

@@ -1252,3 +1252,60 @@ fn too_many_sections_are_refused_before_allocating() {
     );
     assert!(build_mesh(&tri, &level(&f), &with(seaload::hydromesh::MAX_SECTIONS)).is_ok());
 }
+
+/// The mesher's own panels lie at or below the calm water within round-off as the solver
+/// takes them (issue 24 item 15), for the fixtures at their balanced (trimmed) position,
+/// coarse and at the default 2000 panels. The mesh's vertices were always on or below
+/// z = 0; what rose above it was the flattening of warped waterline quadrilaterals onto
+/// their mean plane (the frigate's coarse stern up to 3.4 cm), which now keeps their
+/// waterline edge.
+#[test]
+fn own_meshes_stay_below_the_water_as_solved() {
+    use seaload::bem::mesh::{BemMesh, mesh_defects};
+    use seaload::bem::panel::Panel;
+    use seaload::hull::HullOptions;
+    use seaload::pipeline::ShipModel;
+    use seaload::units::UnitSystem;
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut mean_plane_lift: f64 = 0.0;
+    for name in ["barge", "wigley", "frigate"] {
+        let path = root.join(format!("fixtures/{name}.bdf"));
+        let ship = ShipModel::read(
+            &path,
+            UnitSystem::M_KG_S,
+            &Default::default(),
+            &HullOptions::default(),
+        )
+        .unwrap();
+        let bal = ship.balance(1025.0, 9.81).unwrap();
+        for n in [100, 300, 2000] {
+            let built = build_mesh(&ship.surface, &bal.position, &panels(n)).unwrap();
+            let m = &built.mesh;
+            let top = m
+                .vertices_earth
+                .iter()
+                .map(|v| v.z)
+                .fold(f64::MIN, f64::max);
+            assert!(top <= 0.0, "{name} {n}: a vertex at z = {top}");
+            let cg = ship.cg_earth(&bal, m.symmetric_y);
+            let bem = BemMesh::from_hydro_mesh(m, true, true, &cg).unwrap();
+            mesh_defects(&bem).unwrap();
+            for (i, p) in bem.hull.iter().enumerate() {
+                let z = p.vertices().iter().map(|v| v.z).fold(f64::MIN, f64::max);
+                assert!(
+                    z <= 1e-12 * p.radius,
+                    "{name} {n} panels: panel {} reaches z = {z:e} m (radius {})",
+                    i + 1,
+                    p.radius
+                );
+            }
+            for q in &m.panels {
+                let p = Panel::new(&m.corners(q)).unwrap();
+                let z = p.vertices().iter().map(|v| v.z).fold(f64::MIN, f64::max);
+                mean_plane_lift = mean_plane_lift.max(z);
+            }
+        }
+    }
+    // what the mean plane made of them
+    assert!(mean_plane_lift > 0.03, "{mean_plane_lift}");
+}

@@ -1,5 +1,6 @@
 //! Physics and mesh checks made before a solve, returned as warnings (the library never
-//! prints; the caller shows them).
+//! prints; the caller shows them). What the solver cannot take at all (panels above the
+//! water, repeated panels) is refused instead: [`crate::bem::mesh::mesh_defects`].
 
 use std::collections::HashMap;
 use std::fmt;
@@ -20,13 +21,6 @@ pub enum Warning {
         eighth_wavelength: f64,
         /// The highest frequency (rad/s).
         omega: f64,
-    },
-    /// Hull panels with a vertex above the calm water z = 0.
-    PanelsAboveWater {
-        /// How many panels.
-        count: usize,
-        /// Highest vertex z (m).
-        max_z: f64,
     },
     /// The volume enclosed by the hull and the waterplane, `V = Σ z n_z A`, is not
     /// positive: normals point into the body.
@@ -54,7 +48,6 @@ impl Warning {
     pub fn kind(&self) -> &'static str {
         match self {
             Warning::PanelsTooLarge { .. } => "panels_too_large",
-            Warning::PanelsAboveWater { .. } => "panels_above_water",
             Warning::NonPositiveVolume { .. } => "non_positive_volume",
             Warning::InconsistentNormals { .. } => "inconsistent_normals",
             Warning::NotEnoughMemory { .. } => "not_enough_memory",
@@ -73,12 +66,6 @@ impl fmt::Display for Warning {
                 f,
                 "largest panel radius {max_radius:.3} m exceeds wavelength/8 = {eighth_wavelength:.3} m at omega = {omega} rad/s"
             ),
-            Warning::PanelsAboveWater { count, max_z } => {
-                write!(
-                    f,
-                    "{count} hull panels reach above z = 0 (max z = {max_z:.3e} m)"
-                )
-            }
             Warning::NonPositiveVolume { volume } => write!(
                 f,
                 "the hull encloses a volume of {volume:.3e} m^3: normals should point out of the body"
@@ -125,23 +112,6 @@ pub fn check(mesh: &BemMesh, options: &SolveOptions, system_bytes: u64) -> Vec<W
         }
     }
     let scale = max_radius.max(1e-300);
-    // a warped quadrilateral is flattened onto its mean plane, which moves its corners by
-    // up to its warp: a waterline quad then reaches above z = 0 by that much, which is the
-    // flat-panel approximation, not a panel above the water
-    let above: Vec<f64> = mesh
-        .hull
-        .iter()
-        .filter_map(|p| {
-            let z = p.vertices().iter().map(|v| v.z).fold(f64::MIN, f64::max);
-            (z > p.warp + 1e-6 * scale).then_some(z)
-        })
-        .collect();
-    if !above.is_empty() {
-        out.push(Warning::PanelsAboveWater {
-            count: above.len(),
-            max_z: above.iter().copied().fold(f64::MIN, f64::max),
-        });
-    }
     let factor = if mesh.symmetry == Symmetry::PortStarboard {
         2.0
     } else {

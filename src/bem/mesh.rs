@@ -13,12 +13,12 @@
 
 use nalgebra::Point3;
 
-use crate::bem::panel::{Panel, PanelError};
+use crate::bem::panel::{Keep, Panel, PanelError};
 use crate::hydromesh::HydroMesh;
 
-/// A panel of a hydro mesh that is not a valid BEM panel.
+/// A panel of a mesh that the solver cannot take.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{} panel {} (1-based): {source}", if *lid { "lid" } else { "hull" }, index + 1)]
+#[error("{} panel {} (1-based): {fault}", if *lid { "lid" } else { "hull" }, index + 1)]
 pub struct MeshPanelError {
     /// Index of the panel among the hull (or lid) panels, from 0.
     pub index: usize,
@@ -26,7 +26,157 @@ pub struct MeshPanelError {
     pub lid: bool,
     /// Why.
     #[source]
-    pub source: PanelError,
+    pub fault: PanelFault,
+}
+
+/// What is wrong with a panel ([`MeshPanelError`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PanelFault {
+    /// Not a triangle or a quadrilateral, or without area.
+    #[error(transparent)]
+    Shape(#[from] PanelError),
+    /// A corner above the calm water z = 0 by more than [`ABOVE_WATER_TOLERANCE`] of the
+    /// panel's radius beyond what flattening a warped quadrilateral moves it
+    /// ([`Panel::warp`]): the body's wetted surface must lie at or below z = 0 (the free
+    /// surface Green function sees a panel above the water as one crossing its own image,
+    /// and the system turns singular).
+    #[error(
+        "its corner at ({:.4}, {:.4}, {:.4}) m is {:.3e} m above the calm water z = 0 (the wetted hull must lie at or below it){}",
+        corner[0], corner[1], corner[2], corner[2],
+        if *others == 0 { String::new() } else { format!("; {others} more panels reach above it") }
+    )]
+    AboveWater {
+        /// The highest corner (m, earth frame).
+        corner: [f64; 3],
+        /// How many other panels reach above the water.
+        others: usize,
+    },
+    /// The same panel as another one (the same corners, in either order): two equal rows
+    /// make the system singular.
+    #[error("it has the corners of {} panel {} (1-based), centroid ({:.4}, {:.4}, {:.4}) m: a panel is repeated", if *lid { "lid" } else { "hull" }, first + 1, centroid[0], centroid[1], centroid[2])]
+    Duplicate {
+        /// Index of the first panel with these corners, from 0.
+        first: usize,
+        /// Whether that one is a lid panel.
+        lid: bool,
+        /// Their centroid (m).
+        centroid: [f64; 3],
+    },
+}
+
+/// How far (as a fraction of its radius, centroid to farthest corner) a hull panel may
+/// reach above z = 0 beyond its flattening ([`Panel::warp`]) before a solve refuses it.
+pub const ABOVE_WATER_TOLERANCE: f64 = 1e-4;
+
+/// A corner is on the waterline when its |z| is at most this fraction of its panel's
+/// size: a warped quadrilateral with an edge or a corner on the waterline is then
+/// flattened about it ([`Panel::new_keeping`]), so that it stays on z = 0.
+pub const WATERLINE_TOLERANCE: f64 = 1e-6;
+
+/// What of a quadrilateral lies on the waterline z = 0 ([`WATERLINE_TOLERANCE`] of its
+/// size): an edge (two neighbouring corners) or a corner (one, or two opposite ones),
+/// if any. Three or four corners on z = 0 make a panel lying in the waterplane, with
+/// nothing to keep.
+pub fn waterline_keep(corners: &[Point3<f64>]) -> Option<Keep> {
+    if corners.len() != 4 {
+        return None;
+    }
+    let mean = corners
+        .iter()
+        .map(|p| p.coords)
+        .sum::<nalgebra::Vector3<f64>>()
+        / 4.0;
+    let size = corners
+        .iter()
+        .map(|p| (p.coords - mean).norm())
+        .fold(0.0, f64::max);
+    let on: Vec<bool> = corners
+        .iter()
+        .map(|p| p.z.abs() <= WATERLINE_TOLERANCE * size)
+        .collect();
+    match on.iter().filter(|&&b| b).count() {
+        1 => on.iter().position(|&b| b).map(Keep::Corner),
+        2 => Some((0..4).find(|&k| on[k] && on[(k + 1) % 4]).map_or_else(
+            || Keep::Corner(on.iter().position(|&b| b).unwrap_or(0)),
+            Keep::Edge,
+        )),
+        _ => None,
+    }
+}
+
+/// The panels the solver cannot take ([`PanelFault::AboveWater`],
+/// [`PanelFault::Duplicate`]): the first one found, hull panels first. Degenerate
+/// panels cannot be built at all ([`PanelFault::Shape`]).
+pub fn mesh_defects(mesh: &BemMesh) -> Result<(), MeshPanelError> {
+    let above: Vec<(usize, Point3<f64>)> = mesh
+        .hull
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| {
+            let top = p
+                .vertices()
+                .iter()
+                .copied()
+                .max_by(|a, b| a.z.total_cmp(&b.z))?;
+            (top.z > p.warp + ABOVE_WATER_TOLERANCE * p.radius).then_some((i, top))
+        })
+        .collect();
+    if let Some(&(index, corner)) = above.first() {
+        return Err(MeshPanelError {
+            index,
+            lid: false,
+            fault: PanelFault::AboveWater {
+                corner: corner.coords.into(),
+                others: above.len() - 1,
+            },
+        });
+    }
+    duplicates(mesh)
+}
+
+fn duplicates(mesh: &BemMesh) -> Result<(), MeshPanelError> {
+    let all: Vec<(usize, bool, &Panel)> = mesh
+        .hull
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (i, false, p))
+        .chain(mesh.lid.iter().enumerate().map(|(i, p)| (i, true, p)))
+        .collect();
+    let tol = 1e-9 * all.iter().map(|(_, _, p)| p.radius).fold(0.0, f64::max);
+    if tol <= 0.0 {
+        return Ok(());
+    }
+    let key = |p: &Point3<f64>| {
+        (
+            (p.x / tol).round() as i64,
+            (p.y / tol).round() as i64,
+            (p.z / tol).round() as i64,
+        )
+    };
+    let mut seen: std::collections::HashMap<_, usize> = std::collections::HashMap::new();
+    for (k, &(index, lid, p)) in all.iter().enumerate() {
+        if let Some(&j) = seen.get(&key(&p.centroid)) {
+            let (first, first_lid, q) = all[j];
+            let same = q.vertex_count() == p.vertex_count()
+                && p.vertices()
+                    .iter()
+                    .all(|v| q.vertices().iter().any(|w| (v - w).norm() <= 10.0 * tol));
+            if same {
+                return Err(MeshPanelError {
+                    index,
+                    lid,
+                    fault: PanelFault::Duplicate {
+                        first,
+                        lid: first_lid,
+                        centroid: p.centroid.coords.into(),
+                    },
+                });
+            }
+        } else {
+            seen.insert(key(&p.centroid), k);
+        }
+    }
+    Ok(())
 }
 
 /// Symmetry of the mesh.
@@ -55,8 +205,11 @@ impl BemMesh {
     /// `lid`, its lid panels put on z = 0 (where the solver's lid rows are exact, see
     /// [`crate::bem::assembly`]; their normals stay down). With `symmetry` and the rotation
     /// centre `center` on y = 0, a stored half stays a half and a whole mesh that is its
-    /// own mirror image becomes one; otherwise the whole body. Fails on a degenerate
-    /// panel, naming it.
+    /// own mirror image becomes one; otherwise the whole body. A warped hull
+    /// quadrilateral with an edge or a corner on the waterline is flattened about it
+    /// ([`waterline_keep`], [`Panel::new_keeping`]), so that the waterline stays on
+    /// z = 0. Fails on a degenerate panel, a panel above the water or a repeated one
+    /// ([`mesh_defects`]), naming it by its place in `mesh`.
     pub fn from_hydro_mesh(
         mesh: &HydroMesh,
         lid: bool,
@@ -71,10 +224,14 @@ impl BemMesh {
                     if is_lid {
                         c.iter_mut().for_each(|x| x.z = 0.0);
                     }
-                    Panel::new(&c).map_err(|source| MeshPanelError {
+                    let built = match waterline_keep(&c).filter(|_| !is_lid) {
+                        Some(keep) => Panel::new_keeping(&c, keep),
+                        None => Panel::new(&c),
+                    };
+                    built.map_err(|e| MeshPanelError {
                         index,
                         lid: is_lid,
-                        source,
+                        fault: e.into(),
                     })
                 })
                 .collect::<Result<Vec<_>, _>>()
@@ -92,6 +249,8 @@ impl BemMesh {
                 Symmetry::None
             },
         };
+        // named by their place in the file, before any change of symmetry
+        mesh_defects(&m)?;
         let use_symmetry = symmetry && center.y == 0.0;
         Ok(match (mesh.symmetric_y, use_symmetry) {
             (true, true) | (false, false) => m,

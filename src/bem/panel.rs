@@ -6,7 +6,11 @@
 //! its normal is the direction of the cross product of the diagonals,
 //! `n = (v₂ − v₀) × (v₃ − v₁) / |…|`, and its vertices are projected along `n` onto the
 //! plane through their mean. How far the given vertices were from that plane is kept in
-//! [`Panel::warp`] so that a mesh check can report it.
+//! [`Panel::warp`] so that a mesh check can report it. [`Panel::new_keeping`] flattens
+//! onto a plane through one edge or one corner instead, which stays where it was: a
+//! waterline edge or corner then stays on the calm water (projected onto the mean plane,
+//! a waterline corner rises above z = 0 by up to the warp times the normal's vertical
+//! component).
 //!
 //! All lengths are in the frame and unit of the input points (metres in the earth frame
 //! for a hydro mesh).
@@ -30,6 +34,15 @@ pub enum PanelError {
         /// Largest vertex distance from the mean of the vertices (length).
         size: f64,
     },
+}
+
+/// What a flattened quadrilateral keeps in place ([`Panel::new_keeping`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Keep {
+    /// The edge from corner `k` to corner `k + 1` (mod 4).
+    Edge(usize),
+    /// Corner `k` (and the opposite corner with it).
+    Corner(usize),
 }
 
 /// A flat triangle or quadrilateral with its geometric data precomputed.
@@ -76,6 +89,22 @@ impl Panel {
     /// A panel from 3 or 4 vertices in order. A quadrilateral whose last vertex repeats
     /// its first (as in GDF files for triangles) is a triangle.
     pub fn new(points: &[Point3<f64>]) -> Result<Self, PanelError> {
+        Self::flattened(points, None)
+    }
+
+    /// A panel from 3 or 4 vertices in order, a warped quadrilateral flattened onto a
+    /// plane through what `keep` names, which therefore does not move. [`Keep::Edge`]:
+    /// the normal is the diagonals' one with its component along that edge removed, the
+    /// plane through the edge. [`Keep::Corner`]: the diagonals' normal, the plane through
+    /// that corner (and so through the opposite one). The other corners move along the
+    /// normal by up to twice what [`Panel::new`] would move them ([`Panel::warp`] tells
+    /// how far). A triangle or a planar quadrilateral is the same as with
+    /// [`Panel::new`].
+    pub fn new_keeping(points: &[Point3<f64>], keep: Keep) -> Result<Self, PanelError> {
+        Self::flattened(points, Some(keep))
+    }
+
+    fn flattened(points: &[Point3<f64>], keep: Option<Keep>) -> Result<Self, PanelError> {
         let count = points.len();
         let pts: Vec<Point3<f64>> =
             if count == 4 && (points[3] - points[0]).norm() <= 1e-14 * size_of(points) {
@@ -99,13 +128,31 @@ impl Panel {
                 size,
             });
         }
-        let normal = cross / cross_norm;
-        let mean =
+        let mut normal = cross / cross_norm;
+        let mut origin =
             Point3::from(pts.iter().map(|p| p.coords).sum::<Vector3<f64>>() / pts.len() as f64);
-        let mut vertices = [mean; 4];
+        match keep.filter(|_| pts.len() == 4) {
+            Some(Keep::Edge(k)) => {
+                let (a, b) = (pts[k % 4], pts[(k + 1) % 4]);
+                let along = b - a;
+                if along.norm() > 0.0 {
+                    let e = along / along.norm();
+                    let n = normal - normal.dot(&e) * e;
+                    // unless the edge runs nearly along the diagonals' normal (a panel
+                    // folded about it), where the mean plane is kept
+                    if n.norm() > 1e-3 {
+                        normal = n / n.norm();
+                        origin = Point3::from((a.coords + b.coords) / 2.0);
+                    }
+                }
+            }
+            Some(Keep::Corner(k)) => origin = pts[k % 4],
+            None => {}
+        }
+        let mut vertices = [origin; 4];
         let mut warp: f64 = 0.0;
         for (v, p) in vertices.iter_mut().zip(&pts) {
-            let h = (p - mean).dot(&normal);
+            let h = (p - origin).dot(&normal);
             warp = warp.max(h.abs());
             *v = p - h * normal;
         }
@@ -232,6 +279,40 @@ mod tests {
         for v in p.vertices() {
             assert!((v - p.centroid).dot(&p.normal).abs() < 1e-14);
         }
+    }
+
+    #[test]
+    fn a_kept_edge_does_not_move() {
+        // a waterline quad warped by 0.1: on the mean plane one waterline corner rises
+        let c = [
+            Point3::new(0.0, 1.0, 0.0),
+            Point3::new(0.0, 0.0, -1.0),
+            Point3::new(1.0, 0.2, -1.0),
+            Point3::new(1.0, 1.0, 0.0),
+        ];
+        let mean = Panel::new(&c).unwrap();
+        let top = mean.vertices().iter().map(|v| v.z).fold(f64::MIN, f64::max);
+        assert!(top > 1e-3, "{top}");
+        let kept = Panel::new_keeping(&c, Keep::Edge(3)).unwrap();
+        assert!((kept.vertices()[3] - c[3]).norm() < 1e-15);
+        assert!((kept.vertices()[0] - c[0]).norm() < 1e-15);
+        for v in kept.vertices() {
+            assert!((v - kept.centroid).dot(&kept.normal).abs() < 1e-14);
+            assert!(v.z <= 1e-15, "{v}");
+        }
+        assert!(kept.normal.dot(&mean.normal) > 0.99);
+        assert!(kept.warp > mean.warp && kept.warp <= 2.0 * mean.warp + 1e-15);
+        // one corner kept: it and the opposite one stay
+        let one = Panel::new_keeping(&c, Keep::Corner(0)).unwrap();
+        assert!((one.vertices()[0] - c[0]).norm() < 1e-15);
+        assert!((one.vertices()[2] - c[2]).norm() < 1e-15);
+        assert!((one.normal - mean.normal).norm() < 1e-15);
+        // a triangle is unchanged
+        let t = [c[0], c[1], c[2]];
+        assert_eq!(
+            Panel::new_keeping(&t, Keep::Edge(0)).unwrap(),
+            Panel::new(&t).unwrap()
+        );
     }
 
     #[test]

@@ -202,6 +202,9 @@ pub enum SolveError {
     /// No hull panels.
     #[error("the mesh has no hull panels")]
     EmptyMesh,
+    /// A panel the solver cannot take (above the water, repeated).
+    #[error(transparent)]
+    Panel(#[from] crate::bem::mesh::MeshPanelError),
     /// A frequency that is negative, infinite or NaN.
     #[error("invalid angular frequency {omega} rad/s (must be finite and >= 0)")]
     InvalidOmega {
@@ -220,7 +223,7 @@ pub enum SolveError {
         /// The frequency (rad/s; infinite for the A(∞) problem).
         omega: f64,
         /// What the mesh checks found wrong before the solve ([`crate::bem::checks`]:
-        /// panels above the water, inward normals, normals that disagree), or empty.
+        /// inward normals, normals that disagree), or empty.
         cause: String,
     },
     /// A water depth that is not positive and finite.
@@ -386,6 +389,8 @@ const ODD: [usize; 3] = [1, 3, 5];
 /// Solve the radiation and diffraction problems of `mesh` at every frequency of
 /// `options`, with `A(∞)`. `progress(done, total)` is called after each frequency
 /// (`total` = frequencies + 1 for `A(∞)`). With `dynamics`, the RAOs are computed.
+/// A mesh with panels above the water or a repeated panel is refused before anything
+/// else ([`crate::bem::mesh::mesh_defects`]).
 pub fn solve(
     mesh: &BemMesh,
     options: &SolveOptions,
@@ -395,6 +400,7 @@ pub fn solve(
     if mesh.hull.is_empty() {
         return Err(SolveError::EmptyMesh);
     }
+    crate::bem::mesh::mesh_defects(mesh)?;
     for &w in &options.omegas {
         if !w.is_finite() || w < 0.0 {
             return Err(SolveError::InvalidOmega { omega: w });
@@ -495,9 +501,7 @@ pub fn solve(
                 .filter(|w| {
                     matches!(
                         w,
-                        Warning::PanelsAboveWater { .. }
-                            | Warning::NonPositiveVolume { .. }
-                            | Warning::InconsistentNormals { .. }
+                        Warning::NonPositiveVolume { .. } | Warning::InconsistentNormals { .. }
                     )
                 })
                 .map(|w| w.to_string())
