@@ -651,8 +651,9 @@ fn mesh_writes_each_format_and_checks_its_arguments() {
 }
 
 /// Cards that carry mass but that seaload does not read (a CTUBE whose PTUBE has a
-/// dense material, a CMASS1) stop `info` and `run` with exit 2, naming them, unless told
-/// to go on (`--allow-unread-mass`, `model.allow_unread_mass = true`).
+/// dense material, a CMASS1) stop `info`, `balance`, `mesh`, `hydro` and `run` with exit
+/// 2, naming them and the file and line of the first of each, unless told to go on
+/// (`--allow-unread-mass`, `model.allow_unread_mass = true`).
 #[test]
 fn unread_mass_stops_info_and_run_unless_allowed() {
     let dir = std::env::temp_dir().join(format!("seaload-cli-unread-{}", std::process::id()));
@@ -667,12 +668,17 @@ ENDDATA\n";
     let deck = barge.replace("ENDDATA\n", extra);
     assert_ne!(deck, barge);
     let path = dir.join("barge-tube.bdf");
-    std::fs::write(&path, deck).unwrap();
+    std::fs::write(&path, &deck).unwrap();
+    // the message starts at the first such card, and names each kind's first
+    let line_of = |card: &str| deck.lines().position(|l| l.starts_with(card)).unwrap() + 1;
+    let (tube, cmass) = (line_of("CTUBE"), line_of("CMASS1"));
     let out = seaload().arg("info").arg(&path).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
+    let at = |line: usize| format!("{}:{line}:1", path.display());
     assert!(
-        err.contains("barge-tube.bdf")
+        err.starts_with(&format!("error: {}: cards that carry mass", at(tube)))
+            && err.contains(&format!("the first at {}", at(cmass)))
             && err.contains("1 × CTUBE")
             && err.contains("PTUBE 990001")
             && err.contains("1 × CMASS1")
@@ -692,6 +698,59 @@ ENDDATA\n";
     let out = seaload().arg("balance").arg(&path).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("1 × CTUBE"));
+    // an INP keyword is placed at its line
+    let inp = dir.join("barge-nsm.inp");
+    let out = seaload()
+        .args(["--quiet", "convert"])
+        .arg(root().join("fixtures/barge.bdf"))
+        .arg(&inp)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let mut text = std::fs::read_to_string(&inp).unwrap();
+    let nsm_line = text.lines().count() + 1;
+    text.push_str("*NONSTRUCTURAL MASS, ELSET=P1, UNITS=MASS PER VOLUME\n10.0\n");
+    std::fs::write(&inp, text).unwrap();
+    let out = seaload().arg("info").arg(&inp).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(&format!(
+            "{}:{nsm_line}:1: cards that carry mass",
+            inp.display()
+        )),
+        "{err}"
+    );
+    // mesh and hydro float the ship on its mass too
+    let gdf = dir.join("m.gdf");
+    let commands: [Vec<std::ffi::OsString>; 2] = [
+        vec!["mesh".into(), path.clone().into(), "-o".into(), gdf.into()],
+        ["hydro", "--omega", "0.6", "--panels", "100"]
+            .iter()
+            .map(Into::into)
+            .chain([path.clone().into()])
+            .collect(),
+    ];
+    for args in &commands {
+        let out = seaload().arg("--quiet").args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(&at(tube)) && err.contains("--allow-unread-mass"),
+            "{args:?}: {err}"
+        );
+        let out = seaload()
+            .arg("--quiet")
+            .args(args)
+            .arg("--allow-unread-mass")
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
     // the run stops at stage model; with the key it goes past it
     for (allow, code) in [(false, 2), (true, 0)] {
         let cfg = dir.join(format!("run-{allow}.toml"));
@@ -711,7 +770,10 @@ ENDDATA\n";
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(code), "{err}");
         if !allow {
-            assert!(err.contains("1 × CTUBE") && err.contains("model"), "{err}");
+            assert!(
+                err.contains("1 × CTUBE") && err.contains("model") && err.contains(&at(tube)),
+                "{err}"
+            );
         }
     }
     std::fs::remove_dir_all(&dir).ok();

@@ -254,11 +254,9 @@ impl Reader<'_> {
             match lexer.next_item(raw) {
                 Ok(None) => break,
                 Ok(Some(Item::Card)) if self.in_part => {
-                    *self
-                        .model
-                        .unsupported
-                        .entry(format!("{} (in BEGIN SUPER)", raw.name))
-                        .or_insert(0) += 1;
+                    let span = at(raw.start as usize, raw.end as usize);
+                    self.model
+                        .count_unsupported(format!("{} (in BEGIN SUPER)", raw.name), 1, span);
                 }
                 Ok(Some(Item::Card)) => {
                     let card = Card::new(raw, &lexer);
@@ -288,7 +286,7 @@ impl Reader<'_> {
                                         span,
                                     });
                             }
-                            *self.model.unsupported.entry(name.to_string()).or_insert(0) += 1
+                            self.model.count_unsupported(name.to_string(), 1, span)
                         }
                         Err(fe) => {
                             let off = if fe.in_file { fe.offset } else { raw.start } as usize;

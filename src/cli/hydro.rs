@@ -11,7 +11,7 @@ use std::path::Path;
 use nalgebra::Point3;
 
 use super::hull::warning_line;
-use super::{Cli, CliError, DeckArgs, Exit, write_atomically, write_json};
+use super::{Cli, CliError, DeckArgs, Exit, MassArgs, write_atomically, write_json};
 use seaload::bem::mesh::BemMesh;
 use seaload::bem::results::HydroResults;
 use seaload::bem::solve::{BodyDynamics, SolveOptions, solve};
@@ -41,12 +41,15 @@ fn prepare_model(
     deck: &DeckArgs,
     selection: Selection,
     size: PanelSize,
+    mass: MassArgs,
     job: &Job,
     quiet: bool,
 ) -> Result<Prepared, CliError> {
     let file = deck.model.display().to_string();
     // the same Gauss rules as `seaload run`'s `model.gauss_order`
     let ship = deck.ship(&HullOptions::with_gauss_order(selection, job.gauss))?;
+    // floated, and its RAOs made, with its mass: not with one short of unread cards
+    mass.check(&ship.model, &deck.model)?;
     let hull = &ship.hull;
     let mut notes = Vec::new();
     if !quiet {
@@ -180,7 +183,8 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
             deck,
             selection,
             size,
-        } => prepare_model(deck, selection.clone(), *size, &job, cli.quiet)?,
+            mass,
+        } => prepare_model(deck, selection.clone(), *size, *mass, &job, cli.quiet)?,
         Source::Mesh(path) => prepare_mesh(path, &job)?,
     };
     let mut err = std::io::stderr().lock();

@@ -8,8 +8,8 @@ use serde::Serialize;
 
 use super::hull::{parse_selection, warning_line};
 use super::{
-    Cli, CliError, DeckArgs, Exit, FileWriter, WaterArgs, side_path, write_all_atomically,
-    write_json,
+    Cli, CliError, DeckArgs, Exit, FileWriter, MassArgs, WaterArgs, side_path,
+    write_all_atomically, write_json,
 };
 use seaload::hull::HullOptions;
 use seaload::hydromesh::{
@@ -72,6 +72,8 @@ pub struct MeshArgs {
     max_volume_error: f64,
     #[command(flatten)]
     water: WaterArgs,
+    #[command(flatten)]
+    mass: MassArgs,
     /// Print the figures as JSON (SI units) on stdout.
     #[arg(long)]
     json: bool,
@@ -189,6 +191,8 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
         selection,
         ..HullOptions::default()
     })?;
+    // the ship floats on its mass: a mass short of unread cards would float it wrong
+    args.mass.check(&ship.model, &args.deck.model)?;
     let (hull, surface) = (&ship.hull, &ship.surface);
     let mut err = std::io::stderr().lock();
     if !cli.quiet {

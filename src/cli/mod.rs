@@ -307,9 +307,14 @@ impl MassArgs {
         file: &std::path::Path,
     ) -> Result<(), CliError> {
         seaload::model::mass::check_unread_mass(model, self.allow_unread_mass).map_err(|e| {
+            // the message names the first card's file and line when the reader kept it
+            let at = if e.located() {
+                String::new()
+            } else {
+                format!("{}: ", file.display())
+            };
             CliError::input(format!(
-                "error: {}: {e}; --allow-unread-mass goes on without it",
-                file.display()
+                "error: {at}{e}; --allow-unread-mass goes on without it"
             ))
         })
     }

@@ -692,11 +692,8 @@ impl Reader<'_> {
         let Some(class) = element_type(&ty) else {
             // count the elements, read nothing
             let n = data.iter().filter(|d| !d.continues).count().max(1);
-            *self
-                .model
-                .unsupported
-                .entry(format!("*ELEMENT TYPE={ty}"))
-                .or_insert(0) += n;
+            self.model
+                .count_unsupported(format!("*ELEMENT TYPE={ty}"), n, kw.span);
             return;
         };
         let count = match class {
@@ -886,11 +883,8 @@ impl Reader<'_> {
                 mat.nu = Some(nu);
             }
         } else {
-            *self
-                .model
-                .unsupported
-                .entry(format!("*ELASTIC TYPE={ty}"))
-                .or_insert(0) += 1;
+            self.model
+                .count_unsupported(format!("*ELASTIC TYPE={ty}"), 1, kw.span);
             self.model.materials[m].card = "MAT8";
         }
     }
@@ -923,13 +917,9 @@ impl Reader<'_> {
                 data: data.to_vec(),
                 scope: scope.clone(),
             }),
-            _ => {
-                *self
-                    .model
-                    .unsupported
-                    .entry(format!("*{}", kw.name))
-                    .or_insert(0) += 1
-            }
+            _ => self
+                .model
+                .count_unsupported(format!("*{}", kw.name), 1, kw.span),
         }
     }
 
@@ -946,7 +936,7 @@ impl Reader<'_> {
             i += 1;
             match kw.name.as_str() {
                 "STEP" => {
-                    *self.model.unsupported.entry("*STEP".into()).or_insert(0) += 1;
+                    self.model.count_unsupported("*STEP".into(), 1, kw.span);
                     while i < blocks.len() && blocks[i].0.name != "END STEP" {
                         i += 1;
                     }

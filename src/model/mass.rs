@@ -97,23 +97,45 @@ pub enum MassError {
 }
 
 fn unread_message(cards: &[UnreadMass]) -> String {
+    // the first kind's place starts the message; the others' follow their names
     let list: Vec<String> = cards
         .iter()
-        .map(|u| format!("{} × {} ({})", u.count, u.card, u.why))
+        .enumerate()
+        .map(|(i, u)| match &u.at {
+            Some(at) if i > 0 => {
+                format!("{} × {} ({}; the first at {at})", u.count, u.card, u.why)
+            }
+            _ => format!("{} × {} ({})", u.count, u.card, u.why),
+        })
         .collect();
-    format!(
+    let text = format!(
         "cards that carry mass are not read, so the mass would be short of theirs: {}",
         list.join("; ")
-    )
+    );
+    match cards.first().and_then(|u| u.at.as_ref()) {
+        Some(at) => format!("{at}: {text}"),
+        None => text,
+    }
 }
 
-/// [`unread_mass`] as an error unless `allow` (the user said to go on without it).
+/// [`unread_mass`] as an error unless `allow` (the user said to go on without it). Its
+/// message starts with the file, line and column of the first such card when the reader
+/// kept them ([`MassError::located`]).
 pub fn check_unread_mass(model: &Model, allow: bool) -> Result<(), MassError> {
     let unread = unread_mass(model);
     if allow || unread.is_empty() {
         Ok(())
     } else {
         Err(MassError::Unread(unread))
+    }
+}
+
+impl MassError {
+    /// True when the message itself starts with the file, line and column it is about
+    /// (unread mass cards whose place the reader kept), so that a caller need not name
+    /// the deck before it.
+    pub fn located(&self) -> bool {
+        matches!(self, MassError::Unread(u) if u.first().is_some_and(|u| u.at.is_some()))
     }
 }
 
@@ -991,6 +1013,8 @@ pub struct UnreadMass {
     pub count: usize,
     /// Why they count as mass.
     pub why: String,
+    /// Where the first of them is (file, line, column), when the reader kept it.
+    pub at: Option<crate::source::Location>,
 }
 
 /// Unsupported mass cards: their name, and why they carry rigid-body mass.
@@ -1005,21 +1029,30 @@ const UNREAD_MASS_CARDS: &[(&str, &str)] = &[
 /// unsupported elements whose property (or material) has a density or a
 /// non-structural mass, or whose property seaload does not read either (its mass is
 /// unknown), and INP `*NONSTRUCTURAL MASS` it does not read. Empty when every mass
-/// card was read.
+/// card was read. In the order of their first card (file, then place in it), with that
+/// card's file, line and column where the reader kept it.
 pub fn unread_mass(model: &Model) -> Vec<UnreadMass> {
-    let mut out: BTreeMap<String, (usize, String)> = BTreeMap::new();
-    let mut add = |card: &str, n: usize, why: String| {
-        let e = out.entry(card.to_string()).or_insert((0, why));
+    type Group = (usize, String, Option<crate::source::Span>);
+    let mut out: BTreeMap<String, Group> = BTreeMap::new();
+    let mut add = |card: &str, n: usize, why: String, at: Option<crate::source::Span>| {
+        let e = out.entry(card.to_string()).or_insert((0, why, at));
         e.0 += n;
     };
     for (card, why) in UNREAD_MASS_CARDS {
         if let Some(&n) = model.unsupported.get(*card) {
-            add(card, n, (*why).to_string());
+            let at = model.unsupported_at.get(*card).copied();
+            add(card, n, (*why).to_string(), at);
         }
     }
     for (card, &n) in &model.unsupported {
         if card.contains("NONSTRUCTURAL MASS") {
-            add(card, n, "non-structural mass seaload does not read".into());
+            let at = model.unsupported_at.get(card).copied();
+            add(
+                card,
+                n,
+                "non-structural mass seaload does not read".into(),
+                at,
+            );
         }
     }
     let rho = |mid: Id| model.material(mid).map_or(0.0, |m| m.rho);
@@ -1030,6 +1063,7 @@ pub fn unread_mass(model: &Model) -> Vec<UnreadMass> {
                     &u.card,
                     1,
                     format!("its material {} has a density", u.reference),
+                    Some(u.span),
                 );
             }
             continue;
@@ -1054,6 +1088,7 @@ pub fn unread_mass(model: &Model) -> Vec<UnreadMass> {
                             "its property ({} {}) has a density or a non-structural mass",
                             p.card, p.id
                         ),
+                        Some(u.span),
                     );
                 }
             }
@@ -1066,13 +1101,23 @@ pub fn unread_mass(model: &Model) -> Vec<UnreadMass> {
                             "its property ({card} {}) is not read either, so its mass is unknown",
                             u.reference
                         ),
+                        Some(u.span),
                     );
                 }
             }
         }
     }
-    out.into_iter()
-        .map(|(card, (count, why))| UnreadMass { card, count, why })
+    let mut groups: Vec<(String, Group)> = out.into_iter().collect();
+    // in file order, those without a place last
+    groups.sort_by_key(|(_, (_, _, at))| at.map_or((u32::MAX, u32::MAX), |s| (s.file.0, s.start)));
+    groups
+        .into_iter()
+        .map(|(card, (count, why, at))| UnreadMass {
+            card,
+            count,
+            why,
+            at: at.map(|s| model.sources.location(s)),
+        })
         .collect()
 }
 

@@ -794,6 +794,9 @@ pub struct Model {
     pub params: Params,
     /// Cards read but not supported: name → count.
     pub unsupported: BTreeMap<String, usize>,
+    /// Where the first card of each name in [`Model::unsupported`] is (when the reader
+    /// knew: [`Model::count_unsupported`]).
+    pub unsupported_at: BTreeMap<String, Span>,
     /// Facts worth a user's attention that are not errors.
     pub warnings: Vec<String>,
     /// Ids of property and material cards that seaload does not read (id → card name):
@@ -838,6 +841,7 @@ impl Model {
             rigid: Vec::new(),
             params: Params::default(),
             unsupported: BTreeMap::new(),
+            unsupported_at: BTreeMap::new(),
             warnings: Vec::new(),
             foreign: BTreeMap::new(),
             foreign_cards: Vec::new(),
@@ -851,6 +855,12 @@ impl Model {
             material_index: IdIndex::default(),
             coord_index: IdIndex::default(),
         }
+    }
+
+    /// Counts `n` unsupported cards named `name`, the first of them at `span`.
+    pub fn count_unsupported(&mut self, name: String, n: usize, span: Span) {
+        self.unsupported_at.entry(name.clone()).or_insert(span);
+        *self.unsupported.entry(name).or_insert(0) += n;
     }
 
     /// Rebuilds the id → index maps. Returns the ids that occur more than once per

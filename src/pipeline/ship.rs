@@ -83,8 +83,13 @@ impl ShipModel {
         match &m.path {
             Some(p) => {
                 let ship = ShipModel::read(p, m.units, &job.context().symbols, job.hull_options())?;
-                crate::model::mass::check_unread_mass(&ship.model, m.allow_unread_mass)
-                    .map_err(|e| PipelineError::new(Stage::Model, ship.name.clone(), e))?;
+                crate::model::mass::check_unread_mass(&ship.model, m.allow_unread_mass).map_err(
+                    |e| {
+                        // a located message names the card's file itself
+                        let context = if e.located() { "" } else { ship.name.as_str() };
+                        PipelineError::new(Stage::Model, context, e)
+                    },
+                )?;
                 Ok(ship)
             }
             None => {

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Point3;
 
 use super::super::hull::parse_selection;
-use super::super::{CliError, DeckArgs, WaterArgs};
+use super::super::{CliError, DeckArgs, MassArgs, WaterArgs};
 use seaload::bem::solve::LinearSolver;
 use seaload::bem::wamit;
 use seaload::hull::Selection;
@@ -44,6 +44,8 @@ pub struct HydroArgs {
     heading: String,
     #[command(flatten)]
     water: WaterArgs,
+    #[command(flatten)]
+    mass: MassArgs,
     /// Water depth (m) or `infinite` (the default). The body must lie above the sea bed;
     /// with a depth, --omega 0 is not available.
     #[arg(long, value_name = "M")]
@@ -159,6 +161,8 @@ pub(super) enum Source {
         deck: DeckArgs,
         selection: Selection,
         size: PanelSize,
+        /// `--allow-unread-mass`.
+        mass: MassArgs,
     },
     Mesh(PathBuf),
 }
@@ -328,6 +332,7 @@ pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
                 },
                 selection,
                 size,
+                mass: args.mass,
             }
         }
         (None, Some(mesh)) => {

@@ -652,11 +652,11 @@ impl Reader<'_> {
                 self.warn(format!(
                     "*NONSTRUCTURAL MASS of {set_name}: UNITS=MASS PER VOLUME is not read (no mass added)"
                 ));
-                *self
-                    .model
-                    .unsupported
-                    .entry("*NONSTRUCTURAL MASS UNITS=MASS PER VOLUME".into())
-                    .or_insert(0) += 1;
+                self.model.count_unsupported(
+                    "*NONSTRUCTURAL MASS UNITS=MASS PER VOLUME".into(),
+                    1,
+                    kw.span,
+                );
                 return;
             }
             other => {
@@ -722,11 +722,8 @@ impl Reader<'_> {
                     "BEAM" | "TIE" => "123456",
                     "PIN" | "LINK" => "123",
                     _ => {
-                        *self
-                            .model
-                            .unsupported
-                            .entry(format!("*MPC {ty}"))
-                            .or_insert(0) += 1;
+                        self.model
+                            .count_unsupported(format!("*MPC {ty}"), 1, kw.span);
                         continue;
                     }
                 };
@@ -783,11 +780,8 @@ impl Reader<'_> {
             }
         }
         if kw.has("ELSET") {
-            *self
-                .model
-                .unsupported
-                .entry("*RIGID BODY ELSET".into())
-                .or_insert(0) += 1;
+            self.model
+                .count_unsupported("*RIGID BODY ELSET".into(), 1, kw.span);
         } else if !any {
             self.err(
                 kw.span,
