@@ -95,10 +95,12 @@ fn bad_usage_and_missing_files_exit_2() {
 
 /// Every deck in fixtures/malformed starts with `$ expect: MESSAGE`: reading it must fail
 /// with exit code 2 and a message starting with `error: MESSAGE` (path, line, column,
-/// card, field).
+/// card, field). Every run configuration there (`.toml`) starts with `# expect: MESSAGE`:
+/// `seaload run` must refuse it so, before the BEM.
 #[test]
 fn malformed_decks_give_their_messages() {
     let dir = root().join("fixtures/malformed");
+    let out_dir = std::env::temp_dir().join(format!("seaload-malformed-{}", std::process::id()));
     let mut n = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
@@ -109,14 +111,17 @@ fn malformed_decks_give_their_messages() {
             .and_then(|l| {
                 l.strip_prefix("$ expect: ")
                     .or_else(|| l.strip_prefix("** expect: "))
+                    .or_else(|| l.strip_prefix("# expect: "))
             })
             .unwrap_or_else(|| panic!("{path:?} has no $ expect line"));
-        let out = seaload()
-            .current_dir(&dir)
-            .args(["info"])
-            .arg(path.file_name().unwrap())
-            .output()
-            .unwrap();
+        let mut command = seaload();
+        command.current_dir(&dir);
+        if path.extension().is_some_and(|e| e == "toml") {
+            command.args(["--quiet", "run", "-o"]).arg(&out_dir);
+        } else {
+            command.arg("info");
+        }
+        let out = command.arg(path.file_name().unwrap()).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{path:?}: {err}");
         assert!(
@@ -126,6 +131,7 @@ fn malformed_decks_give_their_messages() {
         assert!(!err.contains("panicked"), "{err}");
         n += 1;
     }
+    std::fs::remove_dir_all(&out_dir).ok();
     assert!(n >= 20);
 }
 

@@ -781,12 +781,56 @@ impl RunContext {
     }
 }
 
+/// The problems `(key, message)` at their positions in `text` (file `name`), in file
+/// order.
+fn located(
+    name: &str,
+    text: &str,
+    spans: &KeySpans,
+    problems: Vec<(String, String)>,
+) -> ConfigError {
+    let mut located: Vec<(usize, ConfigProblem)> = problems
+        .into_iter()
+        .map(|(key, message)| {
+            let at = spans.position_of(&key);
+            let (position, line_text) = match at {
+                Some(o) => {
+                    let (l, c, t) = line_col(text, o);
+                    (Some((l, c)), Some(t))
+                }
+                None => (None, None),
+            };
+            (
+                at.unwrap_or(usize::MAX),
+                ConfigProblem {
+                    key,
+                    position,
+                    message,
+                    line_text,
+                },
+            )
+        })
+        .collect();
+    located.sort_by_key(|(o, _)| *o);
+    ConfigError {
+        file: if name.is_empty() {
+            "configuration".into()
+        } else {
+            name.to_string()
+        },
+        problems: located.into_iter().map(|(_, p)| p).collect(),
+    }
+}
+
 /// A configuration checked in full, ready for [`super::Pipeline::run`]: build it with
 /// [`Job::new`].
 #[derive(Debug, Clone)]
 pub struct Job {
     config: RunConfig,
     source_name: String,
+    /// The configuration's text, for the positions of problems found later
+    /// ([`Job::problem`]).
+    source_text: String,
     context: RunContext,
     hull: HullOptions,
     output_dir: PathBuf,
@@ -803,43 +847,14 @@ impl Job {
         let spans = KeySpans::of(&source.text);
         let problems = validate(&config, &|k: &str| spans.values.contains_key(k));
         if !problems.is_empty() {
-            let mut located: Vec<(usize, ConfigProblem)> = problems
-                .into_iter()
-                .map(|(key, message)| {
-                    let at = spans.position_of(&key);
-                    let (position, line_text) = match at {
-                        Some(o) => {
-                            let (l, c, t) = line_col(&source.text, o);
-                            (Some((l, c)), Some(t))
-                        }
-                        None => (None, None),
-                    };
-                    (
-                        at.unwrap_or(usize::MAX),
-                        ConfigProblem {
-                            key,
-                            position,
-                            message,
-                            line_text,
-                        },
-                    )
-                })
-                .collect();
-            located.sort_by_key(|(o, _)| *o);
-            return Err(ConfigError {
-                file: if source.name.is_empty() {
-                    "configuration".into()
-                } else {
-                    source.name.clone()
-                },
-                problems: located.into_iter().map(|(_, p)| p).collect(),
-            });
+            return Err(located(&source.name, &source.text, &spans, problems));
         }
         let hull =
             HullOptions::with_gauss_order(config.model.hull.clone(), config.model.gauss_order);
         let output_dir = config.output.dir.clone();
         Ok(Job {
             source_name: source.name.clone(),
+            source_text: source.text.clone(),
             config,
             context,
             hull,
@@ -861,6 +876,24 @@ impl Job {
     /// The configuration file's name (empty for the built-in case).
     pub fn source_name(&self) -> &str {
         &self.source_name
+    }
+
+    /// A problem of the configuration found after [`Job::new`] (when the model or the
+    /// sea is known), at the first of `keys` that the file sets (else the first), with
+    /// its file, line and column.
+    pub fn problem(&self, keys: &[&str], message: String) -> ConfigError {
+        let spans = KeySpans::of(&self.source_text);
+        let key = keys
+            .iter()
+            .find(|k| spans.values.contains_key(**k))
+            .or(keys.first())
+            .map_or("configuration", |k| *k);
+        located(
+            &self.source_name,
+            &self.source_text,
+            &spans,
+            vec![(key.to_string(), message)],
+        )
     }
 
     /// The caller's context.
@@ -924,6 +957,11 @@ pub mod limits {
     pub const MAX_COMPONENTS: usize = 100_000;
     /// Time steps of a run.
     pub const MAX_STEPS: f64 = 1e7;
+    /// Wave-component terms the time-domain runs may evaluate together
+    /// ([`crate::timedomain::RunEstimate::component_terms`]): about three weeks at the
+    /// default run's pace (its three runs, 1.5e10 terms, took 26 s on this project's
+    /// 2-core machine).
+    pub const MAX_TD_TERMS: f64 = 1e15;
 }
 
 /// `message` with every number written in more than 20 characters (an f64 such as 1e300

@@ -20,6 +20,10 @@ pub enum ErrorKind {
     /// The deck could not be read (file, line, column in the diagnostics).
     #[error(transparent)]
     Read(#[from] crate::source::ReadError),
+    /// The configuration asks for what cannot be done, found once the model is known
+    /// (file, line and column of the key).
+    #[error(transparent)]
+    Config(#[from] super::config::ConfigError),
     /// The built-in ship could not be built.
     #[error(transparent)]
     Fixture(#[from] crate::fixture::FixtureError),

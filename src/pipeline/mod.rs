@@ -312,6 +312,10 @@ impl Run<'_> {
         if last == Stage::Balance {
             return Ok(());
         }
+        if last >= Stage::TimeDomain {
+            // before the BEM: a time domain that cannot be run is refused now
+            seakeeping::preflight(self, ship, balance)?;
+        }
         let mesh = out.mesh.insert(frequency::mesh(self, ship, balance)?);
         if last == Stage::Mesh {
             return Ok(());

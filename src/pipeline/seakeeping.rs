@@ -12,7 +12,7 @@ use crate::bem::results::HydroResults;
 use crate::hydrostatics::BalanceResult;
 use crate::timedomain::{
     Constraint, FroudeKrylov, IntegrationSurface, LinearHydro, RadiationMethod, Ship,
-    SimulationParams, TimeSeries, simulate,
+    SimulationParams, TimeSeries, estimate, simulate,
 };
 use crate::transfer::NodalCoefficients;
 use crate::waves::{DiscretisationParams, Ramp, Water, WaveField, irregular, regular};
@@ -56,6 +56,102 @@ impl TimeDomainOutput {
 
 fn mat6(a: &[[f64; 6]; 6]) -> Matrix6<f64> {
     Matrix6::from_fn(|i, j| a[i][j])
+}
+
+/// Before the BEM: what the time-domain runs will hold in memory and compute, estimated
+/// from the settings, the FEM shell's Gauss points and the ship's extent
+/// ([`crate::timedomain::estimate`]), so that a run that cannot fit in the memory
+/// available, or would run for weeks ([`super::config::limits::MAX_TD_TERMS`]), is
+/// refused now, naming the settings, rather than after the BEM and the transfer. Every
+/// run's samples are kept (the events are taken from them); one wave grid at a time.
+pub(super) fn preflight(
+    run: &Run<'_>,
+    ship: &ShipModel,
+    balance: &BalanceResult,
+) -> Result<(), PipelineError> {
+    use super::config::limits::MAX_TD_TERMS;
+    let c = run.job.config();
+    let (sim, sea) = (&c.simulation, &c.sea);
+    let components = if sea.kind == SeaKind::Regular {
+        1
+    } else {
+        sea.components
+    };
+    let pose = &balance.position;
+    let surface = IntegrationSurface::from_hull(&ship.hull, pose, &ship.mass.cg_model);
+    let cg = Ship::from_mass(&ship.mass, pose).cg_rest_earth;
+    // the main run, the other Froude–Krylov mode, the other surface (about as many
+    // points as the shell's)
+    let mut modes = vec![sim.froude_krylov];
+    if sim.compare_linear {
+        modes.push(sim.froude_krylov.other());
+    }
+    if sim.compare_surfaces {
+        modes.push(sim.froude_krylov);
+    }
+    let runs: Vec<_> = modes
+        .iter()
+        .map(|&fk| {
+            let params = SimulationParams {
+                dt_s: sim.dt,
+                duration_s: sim.duration,
+                froude_krylov: fk,
+                ..SimulationParams::default()
+            };
+            estimate(
+                components,
+                true,
+                sea.heading_deg.to_radians(),
+                Some(&surface),
+                &cg,
+                &params,
+            )
+        })
+        .collect();
+    let samples: f64 = runs.iter().map(|r| r.samples_bytes).sum();
+    let grid = runs.iter().map(|r| r.grid_bytes).fold(0.0, f64::max);
+    let terms: f64 = runs.iter().map(|r| r.component_terms).sum();
+    let nodes = runs.iter().map(|r| r.grid_nodes).max().unwrap_or(0);
+    let steps = runs.first().map_or(0.0, |r| r.steps);
+    let what = format!(
+        "{} runs of {steps:.0} steps over {} Gauss points, {components} wave components on a wave grid of {nodes} nodes",
+        runs.len(),
+        surface.len()
+    );
+    let cut = "shorten simulation.duration, lengthen simulation.dt, lower sea.components or drop the comparison runs (simulation.compare_linear, simulation.compare_surfaces)";
+    let steps_keys = ["simulation.duration", "simulation.dt"];
+    let refuse = |keys: &[&str], message: String| {
+        PipelineError::new(
+            Stage::TimeDomain,
+            "",
+            ErrorKind::Config(run.job.problem(keys, message)),
+        )
+    };
+    let available = crate::bem::cpu::available_memory_bytes();
+    if let Some(a) = available.filter(|&a| samples + grid > a as f64) {
+        let keys: &[&str] = if samples >= grid {
+            &steps_keys
+        } else {
+            &["sea.components"]
+        };
+        return Err(refuse(
+            keys,
+            format!(
+                "the time domain needs about {:.1} GB of memory ({what}), {:.1} GB is available: {cut}",
+                (samples + grid) / 1e9,
+                a as f64 / 1e9
+            ),
+        ));
+    }
+    if terms > MAX_TD_TERMS {
+        return Err(refuse(
+            &steps_keys,
+            format!(
+                "the time domain needs about {terms:.1e} wave-component terms ({what}), more than the {MAX_TD_TERMS:.0e} allowed (weeks of computing): {cut}"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Stage `timedomain`: the runs, `timeseries*.csv`.

@@ -73,10 +73,12 @@ pub mod surface;
 pub use hydro::LinearHydro;
 pub use output::{ForceSample, RunStats, Sample, TimeSeries};
 pub use sim::{
-    Constraint, FroudeKrylov, Progress, RadiationMethod, Ship, SimulationParams, check_mass_matrix,
-    simulate,
+    Constraint, FroudeKrylov, Progress, RadiationMethod, RunEstimate, Ship, SimulationParams,
+    check_mass_matrix, estimate, simulate,
 };
-pub use surface::{HeadMethod, IntegrationSurface, PressureForces, PressureIntegrator};
+pub use surface::{
+    HeadMethod, IntegrationSurface, PressureForces, PressureIntegrator, taylor_grid_nodes,
+};
 
 /// Errors of the time-domain simulation, with the facts.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -141,6 +143,25 @@ pub enum TimeDomainError {
         largest: f64,
         /// The dofs its eigenvector lives on (`heave, pitch`).
         dofs: String,
+    },
+    /// The stored samples and the wave grid would not fit in the memory that is
+    /// available ([`sim::estimate`], [`crate::bem::cpu::available_memory_bytes`]).
+    #[error(
+        "the time domain needs about {:.1} GB ({steps} steps stored, a wave grid of {grid_nodes} nodes × {components} components), {:.1} GB of memory is available: a shorter duration, a longer time step or fewer wave components",
+        *needed_bytes as f64 / 1e9,
+        *available_bytes as f64 / 1e9
+    )]
+    NotEnoughMemory {
+        /// Time steps of the run.
+        steps: usize,
+        /// Wave components.
+        components: usize,
+        /// Nodes of the Taylor grid (0 without one).
+        grid_nodes: usize,
+        /// The estimate (bytes).
+        needed_bytes: u64,
+        /// What the machine has free (bytes).
+        available_bytes: u64,
     },
 }
 

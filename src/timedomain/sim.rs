@@ -14,7 +14,9 @@ use super::TimeDomainError;
 use super::frames::{euler_rate_matrix, rotation};
 use super::hydro::{C64, LinearHydro};
 use super::output::{ForceSample, RunStats, Sample, TimeSeries};
-use super::surface::{HeadMethod, IntegrationSurface, PressureIntegrator, Wrench};
+use super::surface::{
+    HeadMethod, IntegrationSurface, PressureIntegrator, Wrench, taylor_grid_nodes,
+};
 
 /// The rigid ship: mass, inertia and resting CG.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -172,6 +174,91 @@ impl Default for SimulationParams {
             dry_above_m: f64::INFINITY,
             progress_every: 20,
         }
+    }
+}
+
+/// What one run of [`simulate`] holds in memory and how much wave arithmetic it does,
+/// estimated before it starts ([`estimate`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunEstimate {
+    /// Time steps (duration over Δt).
+    pub steps: f64,
+    /// Wave components.
+    pub components: usize,
+    /// Integration points (0 in the linear mode).
+    pub points: usize,
+    /// Nodes of the Taylor grid (0 for the exact head or the linear mode).
+    pub grid_nodes: usize,
+    /// Bytes of the stored samples: one [`Sample`] per step.
+    pub samples_bytes: f64,
+    /// Bytes of the wave grid: a complex spatial factor (16 bytes) per node and
+    /// component.
+    pub grid_bytes: f64,
+    /// Wave-component terms evaluated over the run (multiply-adds of a component at a
+    /// point or node): per step the excitation's 4 Runge–Kutta stages × components and,
+    /// nonlinear, the heads: exact 4 × points × components; Taylor of order N, 2 new
+    /// time levels × nodes × components × (N + 1), plus 4 × points × (N + 1).
+    pub component_terms: f64,
+}
+
+impl RunEstimate {
+    /// The memory the run needs (bytes): the samples and the grid, saturating.
+    pub fn bytes(&self) -> u64 {
+        let b = self.samples_bytes + self.grid_bytes;
+        if b >= u64::MAX as f64 {
+            u64::MAX
+        } else {
+            b as u64
+        }
+    }
+}
+
+/// The cost of a run of [`simulate`] with `params` under `components` wave components
+/// (all at `heading_rad` when `long_crested`), on `surface` (nonlinear mode) with the CG
+/// at rest at `cg_rest_earth` (m, earth frame). Counts in f64 so that no setting
+/// overflows them.
+pub fn estimate(
+    components: usize,
+    long_crested: bool,
+    heading_rad: f64,
+    surface: Option<&IntegrationSurface>,
+    cg_rest_earth: &Point3<f64>,
+    params: &SimulationParams,
+) -> RunEstimate {
+    let steps = (params.duration_s / params.dt_s).round();
+    let steps = if steps.is_finite() {
+        steps.max(0.0)
+    } else {
+        f64::MAX
+    };
+    let nc = components as f64;
+    let nonlinear = params.froude_krylov == FroudeKrylov::Nonlinear;
+    let points = surface.filter(|_| nonlinear).map_or(0, |s| s.len());
+    let method = match params.head_method {
+        HeadMethod::Taylor { .. } if !long_crested || components == 0 => HeadMethod::Exact,
+        m => m,
+    };
+    let grid_nodes = surface.filter(|_| nonlinear).map_or(0, |s| {
+        taylor_grid_nodes(s, cg_rest_earth, heading_rad, method)
+    });
+    let (g, p) = (grid_nodes as f64, points as f64);
+    let heads = match method {
+        _ if !nonlinear => 0.0,
+        HeadMethod::Exact => 4.0 * p * nc,
+        HeadMethod::Taylor { order, .. } => {
+            let n1 = order as f64 + 1.0;
+            2.0 * g * nc * n1 + 4.0 * p * n1
+        }
+    };
+    RunEstimate {
+        steps,
+        components,
+        points,
+        grid_nodes,
+        samples_bytes: (steps + 1.0) * std::mem::size_of::<Sample>() as f64,
+        // re and im, components padded to a multiple of 4
+        grid_bytes: 16.0 * g * (components.div_ceil(4) * 4) as f64,
+        component_terms: steps * (4.0 * nc + heads),
     }
 }
 
@@ -623,6 +710,31 @@ pub fn simulate(
             .min(params.roll_damping_quadratic),
         params.roll_damping_linear >= 0.0 && params.roll_damping_quadratic >= 0.0,
     )?;
+    // refuse before allocating what the machine does not have
+    let comps = field.components();
+    let heading = comps.first().map_or(0.0, |c| c.heading_rad);
+    let long_crested = comps
+        .iter()
+        .all(|c| (c.heading_rad - heading).abs() < 1e-12);
+    let cost = estimate(
+        comps.len(),
+        long_crested,
+        heading,
+        surface,
+        &ship.cg_rest_earth,
+        params,
+    );
+    if let Some(available) = crate::bem::cpu::available_memory_bytes()
+        && cost.bytes() > available
+    {
+        return Err(TimeDomainError::NotEnoughMemory {
+            steps: cost.steps as usize,
+            components: cost.components,
+            grid_nodes: cost.grid_nodes,
+            needed_bytes: cost.bytes(),
+            available_bytes: available,
+        });
+    }
     let water = field.water();
     let g = water.g_m_s2;
     let rho_g = water.rho_kg_m3 * g;

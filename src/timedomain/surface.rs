@@ -263,6 +263,53 @@ struct Sums {
     p: Vec<Complex<f64>>,
 }
 
+/// Nodes along the heading and down of the Taylor grid over `[lo, hi]` (m, along the
+/// heading) and down to `zlo` (m, earth), with `spacing_m` and `margin_m`.
+fn grid_counts(lo: f64, hi: f64, zlo: f64, spacing_m: f64, margin_m: f64) -> (usize, usize) {
+    let xi0 = lo - margin_m;
+    let nxi = ((hi + margin_m - xi0) / spacing_m).ceil() as usize + 1;
+    let nz = ((margin_m - zlo) / spacing_m).ceil() as usize + 1;
+    (nxi, nz)
+}
+
+/// The number of nodes of the Taylor grid that [`PressureIntegrator::new`] lays for
+/// `surface` at rest with its CG at `cg_rest_earth` under a long-crested sea of heading
+/// `heading_rad` (0 for [`HeadMethod::Exact`], which lays none). Each node holds a
+/// complex spatial factor per wave component (16 bytes). Saturates instead of
+/// overflowing on an absurd spacing.
+pub fn taylor_grid_nodes(
+    surface: &IntegrationSurface,
+    cg_rest_earth: &Point3<f64>,
+    heading_rad: f64,
+    method: HeadMethod,
+) -> usize {
+    let HeadMethod::Taylor {
+        spacing_m,
+        margin_m,
+        ..
+    } = method
+    else {
+        return 0;
+    };
+    if !(spacing_m > 0.0 && spacing_m.is_finite() && margin_m >= 0.0) {
+        return 0;
+    }
+    let (cb, sb) = (heading_rad.cos(), heading_rad.sin());
+    let (mut lo, mut hi, mut zlo) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for p in &surface.points_body {
+        let x = cg_rest_earth + p;
+        let xi = x.x * cb + x.y * sb;
+        lo = lo.min(xi);
+        hi = hi.max(xi);
+        zlo = zlo.min(x.z);
+    }
+    if surface.is_empty() {
+        (lo, hi) = (0.0, 0.0);
+    }
+    let (nxi, nz) = grid_counts(lo, hi, zlo, spacing_m, margin_m);
+    nxi.saturating_mul(nz)
+}
+
 /// Evaluates [`PressureForces`] on a moving [`IntegrationSurface`] under a [`WaveField`].
 #[derive(Debug, Clone)]
 pub struct PressureIntegrator {
@@ -374,8 +421,7 @@ impl PressureIntegrator {
             let sp = spacing_m;
             it.grid_s = sp;
             it.grid_xi0 = lo - margin_m;
-            it.grid_nxi = ((hi + margin_m - it.grid_xi0) / sp).ceil() as usize + 1;
-            it.grid_nz = ((margin_m - zlo) / sp).ceil() as usize + 1;
+            (it.grid_nxi, it.grid_nz) = grid_counts(lo, hi, zlo, spacing_m, margin_m);
             it.grid_z0 = -((it.grid_nz - 1) as f64) * sp;
             it.ncp = ncp;
             let nodes = it.grid_nxi * it.grid_nz;
