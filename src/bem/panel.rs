@@ -97,7 +97,7 @@ impl Panel {
     /// the normal is the diagonals' one with its component along that edge removed, the
     /// plane through the edge. [`Keep::Corner`]: the diagonals' normal, the plane through
     /// that corner (and so through the opposite one). The other corners move along the
-    /// normal by up to twice what [`Panel::new`] would move them ([`Panel::warp`] tells
+    /// normal by about twice what [`Panel::new`] would move them ([`Panel::warp`] tells
     /// how far). A triangle or a planar quadrilateral is the same as with
     /// [`Panel::new`].
     pub fn new_keeping(points: &[Point3<f64>], keep: Keep) -> Result<Self, PanelError> {
@@ -301,7 +301,8 @@ mod tests {
             assert!(v.z <= 1e-15, "{v}");
         }
         assert!(kept.normal.dot(&mean.normal) > 0.99);
-        assert!(kept.warp > mean.warp && kept.warp <= 2.0 * mean.warp + 1e-15);
+        // the edge kept, the other corners move by about twice the warp (the normal turns)
+        assert!(kept.warp > 1.9 * mean.warp && kept.warp <= 2.1 * mean.warp);
         // one corner kept: it and the opposite one stay
         let one = Panel::new_keeping(&c, Keep::Corner(0)).unwrap();
         assert!((one.vertices()[0] - c[0]).norm() < 1e-15);
