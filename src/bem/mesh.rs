@@ -94,12 +94,15 @@ pub fn waterline_keep(corners: &[Point3<f64>]) -> Option<Keep> {
         .iter()
         .map(|p| p.z.abs() <= WATERLINE_TOLERANCE * size)
         .collect();
+    let first = on.iter().position(|&b| b)?;
     match on.iter().filter(|&&b| b).count() {
-        1 => on.iter().position(|&b| b).map(Keep::Corner),
-        2 => Some((0..4).find(|&k| on[k] && on[(k + 1) % 4]).map_or_else(
-            || Keep::Corner(on.iter().position(|&b| b).unwrap_or(0)),
-            Keep::Edge,
-        )),
+        1 => Some(Keep::Corner(first)),
+        // neighbours: their edge; opposite: one of them (the other stays with it)
+        2 => Some(
+            (0..4)
+                .find(|&k| on[k] && on[(k + 1) % 4])
+                .map_or(Keep::Corner(first), Keep::Edge),
+        ),
         _ => None,
     }
 }
