@@ -757,6 +757,19 @@ ENDDATA\n";
             String::from_utf8_lossy(&out.stderr)
         );
     }
+    // check applies gravity to the model's mass: the same refusal
+    let out = seaload()
+        .args(["--quiet", "check"])
+        .arg(&path)
+        .arg(&path)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "check: {err}");
+    assert!(
+        err.contains(&at(tube)) && err.contains("--allow-unread-mass"),
+        "check: {err}"
+    );
     // the run stops at stage model; with the key it goes past it
     for (allow, code) in [(false, 2), (true, 0)] {
         let cfg = dir.join(format!("run-{allow}.toml"));

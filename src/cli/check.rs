@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use super::{Cli, CliError, DeckArgs, Exit, write_json};
+use super::{Cli, CliError, DeckArgs, Exit, MassArgs, write_json};
 use seaload::loads::sections::{
     STATION_FRACTIONS, SectionLoads, SectionsDifference, compare_sections, read_sections_csv,
     sectional_loads, write_sections_csv,
@@ -18,6 +18,8 @@ use seaload::model::mass::mass_model;
 pub struct CheckArgs {
     #[command(flatten)]
     deck: DeckArgs,
+    #[command(flatten)]
+    mass: MassArgs,
     /// The deck with the load cases: Nastran (SUBCASEs with LOAD = n, or the load sets of
     /// a bare bulk file) or INP (*STEP with *CLOAD and *DLOAD GRAV). It may include MODEL.
     #[arg(value_name = "LOADS")]
@@ -227,6 +229,8 @@ pub fn run(args: &CheckArgs, cli: &Cli) -> Result<Exit, CliError> {
         ));
     }
     let model = args.deck.read()?;
+    // gravity acts on the model's mass: mass the reader skipped would unbalance the cases
+    args.mass.check(&model, &args.deck.model)?;
     // the CSV never goes over a file this command reads
     if let Some(out) = &args.sections_csv {
         let inputs = model
