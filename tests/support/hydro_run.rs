@@ -7,8 +7,7 @@ use std::path::Path;
 
 use nalgebra::{Matrix6, Point3, Vector3};
 use seaload::bdf::{ReadOptions, read_bdf};
-use seaload::bem::mesh::{BemMesh, Symmetry as BemSymmetry};
-use seaload::bem::panel::Panel;
+use seaload::bem::mesh::BemMesh;
 use seaload::bem::results::HydroResults;
 use seaload::bem::solve::{SolveOptions, solve};
 use seaload::hull::{Hull, HullOptions, Selection, extract_hull};
@@ -68,22 +67,9 @@ pub fn head_sea_run(name: &str, duration_s: f64, panels: usize) -> Run {
         },
     )
     .unwrap();
-    let mesh = &built.mesh;
-    let hull_panels: Vec<Panel> = mesh
-        .panels
-        .iter()
-        .map(|p| Panel::new(&mesh.corners(p)).unwrap())
-        .collect();
-    let bem = BemMesh {
-        hull: hull_panels,
-        lid: Vec::new(),
-        symmetry: if mesh.symmetric_y {
-            BemSymmetry::PortStarboard
-        } else {
-            BemSymmetry::None
-        },
-    };
-    let bem = if mesh.symmetric_y { bem.to_full() } else { bem };
+    // the solver's mesh as the pipeline makes it: warped waterline quads flattened about
+    // their waterline edge, the checks before the solve, the whole body
+    let bem = BemMesh::from_hydro_mesh(&built.mesh, false, false, &Point3::origin()).unwrap();
     let cg_earth = pose.to_earth(&props.cg_model);
     let omegas: Vec<f64> = (0..12).map(|i| 0.2 + 1.8 * i as f64 / 11.0).collect();
     let sol = solve(
