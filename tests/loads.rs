@@ -708,6 +708,14 @@ fn moments_on_a_flat_plate_balance_in_calculix() {
     solver_case_full("barge", false, 1e-6, 1e-6, false, true, true);
 }
 
+/// The text of a caught panic.
+fn panic_message(e: Box<dyn std::any::Any + Send>) -> String {
+    e.downcast_ref::<String>()
+        .cloned()
+        .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_default()
+}
+
 /// Why the drilling moment is spread: written as a MOMENT card, MYSTRAN's AUTOSPC takes
 /// it off the flat plating (the harness reads the AUTOSPC forces: the whole M_z = 4e5 N·m
 /// is there, none reaches the structure). If a later MYSTRAN carries drilling moments,
@@ -722,11 +730,7 @@ fn mystran_loses_a_drilling_moment_written_as_a_moment() {
     });
     let message = match result {
         Ok(()) => panic!("MYSTRAN now carries a drilling moment on flat plating: see above"),
-        Err(e) => e
-            .downcast_ref::<String>()
-            .cloned()
-            .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
-            .unwrap_or_default(),
+        Err(e) => panic_message(e),
     };
     assert!(
         message.contains("AUTOSPC took a force or moment") && message.contains("4.000000E+05"),
@@ -776,11 +780,7 @@ fn mystran_warped_quads_miss_moment_equilibrium() {
     }
     let message = match result {
         Ok(()) => panic!("MYSTRAN now balances the Wigley hull's warped quads: see above"),
-        Err(e) => e
-            .downcast_ref::<String>()
-            .cloned()
-            .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
-            .unwrap_or_default(),
+        Err(e) => panic_message(e),
     };
     assert!(
         message.contains("wigley MYSTRAN"),

@@ -220,11 +220,21 @@ pub fn carried_moments(
 
 /// The unit normal of a shell from its corners (the diagonals' cross product for a quad).
 fn shell_normal(model: &Model, kind: ElementKind, nodes: &[Id]) -> Option<Vector3<f64>> {
-    let p = |k: usize| nodes.get(k).and_then(|&n| model.position(n));
-    let v = if kind.corners() == 4 {
-        (p(2)? - p(0)?).cross(&(p(3)? - p(1)?))
-    } else {
-        (p(1)? - p(0)?).cross(&(p(2)? - p(0)?))
+    let corners: Vec<Point3<f64>> = nodes
+        .iter()
+        .take(kind.corners())
+        .map(|&n| model.position(n))
+        .collect::<Option<_>>()?;
+    corner_normal(&corners)
+}
+
+/// The unit normal of a flat or nearly flat shell with these 3 or 4 corners (the
+/// diagonals' cross product for a quad); `None` when degenerate.
+pub(crate) fn corner_normal(corners: &[Point3<f64>]) -> Option<Vector3<f64>> {
+    let v = match corners {
+        [a, b, c, d] => (c - a).cross(&(d - b)),
+        [a, b, c] => (b - a).cross(&(c - a)),
+        _ => return None,
     };
     let len = v.norm();
     (len > 0.0 && len.is_finite()).then(|| v / len)

@@ -231,16 +231,8 @@ fn shell_cut(corners: &[Point3<f64>], xs: f64) -> Option<(f64, Point3<f64>, f64)
     if length.is_nan() || length <= 0.0 {
         return None;
     }
-    let normal = if n == 4 {
-        (corners[2] - corners[0]).cross(&(corners[3] - corners[1]))
-    } else {
-        (corners[1] - corners[0]).cross(&(corners[2] - corners[0]))
-    };
-    let nn = normal.norm();
-    if nn.is_nan() || nn <= 0.0 {
-        return None;
-    }
-    let across: Vector3<f64> = (normal / nn).cross(&(s / length));
+    let normal = super::moments::corner_normal(corners)?;
+    let across: Vector3<f64> = normal.cross(&(s / length));
     Some((
         length,
         Point3::from((hits[0].coords + hits[1].coords) * 0.5),
