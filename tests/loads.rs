@@ -611,12 +611,22 @@ fn solver_case_full(
         .map(|c| check_case(&model, &mass, c, &support, length).unwrap())
         .collect();
     assert!(predicted[0].imbalance_ratio < 1e-12 && predicted[0].max_reaction_ratio < 1e-12);
+    // a folder of its own for every variant: the tests run side by side
+    let variant = format!(
+        "{}{}{}",
+        if triangulate { "_triangles" } else { "" },
+        if with_plate_moments {
+            "_plate_moments"
+        } else {
+            ""
+        },
+        if carry { "" } else { "_uncarried" }
+    );
     if mystran {
         let Some(exe) = solver_or_skip(Solver::Mystran, "loads") else {
             return;
         };
-        let tag = if triangulate { "_triangles" } else { "" };
-        let dir = run_dir(&format!("loads_mystran_{name}{tag}"));
+        let dir = run_dir(&format!("loads_mystran_{name}{variant}"));
         if triangulate {
             let mut f = std::fs::File::create(dir.join(format!("{name}.bdf"))).unwrap();
             seaload::bdf::write_bdf(
@@ -655,7 +665,7 @@ fn solver_case_full(
         let Some(exe) = solver_or_skip(Solver::Ccx, "loads") else {
             return;
         };
-        let dir = run_dir(&format!("loads_ccx_{name}"));
+        let dir = run_dir(&format!("loads_ccx_{name}{variant}"));
         let opts = InpDeckOptions {
             model: InpModelData::Whole(seaload::inp::InpOptions {
                 nsm_as_density: true,
