@@ -279,13 +279,26 @@ pub(super) fn events(
     // plots against the simulations' own forces
     let n = from.series.samples.len();
     let step = (n / 100).max(1);
-    let mut fem = Vec::new();
-    for i in (0..n).step_by(step) {
-        let (_, d) = event_load_case(&ctx, &from.series, i, 1, "fem").map_err(bad)?;
-        if let Some(c) = d.components.iter().find(|c| c.name == "hydrodynamic") {
-            fem.push((d.time_s, c.nodal));
-        }
-    }
+    // (each instant builds a whole case: side by side, in order)
+    let instants: Vec<usize> = (0..n).step_by(step).collect();
+    let fem: Vec<(f64, [f64; 6])> = {
+        use rayon::prelude::*;
+        instants
+            .par_iter()
+            .map(|&i| {
+                event_load_case(&ctx, &from.series, i, 1, "fem").map(|(_, d)| {
+                    d.components
+                        .iter()
+                        .find(|c| c.name == "hydrodynamic")
+                        .map(|c| (d.time_s, c.nodal))
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(bad)?
+            .into_iter()
+            .flatten()
+            .collect()
+    };
     let rows: Vec<(&LoadCase, &[SectionLoads])> = cases
         .iter()
         .map(|e| (&e.case, e.sections.as_slice()))
