@@ -72,6 +72,17 @@ fn real(v: f64) -> String {
 /// Card image: 2,1.,1.0820247098308755E-6,0.").
 const CALCULIX_NUMBER_CHARS: usize = 20;
 
+/// One `*NODE` data line: id and the position divided by the length unit `l`.
+fn node_line(out: &mut impl Write, id: Id, p: &Point3<f64>, l: f64) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "{id}, {}, {}, {}",
+        real(p.x / l),
+        real(p.y / l),
+        real(p.z / l)
+    )
+}
+
 /// [`real`] in at most `width` characters: the shortest text that reads back to the
 /// same double when it fits, else the most significant digits that fit (13 or more
 /// for any double in 20 characters: a relative change below 1e-12).
@@ -393,15 +404,7 @@ pub fn write_inp_with(
     // ---- nodes (basic-frame positions), and the extra nodes of offset masses ----
     writeln!(out, "*NODE")?;
     for n in &model.nodes {
-        let p = n.position_model;
-        writeln!(
-            out,
-            "{}, {}, {}, {}",
-            n.id,
-            real(p.x / l),
-            real(p.y / l),
-            real(p.z / l)
-        )?;
+        node_line(out, n.id, &n.position_model, l)?;
     }
     let mut next_node = model.nodes.iter().map(|n| n.id).max().unwrap_or(0);
     let mut next_element = model
@@ -460,14 +463,7 @@ pub fn write_inp_with(
             next_node += 1;
             // a block of its own: the node is in no set
             writeln!(out, "*NODE")?;
-            writeln!(
-                out,
-                "{}, {}, {}, {}",
-                next_node,
-                real(pos.x / l),
-                real(pos.y / l),
-                real(pos.z / l)
-            )?;
+            node_line(out, next_node, &pos, l)?;
             next_node
         } else {
             pm.node
@@ -810,13 +806,7 @@ pub fn write_inp_with(
         // a block of their own: in no set
         writeln!(out, "*NODE")?;
         for (id, p) in &added_nodes {
-            writeln!(
-                out,
-                "{id}, {}, {}, {}",
-                real(p.x / l),
-                real(p.y / l),
-                real(p.z / l)
-            )?;
+            node_line(out, *id, p, l)?;
         }
     }
     let section_of = |key: &GroupKey| -> Option<&Property> {
@@ -1399,14 +1389,7 @@ pub fn write_inp_with(
                     next_node += 1;
                     kept_nodes += 1;
                     writeln!(out, "*NODE")?;
-                    writeln!(
-                        out,
-                        "{}, {}, {}, {}",
-                        next_node,
-                        real(p.x / l),
-                        real(p.y / l),
-                        real(p.z / l)
-                    )?;
+                    node_line(out, next_node, &p, l)?;
                     writeln!(out, "*NSET, NSET=RBE2-{}", r.id)?;
                     writeln!(out, "{gn}")?;
                     writeln!(

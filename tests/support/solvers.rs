@@ -653,14 +653,7 @@ pub fn ccx_gravity(
 
     std::fs::write(workdir.join("job.inp"), &job)
         .map_err(|e| format!("{}: {e}", workdir.display()))?;
-    let out = Command::new(exe)
-        .args(["-i", "job"])
-        .current_dir(workdir)
-        .output()
-        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
-    let log = String::from_utf8_lossy(&[out.stdout.as_slice(), out.stderr.as_slice()].concat())
-        .into_owned();
-    let _ = std::fs::write(workdir.join("ccx.log"), &log);
+    let (out, log) = run_ccx(exe, workdir)?;
     let context = || {
         format!(
             "CalculiX on {} (job in {})",
@@ -739,14 +732,7 @@ pub fn ccx_mass_only(exe: &Path, inp: &Path, workdir: &Path) -> Result<f64, Stri
     );
     std::fs::write(workdir.join("job.inp"), &job)
         .map_err(|e| format!("{}: {e}", workdir.display()))?;
-    let out = Command::new(exe)
-        .args(["-i", "job"])
-        .current_dir(workdir)
-        .output()
-        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
-    let log = String::from_utf8_lossy(&[out.stdout.as_slice(), out.stderr.as_slice()].concat())
-        .into_owned();
-    let _ = std::fs::write(workdir.join("ccx.log"), &log);
+    let (out, log) = run_ccx(exe, workdir)?;
     let errors: Vec<&str> = log.lines().filter(|l| l.contains("*ERROR")).collect();
     if !out.status.success() || !errors.is_empty() {
         return Err(format!(
@@ -1120,9 +1106,9 @@ pub fn mystran_spc_forces(exe: &Path, workdir: &Path, deck: &str) -> Result<Vec<
     Ok(cases)
 }
 
-/// Runs CalculiX on `job.inp` in `workdir` and returns, per step, the `*NODE PRINT` RF
-/// rows of node set `set`: (node, fx, fy, fz).
-pub fn ccx_node_forces(exe: &Path, workdir: &Path, set: &str) -> Result<Vec<RfRows>, String> {
+/// Runs CalculiX on `job.inp` in `workdir`: its exit status and its output (stdout then
+/// stderr), which is also kept as `ccx.log` there.
+fn run_ccx(exe: &Path, workdir: &Path) -> Result<(std::process::Output, String), String> {
     let out = Command::new(exe)
         .args(["-i", "job"])
         .current_dir(workdir)
@@ -1131,6 +1117,13 @@ pub fn ccx_node_forces(exe: &Path, workdir: &Path, set: &str) -> Result<Vec<RfRo
     let log = String::from_utf8_lossy(&[out.stdout.as_slice(), out.stderr.as_slice()].concat())
         .into_owned();
     let _ = std::fs::write(workdir.join("ccx.log"), &log);
+    Ok((out, log))
+}
+
+/// Runs CalculiX on `job.inp` in `workdir` and returns, per step, the `*NODE PRINT` RF
+/// rows of node set `set`: (node, fx, fy, fz).
+pub fn ccx_node_forces(exe: &Path, workdir: &Path, set: &str) -> Result<Vec<RfRows>, String> {
+    let (out, log) = run_ccx(exe, workdir)?;
     if !out.status.success() || log.contains("*ERROR") {
         return Err(format!(
             "CalculiX failed in {} ({:?}):\n{log}",
