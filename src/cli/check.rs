@@ -8,10 +8,7 @@ use seaload::loads::sections::{
     STATION_FRACTIONS, SectionLoads, SectionsDifference, compare_sections, read_sections_csv,
     sectional_loads, write_sections_csv,
 };
-use seaload::loads::{
-    CheckReport, Support, choose_support, read_load_cases, support_from_constraints, support_on,
-};
-use seaload::model::mass::mass_model;
+use seaload::loads::{CheckFilesError, CheckFilesOptions, CheckedFiles, check_deck_files};
 
 /// Arguments of `check`.
 #[derive(Debug, clap::Args)]
@@ -210,6 +207,7 @@ fn parse_support(text: &str) -> Result<[u32; 3], CliError> {
 /// Runs `check`.
 pub fn run(args: &CheckArgs, cli: &Cli) -> Result<Exit, CliError> {
     if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
+        // named as the flag it came from (the library would say `tolerance`)
         return Err(CliError::input(format!(
             "error: --tolerance: expected a non-negative number, found {}",
             args.tolerance
@@ -228,9 +226,39 @@ pub fn run(args: &CheckArgs, cli: &Cli) -> Result<Exit, CliError> {
             "error: --stations: --compare-sections takes the stations of its file",
         ));
     }
-    let model = args.deck.read()?;
-    // gravity acts on the model's mass: mass the reader skipped would unbalance the cases
-    args.mass.check(&model, &args.deck.model)?;
+    let units: seaload::units::UnitSystem = args
+        .deck
+        .units
+        .parse()
+        .map_err(|e| CliError::input(format!("error: --units: {e}")))?;
+    let options = CheckFilesOptions {
+        read: seaload::bdf::ReadOptions {
+            units,
+            symbols: std::env::vars().collect(),
+            partial: args.deck.partial,
+            ..Default::default()
+        },
+        tolerance: args.tolerance,
+        allow_unread_mass: args.mass.allow_unread_mass,
+        support: override_nodes,
+    };
+    let checked = check_deck_files(&args.deck.model, &args.loads, &options).map_err(|e| {
+        CliError::input(match e {
+            CheckFilesError::Read(e) => super::render_read_error(&e),
+            CheckFilesError::UnreadMass { .. } => {
+                format!("error: {e}; --allow-unread-mass goes on without it")
+            }
+            CheckFilesError::Support(e) => format!("error: --support: {e}"),
+            e => format!("error: {e}"),
+        })
+    })?;
+    let CheckedFiles {
+        model,
+        mass,
+        cases,
+        report,
+        support,
+    } = checked;
     // the CSV never goes over a file this command reads
     if let Some(out) = &args.sections_csv {
         let inputs = model
@@ -250,62 +278,8 @@ pub fn run(args: &CheckArgs, cli: &Cli) -> Result<Exit, CliError> {
             }
         }
     }
-    let mass = mass_model(&model)
-        .map_err(|e| CliError::input(format!("error: {}: {e}", args.deck.model.display())))?;
-    let opts = seaload::bdf::ReadOptions {
-        units: model.units,
-        symbols: std::env::vars().collect(),
-        ..Default::default()
-    };
-    let read = read_load_cases(&args.loads, &model, &opts)
-        .map_err(|e| CliError::input(format!("error: {e}")))?;
-    let mut notes = read.notes.clone();
-    let support_err =
-        |e: seaload::loads::LoadsError| CliError::input(format!("error: --support: {e}"));
-    let (support, source): (Support, String) = if let Some(nodes) = override_nodes {
-        (
-            support_on(&model, nodes).map_err(support_err)?,
-            "--support".into(),
-        )
-    } else if let Some(list) = &read.support {
-        match support_from_constraints(&model, list) {
-            Ok(s) => (s, "deck".into()),
-            Err(e) => {
-                notes.push(format!("the deck's support is not used: {e}"));
-                (
-                    choose_support(&model).map_err(|e| CliError::input(format!("error: {e}")))?,
-                    "automatic".into(),
-                )
-            }
-        }
-    } else {
-        (
-            choose_support(&model).map_err(|e| CliError::input(format!("error: {e}")))?,
-            "automatic".into(),
-        )
-    };
-    if read.cases.is_empty() {
-        return Err(CliError::input(format!(
-            "error: {}: no load case found",
-            args.loads.display()
-        )));
-    }
-    let report = CheckReport::new(
-        &model,
-        &mass,
-        &read.cases,
-        &support,
-        &source,
-        args.tolerance,
-        (
-            &args.deck.model.display().to_string(),
-            &args.loads.display().to_string(),
-        ),
-        notes,
-    )
-    .map_err(|e| CliError::input(format!("error: {}: {e}", args.loads.display())))?;
     let sections = if want_sections {
-        section_cases(args, &model, &mass, &read.cases)?
+        section_cases(args, &model, &mass, &cases)?
     } else {
         Vec::new()
     };
@@ -313,7 +287,7 @@ pub fn run(args: &CheckArgs, cli: &Cli) -> Result<Exit, CliError> {
         let rows: Vec<(&seaload::loads::LoadCase, &[SectionLoads])> = sections
             .iter()
             .filter_map(|s| {
-                let case = read.cases.iter().find(|c| c.id == s.id)?;
+                let case = cases.iter().find(|c| c.id == s.id)?;
                 Some((case, s.stations.as_slice()))
             })
             .collect();

@@ -952,3 +952,178 @@ impl CheckReport {
             .fold(0.0f64, f64::max)
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// A model deck and a load deck, from their files
+
+/// How [`check_deck_files`] reads the two decks and what passes.
+#[derive(Debug, Clone)]
+pub struct CheckFilesOptions {
+    /// How the model deck is read (unit system, INCLUDE symbols); the load deck is read
+    /// in the same units.
+    pub read: ReadOptions,
+    /// Largest imbalance ratio and largest reaction ratio that pass.
+    pub tolerance: f64,
+    /// Go on when cards that carry mass are not read (the mass is then short of theirs).
+    pub allow_unread_mass: bool,
+    /// The support's three grids A, B, C instead of the deck's own set or the automatic
+    /// choice (formats/loads.md).
+    pub support: Option<[Id; 3]>,
+}
+
+impl Default for CheckFilesOptions {
+    fn default() -> Self {
+        CheckFilesOptions {
+            read: ReadOptions::default(),
+            tolerance: 1e-6,
+            allow_unread_mass: false,
+            support: None,
+        }
+    }
+}
+
+/// What [`check_deck_files`] read and found.
+#[derive(Debug, Clone)]
+pub struct CheckedFiles {
+    /// The model (SI).
+    pub model: Model,
+    /// Its nodal masses.
+    pub mass: MassModel,
+    /// The load cases of the load deck, in deck order.
+    pub cases: Vec<LoadCase>,
+    /// The support the reactions are taken on.
+    pub support: Support,
+    /// The check (`seaload check --json`).
+    pub report: CheckReport,
+}
+
+/// Why [`check_deck_files`] could not check the decks.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckFilesError {
+    /// The tolerance is negative or not a number.
+    #[error("tolerance: expected a non-negative number, found {0}")]
+    Tolerance(f64),
+    /// The model deck could not be read (file, line and column in the diagnostics).
+    #[error(transparent)]
+    Read(#[from] crate::source::ReadError),
+    /// Cards that carry mass were not read, and `allow_unread_mass` is false.
+    #[error("{}{source}", if source.located() { String::new() } else { format!("{file}: ") })]
+    UnreadMass {
+        /// The model deck as named.
+        file: String,
+        /// Which cards.
+        source: crate::model::mass::MassError,
+    },
+    /// The mass model could not be built.
+    #[error("{file}: {source}")]
+    Mass {
+        /// The model deck as named.
+        file: String,
+        /// Why.
+        source: crate::model::mass::MassError,
+    },
+    /// The load deck could not be read as load cases (the message names its file, line
+    /// and column).
+    #[error(transparent)]
+    LoadCases(LoadsError),
+    /// A load case of the load deck could not be checked.
+    #[error("{file}: {source}")]
+    Loads {
+        /// The load deck as named.
+        file: String,
+        /// Why.
+        source: LoadsError,
+    },
+    /// The given support cannot be used.
+    #[error("support: {0}")]
+    Support(LoadsError),
+    /// No determinate support could be chosen on the model.
+    #[error("{0}")]
+    NoSupport(LoadsError),
+    /// The load deck has no load case.
+    #[error("{0}: no load case found")]
+    NoCases(String),
+}
+
+/// Reads the model deck `model_path` and the load deck `loads_path` (which may include
+/// the model) and checks the equilibrium of every load case with gravity on the model's
+/// mass, on the support given, else the deck's own determinate set, else one chosen on
+/// the model: what `seaload check` does.
+pub fn check_deck_files(
+    model_path: &Path,
+    loads_path: &Path,
+    options: &CheckFilesOptions,
+) -> Result<CheckedFiles, CheckFilesError> {
+    if !(options.tolerance.is_finite() && options.tolerance >= 0.0) {
+        return Err(CheckFilesError::Tolerance(options.tolerance));
+    }
+    let model_name = model_path.display().to_string();
+    let loads_name = loads_path.display().to_string();
+    let model = crate::deck::read_deck(model_path, &options.read)?;
+    // gravity acts on the model's mass: mass the reader skipped would unbalance the cases
+    crate::model::mass::check_unread_mass(&model, options.allow_unread_mass).map_err(|e| {
+        CheckFilesError::UnreadMass {
+            file: model_name.clone(),
+            source: e,
+        }
+    })?;
+    let mass = crate::model::mass::mass_model(&model).map_err(|e| CheckFilesError::Mass {
+        file: model_name.clone(),
+        source: e,
+    })?;
+    let read_options = ReadOptions {
+        units: model.units,
+        ..options.read.clone()
+    };
+    let read =
+        read_load_cases(loads_path, &model, &read_options).map_err(CheckFilesError::LoadCases)?;
+    let mut notes = read.notes.clone();
+    let (support, source) = if let Some(nodes) = options.support {
+        (
+            super::support_on(&model, nodes).map_err(CheckFilesError::Support)?,
+            "--support",
+        )
+    } else {
+        let from_deck = match &read.support {
+            Some(list) => match super::support_from_constraints(&model, list) {
+                Ok(s) => Some(s),
+                Err(e) => {
+                    notes.push(format!("the deck's support is not used: {e}"));
+                    None
+                }
+            },
+            None => None,
+        };
+        match from_deck {
+            Some(s) => (s, "deck"),
+            None => (
+                super::choose_support(&model).map_err(CheckFilesError::NoSupport)?,
+                "automatic",
+            ),
+        }
+    };
+    if read.cases.is_empty() {
+        return Err(CheckFilesError::NoCases(loads_name));
+    }
+    let report = CheckReport::new(
+        &model,
+        &mass,
+        &read.cases,
+        &support,
+        source,
+        options.tolerance,
+        (&model_name, &loads_name),
+        notes,
+    )
+    .map_err(|e| CheckFilesError::Loads {
+        file: loads_name.clone(),
+        source: e,
+    })?;
+    Ok(CheckedFiles {
+        model,
+        mass,
+        cases: read.cases,
+        support,
+        report,
+    })
+}

@@ -40,8 +40,9 @@ mod support;
 use nalgebra::{Matrix3, Point3, Vector3, Vector6};
 
 pub use check::{
-    CaseReport, CheckReport, CheckedCase, DeckCases, Reaction, ReactionReport, SupportReport,
-    Totals, check_case, model_length_m, read_load_cases, totals,
+    CaseReport, CheckFilesError, CheckFilesOptions, CheckReport, CheckedCase, CheckedFiles,
+    DeckCases, Reaction, ReactionReport, SupportReport, Totals, check_case, check_deck_files,
+    model_length_m, read_load_cases, totals,
 };
 pub use deck_bdf::{BdfDeckOptions, BdfDeckSets, BulkData, has_control_section, write_bdf_deck};
 pub use deck_inp::{
