@@ -3,13 +3,13 @@
 //! formats/run.md).
 
 use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use super::{Cli, CliError, Exit, render_read_error};
 use seaload::pipeline::{
-    ConfigSource, DirSink, ErrorClass, ErrorKind, Job, Pipeline, PipelineError, Progress, Reporter,
-    RunConfig, RunContext, Stage, Status, Warning,
+    ConfigSource, DirSink, ErrorClass, ErrorKind, Job, OutputDirError, Pipeline, PipelineError,
+    Progress, Reporter, RunConfig, RunContext, Stage, Status, Warning,
 };
 
 /// Arguments of `run`.
@@ -51,18 +51,14 @@ pub fn execute(args: &RunArgs, cli: &Cli, last: Stage) -> Result<Exit, CliError>
         job = job.with_output_dir(dir.clone());
     }
     let dir = job.output_dir().to_path_buf();
-    if let Some(p) = &job.config().model.path
-        && (p.starts_with(&dir) || same_dir(p, &dir))
-    {
-        return Err(CliError::input(format!(
-            "error: the model {} lies in the output folder {}; choose another folder",
-            p.display(),
-            dir.display()
-        )));
-    }
-    check_output_dir(&dir, args.force)?;
-    // temporaries a killed run left in the folder (their process is gone)
-    seaload::pipeline::cache::remove_stale_temporaries(&dir);
+    let sink = DirSink::prepare(&job, args.force).map_err(|e| {
+        CliError::input(match e {
+            OutputDirError::NotEmpty(_) => {
+                format!("error: {e}; give --force to write into it, or -o another folder")
+            }
+            e => format!("error: {e}"),
+        })
+    })?;
     let interactive = std::io::stderr().is_terminal();
     let mut reporter = CliReporter {
         quiet: cli.quiet,
@@ -70,7 +66,7 @@ pub fn execute(args: &RunArgs, cli: &Cli, last: Stage) -> Result<Exit, CliError>
         bar: None,
     };
     let started = Instant::now();
-    let mut pipeline = Pipeline::new(DirSink::new(&dir));
+    let mut pipeline = Pipeline::new(sink);
     let outcome = pipeline
         .run(&job, until, &mut reporter)
         .map_err(cli_error)?;
@@ -181,39 +177,4 @@ impl Reporter for CliReporter {
             None => self.line(&text),
         }
     }
-}
-
-fn same_dir(file: &Path, dir: &Path) -> bool {
-    match (
-        file.parent().and_then(|p| std::fs::canonicalize(p).ok()),
-        std::fs::canonicalize(dir),
-    ) {
-        (Some(a), Ok(b)) => a.starts_with(b),
-        _ => false,
-    }
-}
-
-/// The output folder: made if missing; one with files in it only with `--force`.
-fn check_output_dir(dir: &Path, force: bool) -> Result<(), CliError> {
-    if dir.exists() {
-        if !dir.is_dir() {
-            return Err(CliError::input(format!(
-                "error: {}: exists and is not a folder",
-                dir.display()
-            )));
-        }
-        let has_files = std::fs::read_dir(dir)
-            .map_err(|e| CliError::input(format!("error: {}: {e}", dir.display())))?
-            .next()
-            .is_some();
-        if has_files && !force {
-            return Err(CliError::input(format!(
-                "error: {}: the output folder has files in it; give --force to write into it, \
-                 or -o another folder",
-                dir.display()
-            )));
-        }
-    }
-    std::fs::create_dir_all(dir)
-        .map_err(|e| CliError::input(format!("error: {}: {e}", dir.display())))
 }

@@ -47,7 +47,7 @@ pub use loadcases::{CaseLine, CheckOutput, DeckFile, DecksOutput, EventCase, Eve
 pub use reporter::{Progress, Reporter, Silent, Warning};
 pub use seakeeping::{TdRun, TimeDomainOutput};
 pub use ship::ShipModel;
-pub use sink::{DirSink, MemorySink, NullSink, OutputSink, WriteError};
+pub use sink::{DirSink, MemorySink, NullSink, OutputDirError, OutputSink, WriteError};
 pub use summary::{RunSummary, Status};
 
 use crate::hydrostatics::BalanceResult;

@@ -79,6 +79,77 @@ impl DirSink {
     pub fn dir(&self) -> &Path {
         &self.dir
     }
+
+    /// A sink writing into the output folder of `job` ([`super::Job::output_dir`]) after
+    /// the checks of `seaload run`: the folder is not a file and does not hold the model;
+    /// it is made when missing; one with files in it is refused unless `overwrite`
+    /// (which replaces the run's own files, never an input); temporaries left there by
+    /// a killed run are removed.
+    pub fn prepare(job: &super::Job, overwrite: bool) -> Result<DirSink, OutputDirError> {
+        let dir = job.output_dir().to_path_buf();
+        if let Some(p) = &job.config().model.path
+            && (p.starts_with(&dir) || holds(&dir, p))
+        {
+            return Err(OutputDirError::HoldsModel {
+                model: p.clone(),
+                dir,
+            });
+        }
+        let io = |source| OutputDirError::Io {
+            dir: dir.clone(),
+            source,
+        };
+        if dir.exists() {
+            if !dir.is_dir() {
+                return Err(OutputDirError::NotAFolder(dir));
+            }
+            let has_files = std::fs::read_dir(&dir).map_err(io)?.next().is_some();
+            if has_files && !overwrite {
+                return Err(OutputDirError::NotEmpty(dir));
+            }
+        }
+        std::fs::create_dir_all(&dir).map_err(io)?;
+        super::cache::remove_stale_temporaries(&dir);
+        Ok(DirSink::new(dir))
+    }
+}
+
+/// Whether `file`'s folder is `dir` or lies in it (both as they are on disk).
+fn holds(dir: &Path, file: &Path) -> bool {
+    match (
+        file.parent().and_then(|p| std::fs::canonicalize(p).ok()),
+        std::fs::canonicalize(dir),
+    ) {
+        (Some(a), Ok(b)) => a.starts_with(b),
+        _ => false,
+    }
+}
+
+/// Why [`DirSink::prepare`] refused an output folder.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputDirError {
+    /// The model deck is in the folder.
+    #[error("the model {} lies in the output folder {}; choose another folder", model.display(), dir.display())]
+    HoldsModel {
+        /// The deck.
+        model: PathBuf,
+        /// The folder.
+        dir: PathBuf,
+    },
+    /// A file of that name is in the way.
+    #[error("{}: exists and is not a folder", .0.display())]
+    NotAFolder(PathBuf),
+    /// The folder has files in it and overwriting was not asked for.
+    #[error("{}: the output folder has files in it", .0.display())]
+    NotEmpty(PathBuf),
+    /// The folder cannot be read or made.
+    #[error("{}: {source}", dir.display())]
+    Io {
+        /// The folder.
+        dir: PathBuf,
+        /// Why.
+        source: io::Error,
+    },
 }
 
 impl OutputSink for DirSink {
