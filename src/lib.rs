@@ -100,6 +100,7 @@
 
 pub mod bdf;
 pub mod bem;
+pub mod cancel;
 pub mod deck;
 pub mod fixture;
 pub mod hull;

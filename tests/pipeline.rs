@@ -171,6 +171,61 @@ fn a_cancelled_run_names_its_stage_and_leaves_a_summary() {
     assert!(summary["balance"].is_object() && summary.get("mesh").is_none());
 }
 
+/// Sets its stop flag at the first progress of one stage: the kernels see it from
+/// within that stage.
+struct StopWithin {
+    stage: Stage,
+    flag: seaload::cancel::CancelFlag,
+    progress_after: usize,
+    finished: Vec<Stage>,
+}
+
+impl Reporter for StopWithin {
+    fn progress(&mut self, stage: Stage, _p: &seaload::pipeline::Progress) {
+        if self.flag.is_cancelled() {
+            self.progress_after += 1;
+        }
+        if stage == self.stage {
+            self.flag.cancel();
+        }
+    }
+    fn stage_finished(&mut self, stage: Stage, _line: &str, _seconds: f64) {
+        self.finished.push(stage);
+    }
+    fn cancel_flag(&self) -> seaload::cancel::CancelFlag {
+        self.flag.clone()
+    }
+}
+
+#[test]
+fn a_stop_flag_stops_the_bem_the_transfer_and_the_time_domain_within_their_stage() {
+    let job = job(SMALL);
+    for (stage, file) in [
+        (Stage::Hydro, "hydro.json"),
+        (Stage::Transfer, "transfer.bin"),
+        (Stage::TimeDomain, "timeseries.csv"),
+    ] {
+        let mut pipeline = Pipeline::new(MemorySink::default()).with_cache(NoCache);
+        let mut rec = StopWithin {
+            stage,
+            flag: seaload::cancel::CancelFlag::new(),
+            progress_after: 0,
+            finished: Vec::new(),
+        };
+        let e = pipeline.run(&job, Stage::Check, &mut rec).unwrap_err();
+        assert_eq!(e.stage, stage, "{e}");
+        assert!(matches!(e.kind, ErrorKind::Cancelled), "{stage}: {e}");
+        // the stage stopped at its first look at the flag after its first progress: it
+        // did not finish, wrote nothing, and reported at most one step more
+        assert!(!rec.finished.contains(&stage), "{stage}");
+        assert!(rec.progress_after <= 1, "{stage}: {} steps", rec.progress_after);
+        let files = &pipeline.sink().files;
+        assert!(!files.contains_key(file), "{stage}: {file} written");
+        let summary: serde_json::Value = serde_json::from_slice(&files["summary.json"]).unwrap();
+        assert_eq!(summary["status"]["failed_stage"], stage.name());
+    }
+}
+
 #[test]
 fn the_cache_reproduces_the_solve_and_a_corrupt_entry_is_solved_again() {
     let dir = temp_dir("cache");

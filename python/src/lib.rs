@@ -10,8 +10,6 @@
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -23,6 +21,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 use seaload::bem::results::{ComplexArray, HydroResults};
+use seaload::cancel::CancelFlag;
 use seaload::loads::{CheckFilesError, CheckFilesOptions};
 use seaload::model::Model;
 use seaload::pipeline::{
@@ -610,10 +609,12 @@ enum Message {
 
 /// The pipeline's reporter: sends everything to the caller's thread, which calls the
 /// Python callback (so that callbacks, tqdm bars and notebooks run where Python expects
-/// them), and stops the run when the caller's thread saw a `KeyboardInterrupt`.
+/// them), and stops the run (within a stage: the BEM between frequencies, the transfer
+/// between batches of faces, the time domain between steps) when the caller's thread
+/// saw a `KeyboardInterrupt` or a failing callback.
 struct ChannelReporter {
     tx: mpsc::Sender<Message>,
-    cancel: Arc<AtomicBool>,
+    cancel: CancelFlag,
 }
 
 impl Reporter for ChannelReporter {
@@ -634,7 +635,10 @@ impl Reporter for ChannelReporter {
         let _ = self.tx.send(Message::Warning(warning.clone()));
     }
     fn cancelled(&mut self) -> bool {
-        self.cancel.load(Ordering::Relaxed)
+        self.cancel.is_cancelled()
+    }
+    fn cancel_flag(&self) -> CancelFlag {
+        self.cancel.clone()
     }
 }
 
@@ -704,7 +708,7 @@ fn run_pipeline<S: OutputSink + Send + 'static>(
     callback: Option<Py<PyAny>>,
 ) -> PyResult<(Result<RunOutcome, PipelineError>, S)> {
     let (tx, rx) = mpsc::channel::<Message>();
-    let cancel = Arc::new(AtomicBool::new(false));
+    let cancel = CancelFlag::new();
     let mut reporter = ChannelReporter {
         tx,
         cancel: cancel.clone(),
@@ -735,7 +739,7 @@ fn run_pipeline<S: OutputSink + Send + 'static>(
                         } else {
                             callback_error = Some(e);
                         }
-                        cancel.store(true, Ordering::Relaxed);
+                        cancel.cancel();
                     }
                 }
             }
@@ -744,7 +748,7 @@ fn run_pipeline<S: OutputSink + Send + 'static>(
         }
         if let Err(e) = py.check_signals() {
             interrupt.get_or_insert(e);
-            cancel.store(true, Ordering::Relaxed);
+            cancel.cancel();
         }
     }
     let (result, sink) = py.detach(|| worker.join()).map_err(|_| {

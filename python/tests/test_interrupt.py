@@ -1,5 +1,7 @@
-"""Ctrl-C during a run: KeyboardInterrupt in the caller, the files written so far whole
-(summary.json valid and naming the stage), no temporary left behind."""
+"""Ctrl-C during a run: KeyboardInterrupt in the caller, the run stopped within the stage
+it was in (here in the middle of the main time-domain run, so that its time series is
+never written), the files written so far whole (summary.json valid and naming the
+stage), no temporary left behind."""
 
 from __future__ import annotations
 
@@ -9,19 +11,22 @@ import signal
 import subprocess
 import sys
 import textwrap
-import time
 
 
-def test_sigint_stops_the_run_cleanly(tmp_path):
+def test_sigint_stops_the_run_within_the_stage(tmp_path):
     out = tmp_path / "out"
     script = textwrap.dedent(
         f"""
         import sys, seaload
         sys.path.insert(0, {str(os.path.dirname(__file__))!r})
         from conftest import BARGE
-        config = seaload.Config(**BARGE)
+        # 200 s of simulation: the main run takes seconds, time to interrupt it
+        config = seaload.Config(**dict(BARGE, simulation={{"duration": 200.0, "dt": 0.1}}))
+        told = False
         def ready(event):
-            if event["event"] == "stage_started" and event["stage"] == "mesh":
+            global told
+            if not told and event["event"] == "progress" and event["stage"] == "timedomain":
+                told = True
                 print("running", flush=True)
         try:
             seaload.run(config, output_dir={str(out)!r}, progress=ready, cache=False)
@@ -36,14 +41,14 @@ def test_sigint_stops_the_run_cleanly(tmp_path):
     )
     line = p.stdout.readline()
     assert line.strip() == "running", p.stderr.read()
-    time.sleep(0.3)
     p.send_signal(signal.SIGINT)
-    stdout, stderr = p.communicate(timeout=120)
+    stdout, stderr = p.communicate(timeout=300)
     assert p.returncode == 3, (stdout, stderr)
-    assert "interrupted:" in stdout and "cancelled" in stdout
+    assert "cancelled at stage timedomain" in stdout, stdout
     summary = json.loads((out / "summary.json").read_text())
-    status = summary["status"]
-    assert "failed" in json.dumps(status) and "cancelled" in json.dumps(status)
+    assert summary["status"]["failed_stage"] == "timedomain", summary["status"]
+    assert "cancelled" in summary["status"]["message"]
+    # stopped inside the main run: its series (written when it ends) is not there
+    assert not (out / "timeseries.csv").exists()
+    assert (out / "hydro.json").is_file() and json.loads((out / "hydro.json").read_text())
     assert not [f for f in out.rglob("*") if f.name.endswith(".tmp")]
-    # the run stopped before the decks
-    assert not (out / "loads.bdf").exists()

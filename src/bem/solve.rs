@@ -86,6 +86,8 @@ pub struct SolveOptions {
     pub headings_deg: Vec<f64>,
     /// Worker threads for assembly and LU (0: rayon's default).
     pub threads: usize,
+    /// Stops the solve between frequencies ([`SolveError::Cancelled`]) once set.
+    pub cancel: crate::cancel::CancelFlag,
     /// Integrate the free-surface logarithm of the wave term over near panels (default
     /// true; needed with a lid). False is the plain one-point rule of Capytaine.
     pub surface_log: bool,
@@ -141,6 +143,7 @@ impl Default for SolveOptions {
             omegas: Vec::new(),
             headings_deg: vec![180.0],
             threads: 0,
+            cancel: crate::cancel::CancelFlag::default(),
             surface_log: true,
             rankine_storage: RankineStorage::Auto,
             memory_limit_bytes: 16 << 30,
@@ -199,6 +202,9 @@ impl BodyDynamics {
 /// What can stop a solve.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolveError {
+    /// The caller asked the solve to stop ([`SolveOptions::cancel`]).
+    #[error("cancelled")]
+    Cancelled,
     /// No hull panels.
     #[error("the mesh has no hull panels")]
     EmptyMesh,
@@ -550,6 +556,9 @@ fn solve_all(
     let mut work = Workspace::new(geo.len(), geo.signs().len(), options.precision);
     let mut stats = LinearSolveStats::default();
     for (iw, &omega) in options.omegas.iter().enumerate() {
+        if options.cancel.is_cancelled() {
+            return Err(SolveError::Cancelled);
+        }
         let nu = omega * omega / g;
         let deep = DeepWater {
             k: nu,
@@ -619,6 +628,9 @@ fn solve_all(
         progress(iw + 1, total);
     }
 
+    if options.cancel.is_cancelled() {
+        return Err(SolveError::Cancelled);
+    }
     // A(∞): φ = 0 on z = 0, and with a sea bed its images; a system of its own for GMRES
     work.gmres_allowed.fill(true);
     let bed = depth.map(|h| FiniteDepthInfinite { depth_m: h });

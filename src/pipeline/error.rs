@@ -95,10 +95,20 @@ pub struct PipelineError {
 impl PipelineError {
     /// An error of `stage` while working on `context`.
     pub fn new(stage: Stage, context: impl Into<String>, kind: impl Into<ErrorKind>) -> Self {
+        let kind = kind.into();
+        // a kernel stopped by the caller's flag: the run was cancelled, whatever stage
+        let kind = match kind {
+            ErrorKind::Solve(crate::bem::solve::SolveError::Cancelled)
+            | ErrorKind::Transfer(crate::transfer::TransferError::Cancelled)
+            | ErrorKind::TimeDomain(crate::timedomain::TimeDomainError::Cancelled) => {
+                ErrorKind::Cancelled
+            }
+            k => k,
+        };
         PipelineError {
             stage,
             context: context.into(),
-            kind: kind.into(),
+            kind,
         }
     }
 

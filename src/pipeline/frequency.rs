@@ -217,6 +217,7 @@ pub(super) fn hydro(
         threads: run.job.context().threads,
         // A(0) for hydro.1's PER = −1 block (OpenFAST's HydroDyn needs it)
         zero_frequency_limit: true,
+        cancel: run.cancel.clone(),
         ..SolveOptions::default()
     };
     let names = cache_names(ship, &bem, &options, &dynamics);
@@ -374,6 +375,7 @@ pub(super) fn transfer_stage(
                     &solution,
                     &TransferOptions {
                         threads,
+                        cancel: run.cancel.clone(),
                         ..TransferOptions::default()
                     },
                     &progress,

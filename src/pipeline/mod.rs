@@ -229,8 +229,10 @@ impl<S: OutputSink> Pipeline<S> {
             until
         };
         let total = Stage::ALL.iter().filter(|s| **s <= last).count();
+        let cancel = reporter.cancel_flag();
         let mut run = Run {
             job,
+            cancel,
             sink: &mut self.sink,
             cache,
             reporter,
@@ -289,6 +291,8 @@ impl<S: OutputSink> Pipeline<S> {
 /// A run in progress: the stage bookkeeping.
 struct Run<'a> {
     job: &'a Job,
+    /// The reporter's stop flag, for the long kernels.
+    cancel: crate::cancel::CancelFlag,
     sink: &'a mut dyn OutputSink,
     cache: &'a dyn Cache,
     reporter: &'a mut dyn Reporter,
@@ -365,7 +369,7 @@ impl Run<'_> {
 
     /// Stage `stage` starts (the caller may cancel here).
     fn begin(&mut self, stage: Stage, what: &str) -> Result<(), PipelineError> {
-        if self.reporter.cancelled() {
+        if self.cancel.is_cancelled() || self.reporter.cancelled() {
             return Err(PipelineError::new(stage, "", ErrorKind::Cancelled));
         }
         let index = self.done + 1;

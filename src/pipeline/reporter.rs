@@ -40,6 +40,14 @@ pub trait Reporter: Send {
     fn cancelled(&mut self) -> bool {
         false
     }
+
+    /// A flag the caller sets (from any thread) to stop the run within a stage: the BEM
+    /// between frequencies, the transfer between batches of faces, the time domain
+    /// between steps, with [`super::PipelineError`] `Cancelled`. Asked once, when the
+    /// run starts; the default is a flag nobody sets.
+    fn cancel_flag(&self) -> crate::cancel::CancelFlag {
+        crate::cancel::CancelFlag::default()
+    }
 }
 
 /// A reporter that ignores everything.

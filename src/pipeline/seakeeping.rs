@@ -253,6 +253,7 @@ pub(super) fn time_domain(
                 Horizontal::Free => [Constraint::Free; 3],
                 Horizontal::Prescribed => [Constraint::Prescribed; 3],
             },
+            cancel: run.cancel.clone(),
             ..SimulationParams::default()
         };
         let reporter = &mut *run.reporter;

@@ -83,6 +83,9 @@ pub use surface::{
 /// Errors of the time-domain simulation, with the facts.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TimeDomainError {
+    /// The caller asked the run to stop ([`sim::SimulationParams::cancel`]).
+    #[error("cancelled")]
+    Cancelled,
     /// The linear coefficients are inconsistent.
     #[error("linear hydrodynamic data: {what}")]
     BadHydro {

@@ -151,6 +151,8 @@ pub struct SimulationParams {
     pub dry_above_m: f64,
     /// Call the progress callback every this many steps (≥ 1). Default 20.
     pub progress_every: usize,
+    /// Stops the run between steps ([`TimeDomainError::Cancelled`]) once set.
+    pub cancel: crate::cancel::CancelFlag,
 }
 
 impl Default for SimulationParams {
@@ -173,6 +175,7 @@ impl Default for SimulationParams {
             initial_velocity: [0.0; 6],
             dry_above_m: f64::INFINITY,
             progress_every: 20,
+            cancel: crate::cancel::CancelFlag::default(),
         }
     }
 }
@@ -942,6 +945,9 @@ pub fn simulate(
     let half = 0.5 * dt;
     let every = params.progress_every.max(1);
     for step in 0..=steps {
+        if params.cancel.is_cancelled() {
+            return Err(TimeDomainError::Cancelled);
+        }
         let t = (2 * step) as f64 * half;
         let reference = v3(&y, 0);
         let mut sample = Sample::default();

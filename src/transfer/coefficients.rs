@@ -40,6 +40,9 @@ pub struct TransferOptions {
     pub faces_per_batch: usize,
     /// The integration points (sub-cells of elements cut by the waterline).
     pub points: PointOptions,
+    /// Stops the transfer between batches of faces ([`TransferError::Cancelled`]) once
+    /// set.
+    pub cancel: crate::cancel::CancelFlag,
 }
 
 impl Default for TransferOptions {
@@ -48,6 +51,7 @@ impl Default for TransferOptions {
             threads: 0,
             faces_per_batch: 256,
             points: PointOptions::default(),
+            cancel: crate::cancel::CancelFlag::default(),
         }
     }
 }
@@ -55,6 +59,9 @@ impl Default for TransferOptions {
 /// What can stop a transfer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TransferError {
+    /// The caller asked the transfer to stop ([`TransferOptions::cancel`]).
+    #[error("cancelled")]
+    Cancelled,
     /// No Gauss point of the hull lies below the waterline.
     #[error("no Gauss point of the hull lies below the waterline ({gauss_points} points)")]
     NoWettedPoints {
@@ -427,6 +434,9 @@ fn run(
     let total = faces.len();
     let mut done = 0;
     for chunk in faces.chunks(batch) {
+        if options.cancel.is_cancelled() {
+            return Err(TransferError::Cancelled);
+        }
         let outs: Vec<FaceOut> = chunk
             .par_iter()
             .map(|(fi, range)| {
