@@ -30,7 +30,10 @@
 //! equilibrium; [`report`] writes files for viewing (`hull.vtu`, `mesh.vtu`). Modules
 //! depend one way: [`units`], [`source`] → [`model`] → ([`bdf`], [`inp`]) → [`hull`] →
 //! [`hydrostatics`] → [`hydromesh`] → [`bem`] → [`transfer`] → [`timedomain`] → [`loads`] →
-//! [`report`] → [`pipeline`] → `cli` (in the binary). Nothing in the library prints.
+//! [`report`] → [`pipeline`] → `cli` (in the binary) and the Python module (python/, a
+//! crate of its own over [`pipeline`]). Nothing in the library prints. [`cancel`] holds
+//! the stop flag the long kernels look at, so that a caller can stop a run within a
+//! stage.
 //!
 //! For the time domain: [`waves`] holds spectra, wave trains and the incident-wave
 //! elevation, pressure and kinematics (with phase recurrences for many points and steps);

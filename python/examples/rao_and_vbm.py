@@ -5,7 +5,7 @@ installed (printed otherwise).
 
     python python/examples/rao_and_vbm.py [OUT_DIR]
 
-Runs in about 10 s on 2 cores; with OUT_DIR the run's files are written there and the
+Runs in half a minute on 2 cores; with OUT_DIR the run's files are written there and the
 figure goes to OUT_DIR/rao-and-vbm.png.
 """
 

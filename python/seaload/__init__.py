@@ -82,8 +82,10 @@ def run(
     ``stage``, ``message`` and, for progress, ``done``, ``total`` and ``unit``). The run
     itself does not hold the GIL; the callback is called on the calling thread.
 
-    Ctrl-C stops the run at the next stage (or time-domain run) and raises
-    ``KeyboardInterrupt``; every file written so far is whole. A load case that does
+    Ctrl-C stops the run within its stage (the BEM between frequencies, the transfer
+    between batches of faces, the time domain between steps) and raises
+    ``KeyboardInterrupt``; every file written so far is whole. A callback that raises
+    stops the run the same way, and its exception is raised. A load case that does
     not balance is not an exception: ``Run.passed`` is False and the summary's status
     names the check.
     """

@@ -152,3 +152,21 @@ def test_a_failing_callback_stops_the_run(barge_config):
 
     with pytest.raises(RuntimeError, match="stop here"):
         seaload.run(barge_config, progress=boom, cache=False)
+
+
+def test_timeseries_is_a_frame_with_pandas(barge_run):
+    pd = pytest.importorskip("pandas", reason="the frame needs pandas")
+    frame = barge_run.timeseries()
+    assert isinstance(frame, pd.DataFrame)
+    columns = barge_run.timeseries(as_frame=False)
+    assert list(frame.columns) == list(columns)
+    np.testing.assert_array_equal(frame["heave"].to_numpy(), columns["heave"])
+
+
+def test_progress_true_draws_tqdm_bars(barge_config, capsys):
+    pytest.importorskip("tqdm", reason="the bars need tqdm")
+    seaload.run(barge_config, until="mesh", progress=True, cache=False)
+    err = capsys.readouterr().err
+    # a line per finished stage, written through tqdm
+    for stage in ["[1/3] model", "[2/3] balance", "[3/3] mesh"]:
+        assert stage in err, err
