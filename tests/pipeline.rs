@@ -218,7 +218,11 @@ fn a_stop_flag_stops_the_bem_the_transfer_and_the_time_domain_within_their_stage
         // the stage stopped at its first look at the flag after its first progress: it
         // did not finish, wrote nothing, and reported at most one step more
         assert!(!rec.finished.contains(&stage), "{stage}");
-        assert!(rec.progress_after <= 1, "{stage}: {} steps", rec.progress_after);
+        assert!(
+            rec.progress_after <= 1,
+            "{stage}: {} steps",
+            rec.progress_after
+        );
         let files = &pipeline.sink().files;
         assert!(!files.contains_key(file), "{stage}: {file} written");
         let summary: serde_json::Value = serde_json::from_slice(&files["summary.json"]).unwrap();
@@ -518,4 +522,136 @@ fn the_sections_can_be_taken_about_the_neutral_axis() {
         e.contains("n.toml:") && e.contains("events.moment_z_m"),
         "{e}"
     );
+}
+
+/// The largest difference of two databases' added mass, damping and excitation, relative
+/// to the largest value of each.
+fn database_difference(
+    a: &seaload::bem::results::HydroResults,
+    b: &seaload::bem::results::HydroResults,
+) -> f64 {
+    let rel = |x: Vec<f64>, y: Vec<f64>| {
+        assert_eq!(x.len(), y.len());
+        let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+        x.iter()
+            .zip(&y)
+            .fold(0.0f64, |m, (p, q)| m.max((p - q).abs() / scale))
+    };
+    let flat = |m: &[[[f64; 6]; 6]]| m.iter().flatten().flatten().copied().collect::<Vec<_>>();
+    let cflat = |c: &seaload::bem::results::ComplexArray| {
+        c.re.iter()
+            .chain(&c.im)
+            .flatten()
+            .flatten()
+            .copied()
+            .collect::<Vec<_>>()
+    };
+    rel(flat(&a.added_mass), flat(&b.added_mass))
+        .max(rel(flat(&a.damping), flat(&b.damping)))
+        .max(rel(cflat(&a.excitation), cflat(&b.excitation)))
+}
+
+#[test]
+fn a_users_mesh_is_checked_against_the_hull_and_used_in_place_of_the_mesher() {
+    let dir = temp_dir("user-mesh");
+    // the mesher's own mesh, as a user would bring it: GDF (no lid) and STL (with lid)
+    let own = |lid: bool| {
+        let text = format!("{SMALL}\n[output]\nplots = false\n")
+            .replace("panels = 300", &format!("panels = 300\nlid = {lid}"));
+        let mut p = Pipeline::new(MemorySink::default()).with_cache(NoCache);
+        let out = p.run(&job(&text), Stage::Transfer, &mut Silent).unwrap();
+        (text, out, p.into_sink())
+    };
+    let (plain_text, plain, plain_files) = own(false);
+    let gdf = dir.join("mine.gdf");
+    std::fs::write(&gdf, &plain_files.files["hydro-mesh.gdf"]).unwrap();
+    let (lid_text, with_lid, _) = own(true);
+    let stl = dir.join("mine.stl");
+    let mut bytes = Vec::new();
+    seaload::hydromesh::write_mesh(
+        &with_lid.mesh.as_ref().unwrap().mesh,
+        seaload::hydromesh::MeshFormat::Stl,
+        "barge",
+        9.81,
+        &mut bytes,
+    )
+    .unwrap();
+    std::fs::write(&stl, bytes).unwrap();
+
+    for (text, file, reference, tolerance) in [
+        // the same half mesh: the same solve
+        (&plain_text, &gdf, &plain, 1e-12),
+        // the whole body with its lid, each quadrilateral as the two triangles STL holds
+        // and solved without the symmetry: the same surface on other panels (measured:
+        // 6.8e-3 of the largest coefficient)
+        (&lid_text, &stl, &with_lid, 1e-2),
+    ] {
+        let text = text.replace(
+            "panels = 300",
+            &format!("panels = 300\nmesh = {:?}", file.display().to_string()),
+        );
+        let mut p = Pipeline::new(MemorySink::default()).with_cache(NoCache);
+        let out = p
+            .run(&job(&text), Stage::Transfer, &mut Silent)
+            .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        let mesh = out.mesh.as_ref().unwrap();
+        let reference_mesh = reference.mesh.as_ref().unwrap();
+        assert_eq!(
+            mesh.quality.lid_panels > 0,
+            reference_mesh.quality.lid_panels > 0
+        );
+        assert!(
+            (mesh.quality.volume - reference_mesh.quality.volume).abs()
+                < 1e-9 * reference_mesh.quality.volume
+        );
+        let d = database_difference(
+            &out.hydro.as_ref().unwrap().results,
+            &reference.hydro.as_ref().unwrap().results,
+        );
+        assert!(
+            d < tolerance,
+            "{}: database differs by {d:.2e}",
+            file.display()
+        );
+        // the transfer runs on it unchanged
+        let t = out.transfer.as_ref().unwrap();
+        let r = reference.transfer.as_ref().unwrap();
+        assert_eq!(t.nodes.len(), r.nodes.len());
+        let summary = out.summary.to_value();
+        assert_eq!(
+            summary["mesh"]["panels"].as_u64().unwrap() as usize,
+            mesh.quality.panels
+        );
+    }
+
+    // a mesh sunk 0.6 m (a draft that is not the ship's): refused at the mesh stage,
+    // naming panels and where they are
+    let text = std::fs::read_to_string(&gdf).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    for l in lines.iter_mut().skip(4) {
+        let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+        *l = format!("{:e} {:e} {:e}", v[0], v[1], v[2] - 0.6);
+    }
+    let sunk = dir.join("sunk.gdf");
+    std::fs::write(&sunk, lines.join("\n")).unwrap();
+    let config = plain_text.replace(
+        "panels = 300",
+        &format!("panels = 300\nmesh = {:?}", sunk.display().to_string()),
+    );
+    let e = Pipeline::new(NullSink)
+        .with_cache(NoCache)
+        .run(&job(&config), Stage::Hydro, &mut Silent)
+        .unwrap_err();
+    assert_eq!(e.stage, Stage::Mesh, "{e}");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("off the FEM hull") && msg.contains("panel 1 at ("),
+        "{msg}"
+    );
+    assert!(msg.contains("sunk.gdf"), "{msg}");
+    // an unknown extension is a configuration problem at its key
+    let bad = plain_text.replace("panels = 300", "panels = 300\nmesh = \"hull.obj\"");
+    let e = try_job(&bad, "small.toml").unwrap_err();
+    assert_eq!(e.problems[0].key, "hydro.mesh", "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

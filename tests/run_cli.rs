@@ -600,3 +600,77 @@ fn an_include_in_the_output_folder_is_never_overwritten() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn hydro_mesh_on_the_command_line_replaces_the_mesher_and_bad_ones_stop_the_run() {
+    let dir = temp_dir("hydro-mesh");
+    let config = small_config(&dir, 6.0);
+    // the mesher's own mesh of a first run, given back
+    let first = run(
+        &dir,
+        &[
+            "run",
+            config.to_str().unwrap(),
+            "-o",
+            "a",
+            "--until",
+            "mesh",
+        ],
+    );
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    std::fs::copy(dir.join("a/hydro-mesh.gdf"), dir.join("mine.gdf")).unwrap();
+    let second = run(
+        &dir,
+        &[
+            "run",
+            config.to_str().unwrap(),
+            "-o",
+            "b",
+            "--until",
+            "mesh",
+            "--hydro-mesh",
+            "mine.gdf",
+        ],
+    );
+    let err = String::from_utf8_lossy(&second.stderr);
+    assert!(second.status.success(), "{err}");
+    assert!(err.contains("from mine.gdf, on the FEM hull"), "{err}");
+    assert_eq!(
+        summary(&dir.join("a"))["mesh"]["volume_m3"],
+        summary(&dir.join("b"))["mesh"]["volume_m3"]
+    );
+    // a file that is not there, and one that is not a mesh: exit 2, named
+    let missing = run(
+        &dir,
+        &[
+            "run",
+            config.to_str().unwrap(),
+            "-o",
+            "c",
+            "--hydro-mesh",
+            "none.gdf",
+        ],
+    );
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("none.gdf"));
+    std::fs::write(dir.join("bad.gdf"), "title\n1.0 9.81\n0 0\n1\n0 0 x\n").unwrap();
+    let bad = run(
+        &dir,
+        &[
+            "run",
+            config.to_str().unwrap(),
+            "-o",
+            "d",
+            "--hydro-mesh",
+            "bad.gdf",
+        ],
+    );
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("bad.gdf:5:"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1057,17 +1057,16 @@ impl PyRun {
             .collect())
     }
 
-    /// The check of the written decks, as check.json: `{"reports": [...], "pass": ...}`
-    /// with one report per deck (the report of `seaload check --json`).
+    /// The check of the written decks: check.json as a dict (formats/run.md): per deck
+    /// (`decks`) the report of `seaload check --json`, the sections re-cut from each
+    /// deck against sections.csv (`sections`), the tolerance and `pass`.
     #[getter]
     fn check(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let c = self.needs(&self.outcome.check, Stage::Check)?;
-        let value = serde_json::json!({
-            "reports": c.reports,
-            "load_cases": c.cases,
-            "pass": c.pass,
-        });
-        to_python(py, &value)
+        self.needs(&self.outcome.check, Stage::Check)?;
+        let bytes = self.file(py, "check.json")?;
+        py.import("json")?
+            .call_method1("loads", (bytes,))
+            .map(|v| v.unbind())
     }
 
     fn __repr__(&self) -> String {

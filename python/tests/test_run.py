@@ -95,8 +95,10 @@ def test_sections_match_sections_csv(barge_run):
 
 
 def test_check_of_the_written_decks_agrees_with_the_run(barge_run, tmp_path):
-    by_deck = {r["loads"].split("/")[-1]: r for r in barge_run.check["reports"]}
-    assert barge_run.check["pass"]
+    check = barge_run.check
+    assert check == json.loads(barge_run.file("check.json"))
+    by_deck = {r["loads"].split("/")[-1]: r for r in check["decks"]}
+    assert check["pass"] and check["sections"]
     for name in barge_run.decks:
         path = tmp_path / name
         path.write_bytes(barge_run.file(name))

@@ -32,15 +32,24 @@ pub struct RunArgs {
     /// Stop after this stage (the summary's `command` is then `until:STAGE`).
     #[arg(long, value_name = "STAGE")]
     until: Option<Stage>,
+    /// A hydro mesh made elsewhere (GDF, Nemoh .dat, ASCII STL) in the earth frame of the
+    /// balanced position, used instead of the section mesher's once checked against the
+    /// FEM hull (the configuration's `hydro.mesh`).
+    #[arg(long, value_name = "FILE")]
+    hydro_mesh: Option<PathBuf>,
 }
 
 /// Runs `run`, `simulate` (`last` the time domain) or `loads` (`last` the check).
 pub fn execute(args: &RunArgs, cli: &Cli, last: Stage) -> Result<Exit, CliError> {
     let until = args.until.unwrap_or(last);
-    let (config, source) = match &args.config {
+    let (mut config, source) = match &args.config {
         Some(p) => RunConfig::read(p).map_err(|e| CliError::input(format!("error: {e}")))?,
         None => (RunConfig::default(), ConfigSource::default()),
     };
+    if let Some(m) = &args.hydro_mesh {
+        // relative to where the command runs, as every path on the command line
+        config.hydro.mesh = Some(m.clone());
+    }
     let context = RunContext {
         threads: cli.threads.unwrap_or(0),
         ..RunContext::from_process()

@@ -96,6 +96,7 @@
 mod build;
 pub mod files;
 mod section;
+pub mod user;
 
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
@@ -103,6 +104,7 @@ use serde::Serialize;
 use crate::hydrostatics::{FloatingPosition, TriSurface, hydrostatics_at};
 
 pub use files::{MeshFileError, MeshFormat, read_mesh, write_mesh};
+pub use user::{UserMeshOptions, check_user_mesh};
 
 /// The lid's default depth below the calm water, as a fraction of the panel size.
 pub const DEFAULT_LID_DEPTH_FRACTION: f64 = 0.02;
@@ -401,6 +403,12 @@ pub enum MeshError {
         limit: f64,
         /// Hull panels of the mesh (whole body).
         panels: usize,
+    },
+    /// A mesh made elsewhere fails a check against the FEM hull ([`check_user_mesh`]).
+    #[error("the hydro mesh does not fit the FEM hull: {reason}")]
+    UserMesh {
+        /// Which check, which panels, where.
+        reason: String,
     },
     /// An option out of range.
     #[error("{what}: {reason}")]

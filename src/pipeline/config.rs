@@ -362,6 +362,11 @@ pub struct HydroConfig {
     /// Largest relative difference of the hydro mesh's volume from the FEM hull's that
     /// is accepted; a mesh further off stops the run at the mesh stage.
     pub max_volume_error: f64,
+    /// A hydro mesh made elsewhere (GDF, Nemoh `.dat`, ASCII STL; relative to the
+    /// configuration file), in the earth frame of the balanced position, used instead of
+    /// the section mesher's once checked against the FEM hull
+    /// ([`crate::hydromesh::check_user_mesh`]); `panels` is then not used.
+    pub mesh: Option<PathBuf>,
 }
 
 impl Default for HydroConfig {
@@ -373,6 +378,7 @@ impl Default for HydroConfig {
             lid: true,
             cache: None,
             max_volume_error: 0.01,
+            mesh: None,
         }
     }
 }
@@ -753,12 +759,16 @@ impl RunConfig {
         Ok((c, ConfigSource { name, text, base }))
     }
 
-    /// Makes a relative model path relative to `base` (the configuration's folder).
+    /// Makes the relative paths (the model, the hydro mesh) relative to `base` (the
+    /// configuration's folder).
     pub fn resolve_paths(&mut self, base: &Path) {
-        if let Some(p) = &self.model.path
-            && p.is_relative()
+        for p in [&mut self.model.path, &mut self.hydro.mesh]
+            .into_iter()
+            .flatten()
         {
-            self.model.path = Some(base.join(p));
+            if p.is_relative() {
+                *p = base.join(&*p);
+            }
         }
     }
 }
@@ -1125,6 +1135,17 @@ fn validate(c: &RunConfig, set: &dyn Fn(&str) -> bool) -> Vec<(String, String)> 
             format!(
                 "{}: must be zero or positive (relative; a large value accepts any mesh)",
                 h.max_volume_error
+            ),
+        );
+    }
+    if let Some(p) = &h.mesh
+        && crate::hydromesh::MeshFormat::from_path(p).is_none()
+    {
+        bad(
+            "hydro.mesh",
+            format!(
+                "{}: unknown mesh extension (use .gdf, .dat for Nemoh, or .stl)",
+                p.display()
             ),
         );
     }

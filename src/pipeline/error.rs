@@ -42,6 +42,9 @@ pub enum ErrorKind {
     /// No hydro mesh.
     #[error(transparent)]
     Mesh(#[from] crate::hydromesh::MeshError),
+    /// The user's hydro mesh file could not be read (file, line, column).
+    #[error(transparent)]
+    MeshFile(#[from] crate::hydromesh::MeshFileError),
     /// A panel of the hydro mesh is not a valid BEM panel.
     #[error(transparent)]
     Panel(#[from] crate::bem::mesh::MeshPanelError),

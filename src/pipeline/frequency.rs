@@ -18,7 +18,8 @@ use crate::bem::results::HydroResults;
 use crate::bem::solve::{BodyDynamics, Solution, SolveOptions, solve};
 use crate::bem::wamit;
 use crate::hydromesh::{
-    MeshFormat, MeshOptions, MeshResult, PanelSize, Symmetry, build_mesh, write_mesh,
+    MeshFormat, MeshOptions, MeshResult, PanelSize, Symmetry, UserMeshOptions, build_mesh,
+    check_user_mesh, read_mesh, write_mesh,
 };
 use crate::hydrostatics::BalanceResult;
 use crate::transfer::storage::{self, Precision};
@@ -64,14 +65,110 @@ pub(super) struct CacheNames {
     projection: String,
 }
 
+/// Stage `mesh` with `hydro.mesh`: the user's mesh, checked against the FEM hull, and
+/// written back as `hydro-mesh.gdf`.
+fn user_mesh(
+    run: &mut Run<'_>,
+    ship: &ShipModel,
+    balance: &BalanceResult,
+    path: &std::path::Path,
+) -> Result<MeshOutput, PipelineError> {
+    run.begin(
+        Stage::Mesh,
+        "the hydro mesh of hydro.mesh, checked against the FEM hull",
+    )?;
+    let c = run.job.config();
+    let err = |e: ErrorKind| PipelineError::new(Stage::Mesh, path.display().to_string(), e);
+    let mesh = read_mesh(path).map_err(|e| err(e.into()))?;
+    let built = check_user_mesh(
+        &ship.surface,
+        &balance.position,
+        mesh,
+        &UserMeshOptions {
+            max_volume_error_rel: c.hydro.max_volume_error,
+            ..UserMeshOptions::default()
+        },
+    )
+    .map_err(|e| err(e.into()))?;
+    let g = c.environment.g;
+    let title = format!(
+        "seaload hydro mesh of {} (from {})",
+        ship.name,
+        path.display()
+    );
+    run.write(
+        Stage::Mesh,
+        "hydro-mesh.gdf",
+        Box::new(|mut w| write_mesh(&built.mesh, MeshFormat::Gdf, &title, g, &mut w)),
+    )?;
+    let q = &built.quality;
+    let mut warnings = Vec::new();
+    let mut warn = |kind: &str, message: String| {
+        let w = Warning::new(Stage::Mesh, kind, message);
+        warnings.push(WarningFigure::from(&w));
+        w
+    };
+    let mut said = Vec::new();
+    if c.hydro.lid && built.mesh.lid_panels.is_empty() {
+        said.push(warn(
+            "no_lid",
+            format!(
+                "{} has no lid panels (an STL solid named `lid` gives them): the BEM may show                  irregular frequencies",
+                path.display()
+            ),
+        ));
+    }
+    let hydro_surface =
+        c.simulation.surface == SurfaceChoice::Hydro || c.simulation.compare_surfaces;
+    if hydro_surface && built.mesh.dry_panels.is_empty() {
+        said.push(warn(
+            "no_dry_panels",
+            "the mesh has no panels above the waterline (an STL solid named `dry` gives them):              the time domain on the hydro mesh sees no water above z = 0"
+                .into(),
+        ));
+    }
+    for w in said {
+        run.warn(w);
+    }
+    run.summary.mesh = Some(MeshFigures {
+        panels: q.panels,
+        lid_panels: q.lid_panels,
+        dry_panels: q.dry_panels,
+        symmetric: built.mesh.symmetric_y,
+        volume_m3: q.volume,
+        volume_error_rel: q.volume_error_rel,
+        waterplane_area_error_rel: q.waterplane_area_error_rel,
+        max_panel_size_m: q.max_panel_size,
+        warnings,
+    });
+    let line = format!(
+        "{} panels{} from {}, on the FEM hull, volume {:.1} m³ ({:+.2e} against it),          waterplane {:+.2e} -> hydro-mesh.gdf",
+        q.panels,
+        if built.mesh.symmetric_y {
+            " (half, symmetric)"
+        } else {
+            ""
+        },
+        path.display(),
+        q.volume,
+        q.volume_error_rel,
+        q.waterplane_area_error_rel
+    );
+    run.end(&line)?;
+    Ok(built)
+}
+
 /// Stage `mesh`: the hydro mesh, `hydro-mesh.gdf`.
 pub(super) fn mesh(
     run: &mut Run<'_>,
     ship: &ShipModel,
     balance: &BalanceResult,
 ) -> Result<MeshOutput, PipelineError> {
-    run.begin(Stage::Mesh, "hydro mesh from transverse sections")?;
     let c = run.job.config();
+    if let Some(path) = &c.hydro.mesh {
+        return user_mesh(run, ship, balance, path);
+    }
+    run.begin(Stage::Mesh, "hydro mesh from transverse sections")?;
     let built = build_mesh(
         &ship.surface,
         &balance.position,

@@ -131,13 +131,14 @@ impl ShipModel {
 pub(super) fn model(run: &mut Run<'_>) -> Result<ShipModel, PipelineError> {
     run.begin(Stage::Model, "read the deck, select the outer shell")?;
     let ship = ShipModel::of_job(run.job)?;
-    // no output may replace a file the model was read from
+    // no output may replace a file the model (or the user's hydro mesh) was read from
     let inputs: Vec<std::path::PathBuf> = ship
         .model
         .sources
         .files()
         .iter()
         .map(|f| f.path.clone())
+        .chain(run.job.config().hydro.mesh.clone())
         .collect();
     run.sink.protect(&inputs);
     // and none may lie in the output folder at all (with --force the folder may hold
