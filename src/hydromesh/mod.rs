@@ -664,9 +664,7 @@ pub fn build_mesh(
         .unwrap_or(DEFAULT_LID_DEPTH_FRACTION * h);
     let mesh = built.mesh;
     let volume = mesh.volume_m3();
-    let wpa = mesh.waterplane_area_m2();
     let sizes = mesh.panel_sizes_m();
-    let ar = mesh.aspect_ratios();
     let mut warnings = built.warnings;
     let max_size = sizes.iter().copied().fold(0.0, f64::max);
     if let PanelSize::OmegaMax { .. } = options.size
@@ -717,42 +715,17 @@ pub fn build_mesh(
         });
     }
     let quality = MeshQuality {
-        panels: mesh.panels.len(),
-        triangles: mesh
-            .panels
-            .iter()
-            .filter(|p| HydroMesh::is_triangle(p))
-            .count(),
-        lid_panels: mesh.lid_panels.len(),
-        dry_panels: mesh.dry_panels.len(),
-        volume,
-        hull_volume: hs.volume_m3,
-        volume_error_rel: volume_error,
-        waterplane_area: wpa,
-        hull_waterplane_area: hs.waterplane_area_m2,
-        waterplane_area_error_rel: if hs.waterplane_area_m2 > 0.0 {
-            (wpa - hs.waterplane_area_m2) / hs.waterplane_area_m2
-        } else {
-            0.0
-        },
         target_panel_size: if let PanelSize::OmegaMax { .. } = options.size {
             rule
         } else {
             h
         },
-        max_panel_size: max_size,
-        aspect_ratio_max: ar.iter().copied().fold(0.0, f64::max),
-        aspect_ratio_mean: if ar.is_empty() {
-            0.0
-        } else {
-            ar.iter().sum::<f64>() / ar.len() as f64
-        },
-        warp_max: mesh.warps().into_iter().fold(0.0, f64::max),
         sections: built.sections,
         knuckles: built.knuckles,
         symmetric: half,
         lid_depth: options.lid.then_some(lid_depth),
         warnings,
+        ..MeshQuality::measure(&mesh, hs.volume_m3, hs.waterplane_area_m2)
     };
     Ok(MeshResult {
         mesh,
@@ -762,6 +735,50 @@ pub fn build_mesh(
 }
 
 impl MeshQuality {
+    /// The figures of `mesh` against a hull of volume `hull_volume` (m³) and waterplane
+    /// area `hull_waterplane_area` (m²) at the same position; the target panel size is
+    /// the largest panel's, no sections, knuckles, lid depth or warnings.
+    pub fn measure(mesh: &HydroMesh, hull_volume: f64, hull_waterplane_area: f64) -> MeshQuality {
+        let volume = mesh.volume_m3();
+        let wpa = mesh.waterplane_area_m2();
+        let ar = mesh.aspect_ratios();
+        let max_size = mesh.panel_sizes_m().into_iter().fold(0.0, f64::max);
+        MeshQuality {
+            panels: mesh.panels.len(),
+            triangles: mesh
+                .panels
+                .iter()
+                .filter(|p| HydroMesh::is_triangle(p))
+                .count(),
+            lid_panels: mesh.lid_panels.len(),
+            dry_panels: mesh.dry_panels.len(),
+            volume,
+            hull_volume,
+            volume_error_rel: (volume - hull_volume) / hull_volume,
+            waterplane_area: wpa,
+            hull_waterplane_area,
+            waterplane_area_error_rel: if hull_waterplane_area > 0.0 {
+                (wpa - hull_waterplane_area) / hull_waterplane_area
+            } else {
+                0.0
+            },
+            target_panel_size: max_size,
+            max_panel_size: max_size,
+            aspect_ratio_max: ar.iter().copied().fold(0.0, f64::max),
+            aspect_ratio_mean: if ar.is_empty() {
+                0.0
+            } else {
+                ar.iter().sum::<f64>() / ar.len() as f64
+            },
+            warp_max: mesh.warps().into_iter().fold(0.0, f64::max),
+            sections: 0,
+            knuckles: 0,
+            symmetric: mesh.symmetric_y,
+            lid_depth: None,
+            warnings: Vec::new(),
+        }
+    }
+
     /// A readable table of the figures.
     pub fn table(&self) -> String {
         let mut s = String::new();

@@ -220,38 +220,7 @@ pub fn check_user_mesh(
             100.0 * limit
         )));
     }
-    let ar = mesh.aspect_ratios();
-    let max_size = sizes.iter().copied().fold(0.0, f64::max);
-    let quality = MeshQuality {
-        panels: mesh.panels.len(),
-        triangles: mesh
-            .panels
-            .iter()
-            .filter(|p| HydroMesh::is_triangle(p))
-            .count(),
-        lid_panels: mesh.lid_panels.len(),
-        dry_panels: mesh.dry_panels.len(),
-        volume,
-        hull_volume: hs.volume_m3,
-        volume_error_rel: volume_error,
-        waterplane_area: wpa,
-        hull_waterplane_area: hs.waterplane_area_m2,
-        waterplane_area_error_rel: wpa_error,
-        target_panel_size: max_size,
-        max_panel_size: max_size,
-        aspect_ratio_max: ar.iter().copied().fold(0.0, f64::max),
-        aspect_ratio_mean: if ar.is_empty() {
-            0.0
-        } else {
-            ar.iter().sum::<f64>() / ar.len() as f64
-        },
-        warp_max: mesh.warps().into_iter().fold(0.0, f64::max),
-        sections: 0,
-        knuckles: 0,
-        symmetric: mesh.symmetric_y,
-        lid_depth: None,
-        warnings: Vec::new(),
-    };
+    let quality = MeshQuality::measure(&mesh, hs.volume_m3, hs.waterplane_area_m2);
     Ok(MeshResult {
         mesh,
         quality,

@@ -65,6 +65,22 @@ pub(super) struct CacheNames {
     projection: String,
 }
 
+/// The summary's `mesh` of `built`.
+fn mesh_figures(built: &MeshResult, warnings: Vec<WarningFigure>) -> MeshFigures {
+    let q = &built.quality;
+    MeshFigures {
+        panels: q.panels,
+        lid_panels: q.lid_panels,
+        dry_panels: q.dry_panels,
+        symmetric: built.mesh.symmetric_y,
+        volume_m3: q.volume,
+        volume_error_rel: q.volume_error_rel,
+        waterplane_area_error_rel: q.waterplane_area_error_rel,
+        max_panel_size_m: q.max_panel_size,
+        warnings,
+    }
+}
+
 /// Stage `mesh` with `hydro.mesh`: the user's mesh, checked against the FEM hull, and
 /// written back as `hydro-mesh.gdf`.
 fn user_mesh(
@@ -130,17 +146,7 @@ fn user_mesh(
     for w in said {
         run.warn(w);
     }
-    run.summary.mesh = Some(MeshFigures {
-        panels: q.panels,
-        lid_panels: q.lid_panels,
-        dry_panels: q.dry_panels,
-        symmetric: built.mesh.symmetric_y,
-        volume_m3: q.volume,
-        volume_error_rel: q.volume_error_rel,
-        waterplane_area_error_rel: q.waterplane_area_error_rel,
-        max_panel_size_m: q.max_panel_size,
-        warnings,
-    });
+    run.summary.mesh = Some(mesh_figures(&built, warnings));
     let line = format!(
         "{} panels{} from {}, on the FEM hull, volume {:.1} m³ ({:+.2e} against it),          waterplane {:+.2e} -> hydro-mesh.gdf",
         q.panels,
@@ -204,17 +210,7 @@ pub(super) fn mesh(
         warnings.push(WarningFigure::from(&warning));
         run.warn(warning);
     }
-    run.summary.mesh = Some(MeshFigures {
-        panels: q.panels,
-        lid_panels: q.lid_panels,
-        dry_panels: q.dry_panels,
-        symmetric: built.mesh.symmetric_y,
-        volume_m3: q.volume,
-        volume_error_rel: q.volume_error_rel,
-        waterplane_area_error_rel: q.waterplane_area_error_rel,
-        max_panel_size_m: q.max_panel_size,
-        warnings,
-    });
+    run.summary.mesh = Some(mesh_figures(&built, warnings));
     let line = format!(
         "{} panels{}{}, volume {:.1} m³ ({:+.2e} against the FEM hull) -> hydro-mesh.gdf",
         q.panels,
