@@ -1250,7 +1250,13 @@ fn too_many_sections_are_refused_before_allocating() {
         text.contains("sections") && text.contains("at most 10000"),
         "{text}"
     );
-    assert!(build_mesh(&tri, &level(&f), &with(seaload::hydromesh::MAX_SECTIONS)).is_ok());
+    // the limit itself is taken (no refusal of the option, no abort); at 10,000 sections
+    // for 300 panels the strips are 6 mm wide and the mesh that comes out has chords
+    // through the hull's interior, which the mesh check (hydromesh::user) refuses
+    match build_mesh(&tri, &level(&f), &with(seaload::hydromesh::MAX_SECTIONS)) {
+        Ok(_) | Err(seaload::hydromesh::MeshError::UserMesh { .. }) => {}
+        Err(e) => panic!("{e}"),
+    }
 }
 
 /// The mesher's own panels lie at or below the calm water within round-off as the solver

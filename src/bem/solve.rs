@@ -388,6 +388,55 @@ enum Solved {
     Lu { after_gmres: bool },
 }
 
+/// The panels most likely to make a BEM system singular, for its error: pairs whose
+/// centres nearly coincide (within 1e-3 of the smaller panel's radius: overlapping or
+/// folded panels, whose influence rows are nearly equal), and the thinnest panels (area
+/// over radius² below 1e-4: slivers); at most 5 of each, with their centres (earth frame)
+/// and 1-based numbers in the mesh's hull panels.
+fn suspect_panels(mesh: &BemMesh) -> Option<String> {
+    let hull = &mesh.hull;
+    let at = |k: usize| {
+        let c = hull[k].centroid;
+        format!("panel {} at ({:.3}, {:.3}, {:.3}) m", k + 1, c.x, c.y, c.z)
+    };
+    let mut order: Vec<usize> = (0..hull.len()).collect();
+    order.sort_by(|&a, &b| hull[a].centroid.x.total_cmp(&hull[b].centroid.x));
+    let mut pairs = Vec::new();
+    'outer: for (i, &a) in order.iter().enumerate() {
+        for &b in &order[i + 1..] {
+            let close = 1e-3 * hull[a].radius.min(hull[b].radius);
+            if hull[b].centroid.x - hull[a].centroid.x > close {
+                break;
+            }
+            if (hull[b].centroid - hull[a].centroid).norm() <= close {
+                pairs.push(format!("{} and {} coincide", at(a.min(b)), at(a.max(b))));
+                if pairs.len() == 5 {
+                    break 'outer;
+                }
+            }
+        }
+    }
+    let mut thin: Vec<(f64, usize)> = hull
+        .iter()
+        .enumerate()
+        .map(|(k, p)| (p.area / (p.radius * p.radius).max(f64::MIN_POSITIVE), k))
+        .filter(|(r, _)| *r < 1e-4)
+        .collect();
+    thin.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let slivers: Vec<String> = thin
+        .iter()
+        .take(5)
+        .map(|(r, k)| {
+            format!(
+                "{} is a sliver (area {r:.1e} of its radius squared)",
+                at(*k)
+            )
+        })
+        .collect();
+    let all: Vec<String> = pairs.into_iter().chain(slivers).collect();
+    (!all.is_empty()).then(|| format!("suspect panels: {}", all.join(", ")))
+}
+
 /// Modes of the symmetric (`s = +1`) and antisymmetric systems.
 const EVEN: [usize; 3] = [0, 2, 4];
 const ODD: [usize; 3] = [1, 3, 5];
@@ -511,6 +560,7 @@ pub fn solve(
                     )
                 })
                 .map(|w| w.to_string())
+                .chain(suspect_panels(mesh))
                 .collect::<Vec<_>>()
                 .join("; "),
         },
@@ -1193,4 +1243,43 @@ fn lu_solve_stored(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bem::panel::Panel;
+
+    fn quad(x: f64, y: f64, z: f64, dx: f64, dy: f64) -> Panel {
+        Panel::quad(
+            Point3::new(x, y, z),
+            Point3::new(x + dx, y, z),
+            Point3::new(x + dx, y + dy, z),
+            Point3::new(x, y + dy, z),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_singular_system_names_coincident_panels_and_slivers() {
+        let mut hull: Vec<Panel> = (0..6)
+            .map(|k| quad(k as f64, 0.0, -1.0, 1.0, 1.0))
+            .collect();
+        // panel 7 lies on panel 3 (shifted by 1e-5 m), panel 8 is 1 m × 10 µm
+        hull.push(quad(2.0 + 1e-5, 0.0, -1.0, 1.0, 1.0));
+        hull.push(quad(10.0, 0.0, -1.0, 1.0, 1e-5));
+        let text = suspect_panels(&BemMesh::new(hull)).expect("suspects");
+        assert!(
+            text.contains("panel 3 at (2.500, 0.500, -1.000) m and panel 7 at"),
+            "{text}"
+        );
+        assert!(
+            text.contains("panel 8 at (10.500, 0.000, -1.000) m is a sliver"),
+            "{text}"
+        );
+        let clean: Vec<Panel> = (0..6)
+            .map(|k| quad(k as f64, 0.0, -1.0, 1.0, 1.0))
+            .collect();
+        assert_eq!(suspect_panels(&BemMesh::new(clean)), None);
+    }
 }

@@ -404,7 +404,8 @@ pub enum MeshError {
         /// Hull panels of the mesh (whole body).
         panels: usize,
     },
-    /// A mesh made elsewhere fails a check against the FEM hull ([`check_user_mesh`]).
+    /// A mesh (made elsewhere, [`check_user_mesh`], or by the section mesher) fails a
+    /// check against the FEM hull.
     #[error("the hydro mesh does not fit the FEM hull: {reason}")]
     UserMesh {
         /// Which check, which panels, where.
@@ -684,6 +685,18 @@ pub fn build_mesh(
             panels: mesh.panels.len() * if half { 2 } else { 1 },
         });
     }
+    // the checks every hydro mesh passes (no panel off the hull or into it, waterplane):
+    // a wrong mesh stops here rather than giving loads that are not the model's
+    user::check_panels(
+        tri,
+        &pose,
+        &mesh,
+        &hs,
+        &UserMeshOptions {
+            max_volume_error_rel: limit,
+            ..UserMeshOptions::default()
+        },
+    )?;
     if volume_error.abs() > 0.01 {
         warnings.push(MeshWarning::new(
             MeshWarningKind::VolumeError,

@@ -19,7 +19,7 @@
 use nalgebra::{Point3, Vector3};
 
 use super::{HydroMesh, MeshError, MeshQuality, MeshResult};
-use crate::hydrostatics::{FloatingPosition, TriSurface, hydrostatics_at};
+use crate::hydrostatics::{FloatingPosition, Hydrostatics, TriSurface, hydrostatics_at};
 
 /// The tolerances of [`check_user_mesh`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,6 +86,28 @@ pub fn check_user_mesh(
     if hs.volume_m3 <= 0.0 {
         return Err(MeshError::NotFloating);
     }
+    check_panels(tri, &pose, &mesh, &hs, options)?;
+    let quality = MeshQuality::measure(&mesh, hs.volume_m3, hs.waterplane_area_m2);
+    Ok(MeshResult {
+        mesh,
+        quality,
+        position: pose,
+    })
+}
+
+/// The checks of the module docs on `mesh` (earth frame of `pose`) against the FEM hull
+/// `tri` (model frame) and its hydrostatics `hs` at `pose`: the ones every hydro mesh
+/// passes before a solve, the section mesher's too ([`super::build_mesh`]). The volume
+/// and waterplane are not compared when the hull is open below the water (its volume is
+/// then not a body's).
+pub(crate) fn check_panels(
+    tri: &TriSurface,
+    pose: &FloatingPosition,
+    mesh: &HydroMesh,
+    hs: &Hydrostatics,
+    options: &UserMeshOptions,
+) -> Result<(), MeshError> {
+    let bad = |reason: String| MeshError::UserMesh { reason };
     let (zmin, zmax) = tri.z_range_model_m();
     let scale = tri.length_x_m().max(zmax - zmin).max(f64::MIN_POSITIVE);
     let sizes = mesh.panel_sizes_m();
@@ -115,6 +137,7 @@ pub fn check_user_mesh(
             }
         )
     };
+    // earth frame; the station is the model x
     let at = |c: &Point3<f64>| format!("at ({:.3}, {:.3}, {:.3}) m", c.x, c.y, c.z);
 
     // above the water, degenerate
@@ -148,7 +171,7 @@ pub fn check_user_mesh(
     }
 
     // on the hull, normals out
-    let grid = TriangleGrid::new(tri, &pose, sizes.iter().copied().fold(0.0, f64::max));
+    let grid = TriangleGrid::new(tri, pose, sizes.iter().copied().fold(0.0, f64::max));
     let mut off = Vec::new();
     let mut inward = Vec::new();
     for (k, p) in mesh.panels.iter().enumerate() {
@@ -166,8 +189,10 @@ pub fn check_user_mesh(
                 off.push((
                     k,
                     format!(
-                        "{} is {d:.3} m from the FEM hull ({:.2} of its size {:.3} m)",
+                        "{} (station x = {:.3} m) is {d:.3} m from the FEM hull ({:.3} of \
+                         its size {:.3} m)",
                         at(&c),
+                        pose.to_model(&c).x,
                         d / sizes[k],
                         sizes[k]
                     ),
@@ -193,6 +218,9 @@ pub fn check_user_mesh(
     }
 
     // volume and waterplane
+    if hs.leak.is_some() {
+        return Ok(());
+    }
     let volume = mesh.volume_m3();
     let wpa = mesh.waterplane_area_m2();
     let volume_error = (volume - hs.volume_m3) / hs.volume_m3;
@@ -220,12 +248,7 @@ pub fn check_user_mesh(
             100.0 * limit
         )));
     }
-    let quality = MeshQuality::measure(&mesh, hs.volume_m3, hs.waterplane_area_m2);
-    Ok(MeshResult {
-        mesh,
-        quality,
-        position: pose,
-    })
+    Ok(())
 }
 
 /// The FEM hull's triangles in the earth frame, binned in a uniform grid of cubes so that
