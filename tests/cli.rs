@@ -595,6 +595,53 @@ fn mesh_writes_each_format_and_checks_its_arguments() {
         assert!(!name.contains(".tmp"), "{name}");
     }
 
+    // --check: the barge's own mesh fits the barge; the Wigley hull's mesh does not,
+    // and the failure names panels
+    let own = seaload()
+        .arg("mesh")
+        .arg(&deck)
+        .arg("--check")
+        .arg(&out_gdf)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&own.stdout);
+    assert!(
+        own.status.success(),
+        "{}",
+        String::from_utf8_lossy(&own.stderr)
+    );
+    assert!(text.contains("fits the outer shell of"), "{text}");
+    let wigley_gdf = dir.join("wigley.gdf");
+    let out = seaload()
+        .arg("mesh")
+        .arg(root().join("fixtures/wigley.bdf"))
+        .arg("-o")
+        .arg(&wigley_gdf)
+        .args(["--panels", "300", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let other = seaload()
+        .arg("mesh")
+        .arg(&deck)
+        .arg("--check")
+        .arg(&wigley_gdf)
+        .output()
+        .unwrap();
+    assert_eq!(other.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&other.stderr);
+    assert!(err.contains("wigley.gdf") && err.contains("panel"), "{err}");
+    // -o and --check together, or neither: a usage error
+    for args in [vec!["--check", "a.gdf", "-o", "b.gdf"], vec![]] {
+        let out = seaload()
+            .arg("mesh")
+            .arg(&deck)
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+    }
+
     // bad extension, bad flags: exit 2, nothing written
     let bad: Vec<Vec<&str>> = vec![
         vec!["-o", "x.obj"],

@@ -1,5 +1,7 @@
 //! `seaload mesh MODEL -o FILE`: float the ship, cut its outer shell into transverse
 //! sections and write the hydrodynamic panel mesh (GDF, Nemoh, STL or VTU by extension).
+//! `seaload mesh MODEL --check FILE`: float the ship and check a mesh made elsewhere
+//! against its outer shell, as `run --hydro-mesh` does before using it.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -13,7 +15,8 @@ use super::{
 };
 use seaload::hull::HullOptions;
 use seaload::hydromesh::{
-    MeshFormat, MeshOptions, MeshQuality, PanelSize, Symmetry, build_mesh, write_mesh,
+    MeshFormat, MeshOptions, MeshQuality, PanelSize, Symmetry, UserMeshOptions, build_mesh,
+    check_user_mesh, read_mesh, write_mesh,
 };
 use seaload::hydrostatics::{BalanceError, FloatingPosition};
 
@@ -25,8 +28,20 @@ pub struct MeshArgs {
     /// The mesh file: .gdf (WAMIT low order), .dat (Nemoh), .stl (ASCII) or .vtu
     /// (ParaView). Written in the earth frame of the balanced position (z = 0 on the
     /// calm water).
-    #[arg(short, long, value_name = "FILE")]
-    output: PathBuf,
+    #[arg(
+        short,
+        long,
+        value_name = "FILE",
+        required_unless_present = "check",
+        conflicts_with = "check"
+    )]
+    output: Option<PathBuf>,
+    /// Instead of meshing: check the mesh FILE (.gdf, .dat, .stl; earth frame of the
+    /// balanced position) against the outer shell as `run --hydro-mesh` does (panels on
+    /// the hull and below the water, normals out, volume and waterplane within
+    /// --max-volume-error) and print its figures; exit 2 naming the panels that fail.
+    #[arg(long, value_name = "FILE")]
+    check: Option<PathBuf>,
     /// About this many panels on the whole wetted surface (a half mesh holds half of
     /// them). Default 2000.
     #[arg(long, value_name = "N", conflicts_with = "omega_max")]
@@ -79,6 +94,16 @@ pub struct MeshArgs {
     json: bool,
 }
 
+/// The JSON of `mesh --check FILE`.
+#[derive(Serialize)]
+struct CheckJson<'a> {
+    #[serde(flatten)]
+    quality: &'a MeshQuality,
+    position: FloatingPosition,
+    checked: String,
+}
+
+/// The JSON of `mesh -o FILE`.
 #[derive(Serialize)]
 struct MeshJson<'a> {
     #[serde(flatten)]
@@ -103,36 +128,124 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
+/// The deck's ship (outer shell of `selection`) and its still-water balance, the hull's
+/// warnings on stderr.
+fn floated(
+    args: &MeshArgs,
+    cli: &Cli,
+    selection: seaload::hull::Selection,
+) -> Result<
+    (
+        seaload::pipeline::ShipModel,
+        seaload::hydrostatics::BalanceResult,
+    ),
+    CliError,
+> {
+    let file = args.deck.model.display();
+    let ship = args.deck.ship(&HullOptions {
+        selection,
+        ..HullOptions::default()
+    })?;
+    // the ship floats on its mass: a mass short of unread cards would float it wrong
+    args.mass.check(&ship.model, &args.deck.model)?;
+    let mut err = std::io::stderr().lock();
+    if !cli.quiet {
+        for w in &ship.hull.warnings {
+            let line = warning_line(w.kind.name(), &w.message, &w.element_ids);
+            writeln!(err, "warning: outer shell: {line}")?;
+        }
+    }
+    let balanced = ship.balance(args.water.rho, args.water.g).map_err(|e| {
+        let exit = match e.kind {
+            seaload::pipeline::ErrorKind::Balance(
+                BalanceError::BadInput { .. } | BalanceError::NoVolume { .. },
+            ) => Exit::BadInput,
+            _ => Exit::CheckFailed,
+        };
+        CliError::new(format!("error: {file}: balance: {}", e.kind), exit)
+    })?;
+    Ok((ship, balanced))
+}
+
+/// `mesh --check FILE`: the user's mesh against the deck's outer shell at its balance.
+fn check(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
+    let Some(path) = &args.check else {
+        return Err(CliError::input("error: give -o FILE or --check FILE"));
+    };
+    let selection =
+        parse_selection(&args.select).map_err(|e| CliError::input(format!("error: {e}")))?;
+    args.water.check()?;
+    // the file first: a mesh that cannot be read needs no balance
+    let mesh = read_mesh(path).map_err(|e| CliError::input(format!("error: {e}")))?;
+    let (ship, balanced) = floated(args, cli, selection)?;
+    let result = check_user_mesh(
+        &ship.surface,
+        &balanced.position,
+        mesh,
+        &UserMeshOptions {
+            max_volume_error_rel: args.max_volume_error,
+            ..UserMeshOptions::default()
+        },
+    )
+    .map_err(|e| CliError::input(format!("error: {}: {e}", path.display())))?;
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    if args.json {
+        write_json(
+            &mut out,
+            &CheckJson {
+                quality: &result.quality,
+                position: result.position,
+                checked: path.display().to_string(),
+            },
+        )?;
+    } else if !cli.quiet {
+        writeln!(
+            out,
+            "{}: fits the outer shell of {} at the balanced position (draft at CG {:.4} m, heel {:.4} deg, trim {:.4} deg)",
+            path.display(),
+            args.deck.model.display(),
+            balanced.z_waterline_at_cg,
+            balanced.heel_deg,
+            balanced.trim_deg
+        )?;
+        out.write_all(result.quality.table().as_bytes())?;
+    }
+    Ok(Exit::Ok)
+}
+
 /// Runs `mesh`.
 pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
-    let out_kind = match args
-        .output
+    let Some(output) = &args.output else {
+        return check(args, cli);
+    };
+    let out_kind = match output
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .as_deref()
     {
         Some("vtu") => Out::Vtu,
-        _ => Out::File(MeshFormat::from_path(&args.output).ok_or_else(|| {
+        _ => Out::File(MeshFormat::from_path(output).ok_or_else(|| {
             CliError::input(format!(
                 "error: {}: unknown mesh extension: use .gdf (WAMIT), .dat (Nemoh), .stl or .vtu",
-                args.output.display()
+                output.display()
             ))
         })?),
     };
     let lid_file = match out_kind {
         Out::File(MeshFormat::Gdf | MeshFormat::Nemoh) if args.lid => {
-            Some(side_path(&args.output, "lid"))
+            Some(side_path(output, "lid"))
         }
         _ => None,
     };
     let dry_file = match out_kind {
         Out::File(MeshFormat::Gdf | MeshFormat::Nemoh) if args.above_waterline => {
-            Some(side_path(&args.output, "dry"))
+            Some(side_path(output, "dry"))
         }
         _ => None,
     };
-    for p in std::iter::once(&args.output)
+    for p in std::iter::once(output)
         .chain(lid_file.as_ref())
         .chain(dry_file.as_ref())
     {
@@ -187,29 +300,9 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
     }
 
     let file = args.deck.model.display();
-    let ship = args.deck.ship(&HullOptions {
-        selection,
-        ..HullOptions::default()
-    })?;
-    // the ship floats on its mass: a mass short of unread cards would float it wrong
-    args.mass.check(&ship.model, &args.deck.model)?;
-    let (hull, surface) = (&ship.hull, &ship.surface);
+    let (ship, balanced) = floated(args, cli, selection)?;
+    let surface = &ship.surface;
     let mut err = std::io::stderr().lock();
-    if !cli.quiet {
-        for w in &hull.warnings {
-            let line = warning_line(w.kind.name(), &w.message, &w.element_ids);
-            writeln!(err, "warning: outer shell: {line}")?;
-        }
-    }
-    let balanced = ship.balance(args.water.rho, args.water.g).map_err(|e| {
-        let exit = match e.kind {
-            seaload::pipeline::ErrorKind::Balance(
-                BalanceError::BadInput { .. } | BalanceError::NoVolume { .. },
-            ) => Exit::BadInput,
-            _ => Exit::CheckFailed,
-        };
-        CliError::new(format!("error: {file}: balance: {}", e.kind), exit)
-    })?;
     let options = MeshOptions {
         size,
         sections: args.sections,
@@ -235,13 +328,13 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
     let mut files: Vec<(&Path, FileWriter)> = Vec::new();
     match out_kind {
         Out::Vtu => files.push((
-            &args.output,
+            output,
             Box::new(|mut w| seaload::report::vtu::write_mesh_vtu(&result.mesh, &mut w)),
         )),
         Out::File(format) => {
             let (title, mesh) = (&title, &result.mesh);
             files.push((
-                &args.output,
+                output,
                 Box::new(move |mut w| write_mesh(mesh, format, title, args.water.g, &mut w)),
             ));
             if let Some(lp) = &lid_file {
@@ -291,7 +384,7 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
             &MeshJson {
                 quality: q,
                 position: result.position,
-                output: args.output.display().to_string(),
+                output: output.display().to_string(),
                 lid_output: lid_file.as_ref().map(|p| p.display().to_string()),
                 dry_output: dry_file.as_ref().map(|p| p.display().to_string()),
             },
@@ -304,7 +397,7 @@ pub fn run(args: &MeshArgs, cli: &Cli) -> Result<Exit, CliError> {
             balanced.z_waterline_at_cg,
             balanced.heel_deg,
             balanced.trim_deg,
-            args.output.display(),
+            output.display(),
             lid_file
                 .as_ref()
                 .map(|p| format!(", lid -> {}", p.display()))

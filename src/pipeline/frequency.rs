@@ -129,7 +129,7 @@ fn user_mesh(
         said.push(warn(
             "no_lid",
             format!(
-                "{} has no lid panels (an STL solid named `lid` gives them): the BEM may show                  irregular frequencies",
+                "{} has no lid panels (an STL solid named `lid` gives them): the BEM may show irregular frequencies",
                 path.display()
             ),
         ));
@@ -139,7 +139,7 @@ fn user_mesh(
     if hydro_surface && built.mesh.dry_panels.is_empty() {
         said.push(warn(
             "no_dry_panels",
-            "the mesh has no panels above the waterline (an STL solid named `dry` gives them):              the time domain on the hydro mesh sees no water above z = 0"
+            "the mesh has no panels above the waterline (an STL solid named `dry` gives them): the time domain on the hydro mesh sees no water above z = 0"
                 .into(),
         ));
     }
@@ -148,7 +148,7 @@ fn user_mesh(
     }
     run.summary.mesh = Some(mesh_figures(&built, warnings));
     let line = format!(
-        "{} panels{} from {}, on the FEM hull, volume {:.1} m³ ({:+.2e} against it),          waterplane {:+.2e} -> hydro-mesh.gdf",
+        "{} panels{} from {}, on the FEM hull, volume {:.1} m³ ({:+.2e} against it), waterplane {:+.2e} -> hydro-mesh.gdf",
         q.panels,
         if built.mesh.symmetric_y {
             " (half, symmetric)"
