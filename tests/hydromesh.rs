@@ -604,7 +604,10 @@ fn closest_on_triangle(p: &Point3<f64>, t: &[Point3<f64>; 3]) -> Point3<f64> {
 
 /// Each hull panel's normal agrees with the nearest wetted hull face's outward normal;
 /// the lid's normals point down; the volume is positive.
-fn normals_out(m: &HydroMesh, tri: &TriSurface, pose: &FloatingPosition, name: &str) {
+/// Asserts that every hull and dry panel faces out of the body (its normal on the side of
+/// the nearest hull face's) and every lid panel down; returns the largest distance of a
+/// hull panel's centre from the hull, over that panel's size.
+fn normals_out(m: &HydroMesh, tri: &TriSurface, pose: &FloatingPosition, name: &str) -> f64 {
     assert!(m.volume_m3() > 0.0);
     // the whole hull in the earth frame of `pose`: submerged 1 km deeper (a pure shift
     // of earth z), then lifted back, so that panels above the waterline have their faces
@@ -640,12 +643,14 @@ fn normals_out(m: &HydroMesh, tri: &TriSurface, pose: &FloatingPosition, name: &
             bins.entry(k).or_default().push(i);
         }
     }
-    for p in m.panels.iter().chain(&m.dry_panels) {
+    let sizes = m.panel_sizes_m();
+    let mut worst: f64 = 0.0;
+    for (i, p) in m.panels.iter().chain(&m.dry_panels).enumerate() {
         let c = m.corners(p);
         let centre =
             Point3::from(c.iter().map(|q| q.coords).sum::<Vector3<f64>>() / c.len() as f64);
         let k = ((centre.x - x0) / w) as i64;
-        let (_, n) = (k - 1..=k + 1)
+        let (d, n) = (k - 1..=k + 1)
             .flat_map(|b| bins.get(&b).into_iter().flatten())
             .map(|&i| {
                 let (t, n) = &faces[i];
@@ -657,6 +662,9 @@ fn normals_out(m: &HydroMesh, tri: &TriSurface, pose: &FloatingPosition, name: &
             m.area_vector(p).dot(n) > 0.0,
             "{name}: panel {c:?} faces into the body"
         );
+        if i < sizes.len() {
+            worst = worst.max(d / sizes[i]);
+        }
     }
     for p in &m.lid_panels {
         assert!(
@@ -665,6 +673,7 @@ fn normals_out(m: &HydroMesh, tri: &TriSurface, pose: &FloatingPosition, name: &
         );
         assert!(m.corners(p).iter().all(|q| q.z < 0.0));
     }
+    worst
 }
 
 #[test]
@@ -725,7 +734,11 @@ fn meshes_never_cross_themselves_and_face_out() {
         assert!(!r.mesh.dry_panels.is_empty(), "{name}");
         let full = r.mesh.full();
         no_crossing(&full, name);
-        normals_out(&full, &tri, &r.position, name);
+        let offset = normals_out(&full, &tri, &r.position, name);
+        assert!(
+            offset <= 0.25,
+            "{name}: a panel centre {offset} of its size off the hull"
+        );
     }
 }
 
@@ -1314,4 +1327,187 @@ fn own_meshes_stay_below_the_water_as_solved() {
     }
     // what the mean plane made of them
     assert!(mean_plane_lift > 0.03, "{mean_plane_lift}");
+}
+
+/// A hull made of unit cells (`cell` m): the boundary faces of the occupied cells, outward,
+/// corners shared.
+fn voxel_hull(
+    cell: f64,
+    dims: [usize; 3],
+    origin: [f64; 3],
+    full: impl Fn(f64, f64, f64) -> bool,
+) -> TriSurface {
+    use seaload::hydrostatics::Facet;
+    let at = |i: i64, a: usize| origin[a] + cell * i as f64;
+    let occupied = |i: i64, j: i64, k: i64| {
+        i >= 0
+            && j >= 0
+            && k >= 0
+            && (i as usize) < dims[0]
+            && (j as usize) < dims[1]
+            && (k as usize) < dims[2]
+            && full(
+                at(i, 0) + cell / 2.0,
+                at(j, 1) + cell / 2.0,
+                at(k, 2) + cell / 2.0,
+            )
+    };
+    let mut points: Vec<Point3<f64>> = Vec::new();
+    let mut index: HashMap<[i64; 3], u32> = HashMap::new();
+    let mut facets = Vec::new();
+    let mut id = 0u32;
+    for i in 0..dims[0] as i64 {
+        for j in 0..dims[1] as i64 {
+            for k in 0..dims[2] as i64 {
+                if !occupied(i, j, k) {
+                    continue;
+                }
+                // each empty neighbour: the face between, corners counter-clockwise seen
+                // from outside
+                let faces: [([i64; 3], [[i64; 3]; 4]); 6] = [
+                    ([1, 0, 0], [[1, 0, 0], [1, 1, 0], [1, 1, 1], [1, 0, 1]]),
+                    ([-1, 0, 0], [[0, 0, 0], [0, 0, 1], [0, 1, 1], [0, 1, 0]]),
+                    ([0, 1, 0], [[0, 1, 0], [0, 1, 1], [1, 1, 1], [1, 1, 0]]),
+                    ([0, -1, 0], [[0, 0, 0], [1, 0, 0], [1, 0, 1], [0, 0, 1]]),
+                    ([0, 0, 1], [[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]),
+                    ([0, 0, -1], [[0, 0, 0], [0, 1, 0], [1, 1, 0], [1, 0, 0]]),
+                ];
+                for (d, corners) in faces {
+                    if occupied(i + d[0], j + d[1], k + d[2]) {
+                        continue;
+                    }
+                    let c = corners.map(|o| {
+                        let key = [i + o[0], j + o[1], k + o[2]];
+                        *index.entry(key).or_insert_with(|| {
+                            points.push(Point3::new(at(key[0], 0), at(key[1], 1), at(key[2], 2)));
+                            (points.len() - 1) as u32
+                        })
+                    });
+                    id += 1;
+                    facets.push(Facet {
+                        corners: c,
+                        n: 4,
+                        element: id,
+                    });
+                }
+            }
+        }
+    }
+    TriSurface::new(&Surface {
+        points_model: points,
+        facets,
+    })
+    .unwrap()
+}
+
+/// A box barge 60 × 12 m (draft 3 m) with a bulb ahead of its bow wall (a box 4 m long,
+/// 3 m wide, from 0.5 to 2 m above the keel: the cuts there are loops under water) and a
+/// tunnel through it near the stern (x 5–9 m, z 0.5–2 m: the cuts there are the hull above
+/// and a closed loop below, as through a propeller aperture with its sole piece).
+fn bulb_and_tunnel_box() -> TriSurface {
+    voxel_hull(0.5, [128, 24, 12], [0.0, -6.0, 0.0], |x, y, z| {
+        let main = x < 60.0;
+        let tunnel = (5.0..9.0).contains(&x) && (0.5..2.0).contains(&z);
+        let bulb = (60.0..64.0).contains(&x) && y.abs() < 1.5 && (0.5..2.0).contains(&z);
+        main && !tunnel || bulb
+    })
+}
+
+/// Sections in several pieces: a bulb whose cuts are loops under water, a tunnel whose
+/// cuts are two pieces. The mesh holds the box's exact volume and waterplane to 1 %,
+/// every panel on the hull (none across the water above the bulb or through the tunnel),
+/// normals out, half and whole, level and heeled.
+#[test]
+fn sections_in_several_pieces_are_meshed_on_the_hull() {
+    let tri = bulb_and_tunnel_box();
+    // the analytic volume below z = 3: the box less the tunnel, plus the bulb
+    let volume = 60.0 * 12.0 * 3.0 - 4.0 * 12.0 * 1.5 + 4.0 * 3.0 * 1.5;
+    let waterplane = 60.0 * 12.0;
+    let cases = [
+        (
+            "level, half",
+            FloatingPosition::level(3.0),
+            Symmetry::Auto,
+            true,
+        ),
+        (
+            "level, whole",
+            FloatingPosition::level(3.0),
+            Symmetry::None,
+            false,
+        ),
+        (
+            "heeled",
+            FloatingPosition {
+                sinkage_m: 3.0,
+                heel_rad: 0.05,
+                trim_rad: 0.01,
+            },
+            Symmetry::Auto,
+            false,
+        ),
+    ];
+    for (name, pose, symmetry, half) in cases {
+        let r = build_mesh(
+            &tri,
+            &pose,
+            &MeshOptions {
+                symmetry,
+                lid: true,
+                above_waterline: true,
+                ..panels(1500)
+            },
+        )
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(r.mesh.symmetric_y, half, "{name}");
+        assert!(
+            r.quality
+                .warnings
+                .iter()
+                .any(|w| w.kind.name() == "shell_patch"),
+            "{name}: {:?}",
+            r.quality.warnings
+        );
+        if name != "heeled" {
+            let v = r.mesh.volume_m3();
+            let a = r.mesh.waterplane_area_m2();
+            assert!(
+                (v - volume).abs() < 0.01 * volume,
+                "{name}: volume {v} against {volume}"
+            );
+            assert!(
+                (a - waterplane).abs() < 0.01 * waterplane,
+                "{name}: waterplane {a} against {waterplane}"
+            );
+        }
+        let full = r.mesh.full();
+        no_crossing(&full, name);
+        let offset = normals_out(&full, &tri, &r.position, name);
+        assert!(
+            offset < 0.05,
+            "{name}: a panel centre {offset} of its size off the hull"
+        );
+        // panels on the bulb's top and in the tunnel (model frame): the cuts' other pieces
+        // are meshed
+        let inside = |lo: [f64; 3], hi: [f64; 3]| {
+            full.panels.iter().any(|p| {
+                let c = full.corners(p);
+                let m = c.iter().fold(Vector3::zeros(), |s, q| s + q.coords) / c.len() as f64;
+                let m = r.position.to_model(&Point3::from(m));
+                (0..3).all(|k| m[k] > lo[k] && m[k] < hi[k])
+            })
+        };
+        assert!(
+            inside([60.5, -1.5, 1.8], [63.5, 1.5, 2.2]),
+            "{name}: bulb top"
+        );
+        assert!(
+            inside([5.5, -6.0, 1.8], [8.5, 6.0, 2.2]),
+            "{name}: tunnel roof"
+        );
+        assert!(
+            inside([5.5, -6.0, 0.3], [8.5, 6.0, 0.7]),
+            "{name}: tunnel floor"
+        );
+    }
 }

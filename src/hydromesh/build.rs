@@ -4,8 +4,10 @@
 use nalgebra::{Point3, Vector3};
 
 use super::section::{
-    P2, Resampled, Slicer, WetSection, arc_length, dist, dry_arc, lerp, resample, wet_section,
+    P2, Resampled, Slicer, WetSection, arc_length, dist, dry_arc, lerp, resample, wet_cut,
+    wet_section,
 };
+use super::user::TriangleGrid;
 use super::{HydroMesh, MeshError, MeshOptions};
 use crate::hydrostatics::FloatingPosition;
 
@@ -210,7 +212,7 @@ fn zipper(a: &[(u32, f64)], b: &[(u32, f64)], out: &mut Vec<[u32; 4]>) {
 
 /// Pairs the knuckles of two neighbouring sections: mutual nearest in arc-length
 /// fraction (within 0.2), turning the same way, in order.
-fn match_knuckles(a: &Station, b: &Station) -> Vec<(usize, usize)> {
+fn match_knuckles(a: &Resampled, b: &Resampled) -> Vec<(usize, usize)> {
     let near = |u: f64, list: &[(usize, f64)], us: &[f64], sign: f64| -> Option<usize> {
         list.iter()
             .enumerate()
@@ -220,15 +222,15 @@ fn match_knuckles(a: &Station, b: &Station) -> Vec<(usize, usize)> {
             .min_by(|x, y| x.1.total_cmp(&y.1))
             .map(|(n, _)| n)
     };
-    let (ka, kb) = (&a.res.knuckles, &b.res.knuckles);
+    let (ka, kb) = (&a.knuckles, &b.knuckles);
     let mut pairs = Vec::new();
     let mut last_b: Option<usize> = None;
     for (na, &(ia, ta)) in ka.iter().enumerate() {
-        let Some(nb) = near(a.res.u[ia], kb, &b.res.u, ta.signum()) else {
+        let Some(nb) = near(a.u[ia], kb, &b.u, ta.signum()) else {
             continue;
         };
         let (ib, tb) = kb[nb];
-        if near(b.res.u[ib], ka, &a.res.u, tb.signum()) != Some(na) {
+        if near(b.u[ib], ka, &a.u, tb.signum()) != Some(na) {
             continue;
         }
         if last_b.is_some_and(|l| nb <= l) {
@@ -240,28 +242,236 @@ fn match_knuckles(a: &Station, b: &Station) -> Vec<(usize, usize)> {
     pairs
 }
 
-/// The panels between two neighbouring stations, knuckle pairs joined by mesh lines.
-fn strip(a: &Station, b: &Station, out: &mut Vec<[u32; 4]>) {
+/// The panels between two neighbouring sections (each resampled, with its vertex ids),
+/// knuckle pairs joined by mesh lines.
+fn strip(a: &Resampled, a_ids: &[u32], b: &Resampled, b_ids: &[u32], out: &mut Vec<[u32; 4]>) {
     let mut cuts = vec![(0usize, 0usize)];
     cuts.extend(match_knuckles(a, b));
-    cuts.push((a.ids.len() - 1, b.ids.len() - 1));
+    cuts.push((a_ids.len() - 1, b_ids.len() - 1));
     for w in cuts.windows(2) {
-        let piece = |s: &Station, from: usize, to: usize| -> Vec<(u32, f64)> {
-            let (u0, u1) = (s.res.u[from], s.res.u[to]);
+        let piece = |s: &Resampled, ids: &[u32], from: usize, to: usize| -> Vec<(u32, f64)> {
+            let (u0, u1) = (s.u[from], s.u[to]);
             let span = u1 - u0;
             (from..=to)
                 .map(|k| {
                     let t = if span > 0.0 {
-                        (s.res.u[k] - u0) / span
+                        (s.u[k] - u0) / span
                     } else {
                         k as f64 / (to - from).max(1) as f64
                     };
-                    (s.ids[k], t)
+                    (ids[k], t)
                 })
                 .collect()
         };
-        zipper(&piece(a, w[0].0, w[1].0), &piece(b, w[0].1, w[1].1), out);
+        zipper(
+            &piece(a, a_ids, w[0].0, w[1].0),
+            &piece(b, b_ids, w[0].1, w[1].1),
+            out,
+        );
     }
+}
+
+/// A meshed wetted piece of one station: the main arc or another piece of the cut.
+struct Line {
+    res: Resampled,
+    /// Vertex ids of `res.pts` (a loop's last is its first).
+    ids: Vec<u32>,
+    /// The station's main arc (see [`WetCut`]).
+    main: bool,
+    /// A loop wholly under water.
+    closed: bool,
+    /// An end on the calm water.
+    waterline: bool,
+    /// Bounding box of the points, model `[y, z]` (m).
+    lo: P2,
+    hi: P2,
+}
+
+impl Line {
+    fn new(
+        b: &mut Builder,
+        x: f64,
+        res: Resampled,
+        main: bool,
+        closed: bool,
+        waterline: bool,
+    ) -> Line {
+        let n = res.pts.len();
+        let mut ids = Vec::with_capacity(n);
+        for (k, &p) in res.pts.iter().enumerate() {
+            if closed && k + 1 == n && n > 1 {
+                ids.push(ids[0]);
+            } else {
+                ids.push(b.vertex(x, p));
+            }
+        }
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in &res.pts {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        Line {
+            res,
+            ids,
+            main,
+            closed,
+            waterline,
+            lo,
+            hi,
+        }
+    }
+}
+
+/// Every meshed piece of one station, the main arc (if any) first.
+struct Slice {
+    x: f64,
+    lines: Vec<Line>,
+}
+
+/// The pieces of two neighbouring stations paired one to one: each overlaps (bounding
+/// boxes `margin` apart at most) exactly one piece of the other station, of the same
+/// kind (main arc, loop, reaching the water). `None` when the topology changes between
+/// them (a piece appears, vanishes, splits or joins).
+fn pair_lines(a: &Slice, b: &Slice, margin: f64) -> Option<Vec<(usize, usize)>> {
+    if a.lines.len() != b.lines.len() {
+        return None;
+    }
+    let overlap = |p: &Line, q: &Line| {
+        (0..2).all(|k| p.lo[k] - margin <= q.hi[k] && q.lo[k] - margin <= p.hi[k])
+    };
+    let mut taken = vec![false; b.lines.len()];
+    let mut pairs = Vec::with_capacity(a.lines.len());
+    for (i, p) in a.lines.iter().enumerate() {
+        let mut found = b
+            .lines
+            .iter()
+            .enumerate()
+            .filter(|(_, q)| overlap(p, q))
+            .map(|(j, _)| j);
+        let (Some(j), None) = (found.next(), found.next()) else {
+            return None;
+        };
+        let q = &b.lines[j];
+        let same =
+            p.main == q.main && p.closed == q.closed && (p.main || p.waterline == q.waterline);
+        if taken[j] || !same || p.ids.len() < 2 && q.ids.len() < 2 {
+            return None;
+        }
+        taken[j] = true;
+        pairs.push((i, j));
+    }
+    Some(pairs)
+}
+
+/// True when every panel of `panels` (those with area) lies on the FEM hull as the mesh
+/// check wants it ([`super::user::check_panels`]): its centre within `fraction` of its
+/// longest edge from the hull, its normal on the side of the nearest hull triangle's.
+fn on_hull(
+    grid: &TriangleGrid,
+    v: &[Point3<f64>],
+    panels: &[[u32; 4]],
+    fraction: f64,
+    tiny: f64,
+) -> bool {
+    panels.iter().filter_map(|&p| normalise(p)).all(|p| {
+        let area = area_vector(v, &p);
+        if area.norm() <= tiny {
+            return true;
+        }
+        let k = if HydroMesh::is_triangle(&p) { 3 } else { 4 };
+        let c: Vec<Point3<f64>> = p[..k].iter().map(|&i| v[i as usize]).collect();
+        let centre = Point3::from(c.iter().fold(Vector3::zeros(), |s, q| s + q.coords) / k as f64);
+        let size = (0..k)
+            .map(|j| (c[(j + 1) % k] - c[j]).norm())
+            .fold(0.0, f64::max);
+        let limit = fraction * size;
+        match grid.nearest(&centre, limit) {
+            (d, Some(n)) => d <= limit && area.dot(&n) > 0.0,
+            _ => false,
+        }
+    })
+}
+
+/// Sutherland–Hodgman: the part of a convex polygon where the linear function `g ≤ 0`.
+fn clip_polygon(poly: &[Point3<f64>], g: impl Fn(&Point3<f64>) -> f64) -> Vec<Point3<f64>> {
+    let n = poly.len();
+    let mut out = Vec::with_capacity(n + 1);
+    for i in 0..n {
+        let (p, q) = (poly[i], poly[(i + 1) % n]);
+        let (gp, gq) = (g(&p), g(&q));
+        if gp <= 0.0 {
+            out.push(p);
+        }
+        if (gp <= 0.0) != (gq <= 0.0) {
+            out.push(p + (q - p) * (gp / (gp - gq)));
+        }
+    }
+    out
+}
+
+/// The FEM shell itself as panels where the sections cannot be joined: each hull
+/// triangle reaching into `xa ≤ x_model ≤ xb`, clipped to that slab, to the calm water
+/// and (half mesh) to the port side, as one panel (a quadrilateral fan where the clipped
+/// polygon has more corners). Triangles lying in a plane x = c count where `in_plane(c)`.
+/// Pieces with less than `min_area` (m²) are left out. Returns the panels made.
+#[allow(clippy::too_many_arguments)]
+fn shell_patch(
+    b: &mut Builder,
+    slicer: &Slicer,
+    half: bool,
+    xa: f64,
+    xb: f64,
+    in_plane: impl Fn(f64) -> bool,
+    min_area: f64,
+    out: &mut Vec<[u32; 4]>,
+) -> usize {
+    let tol = 1e-9 * slicer.scale;
+    let pose = *b.pose;
+    let before = out.len();
+    for t in slicer.triangles_between(xa - tol, xb + tol) {
+        let lo = t[0].x.min(t[1].x).min(t[2].x);
+        let hi = t[0].x.max(t[1].x).max(t[2].x);
+        let mut poly = t.to_vec();
+        if hi - lo <= tol {
+            if !in_plane(0.5 * (lo + hi)) {
+                continue;
+            }
+        } else {
+            poly = clip_polygon(&poly, |p| xa - p.x);
+            poly = clip_polygon(&poly, |p| p.x - xb);
+        }
+        poly = clip_polygon(&poly, |p| pose.to_earth(p).z);
+        if half {
+            poly = clip_polygon(&poly, |p| -p.y);
+        }
+        poly.dedup_by(|p, q| (*p - *q).norm() <= tol);
+        while poly.len() > 1 && (poly[0] - poly[poly.len() - 1]).norm() <= tol {
+            poly.pop();
+        }
+        let n = poly.len();
+        if n < 3 {
+            continue;
+        }
+        let mut area = Vector3::zeros();
+        for i in 1..n - 1 {
+            area += (poly[i] - poly[0]).cross(&(poly[i + 1] - poly[0]));
+        }
+        if 0.5 * area.norm() < min_area {
+            continue;
+        }
+        let ids: Vec<u32> = poly.iter().map(|p| b.vertex(p.x, [p.y, p.z])).collect();
+        let mut k = 1;
+        while k + 2 < n {
+            out.push([ids[0], ids[k], ids[k + 1], ids[k + 2]]);
+            k += 2;
+        }
+        if k + 1 < n {
+            out.push([ids[0], ids[k], ids[k + 1], ids[k + 1]]);
+        }
+    }
+    out.len() - before
 }
 
 /// The closing path of an end section in its plane: for a half mesh from the keel up the
@@ -473,56 +683,141 @@ pub(crate) fn build(
         snap: 1e-10 * slicer.scale,
     };
     let mut st: Vec<Station> = Vec::with_capacity(xs.len());
-    let mut dropped = 0;
+    let mut slices: Vec<Slice> = Vec::with_capacity(xs.len());
     for (k, &x) in xs.iter().enumerate() {
         let tie = k + 1 == xs.len();
-        let sec = match wet_section(&slicer, pose, x, tie, half) {
-            Some(s) => s,
-            None if k == 0 || k + 1 == xs.len() => {
+        let cut = wet_cut(&slicer, pose, x, tie, half);
+        let main = match cut.main {
+            Some(s) => Some(s),
+            None if cut.others.is_empty() && (k == 0 || k + 1 == xs.len()) => {
                 // the end of the wetted surface is a point (a stem at the waterline)
                 let p = if k == 0 { lo } else { hi };
-                WetSection {
+                Some(WetSection {
                     x,
                     arc: vec![[if half { p.y.max(0.0) } else { p.y }, p.z]],
                     spoke: vec![false],
                     depth: super::section::Depth::new(pose, x),
-                    dropped: 0,
-                }
+                })
             }
-            None => {
+            None if cut.others.is_empty() => {
                 warnings.push(super::MeshWarning::new(
                     super::MeshWarningKind::MissingSection,
                     format!("no wetted section at x = {x:.3} m (model): skipped"),
                 ));
                 continue;
             }
+            None => None,
         };
-        dropped += sec.dropped;
-        let res = resample(&sec.arc, &sec.spoke, h, angle, options.smooth);
-        let ids: Vec<u32> = res.pts.iter().map(|&p| b.vertex(x, p)).collect();
-        st.push(Station { sec, res, ids, tie });
+        let mut lines = Vec::with_capacity(1 + cut.others.len());
+        if let Some(sec) = main {
+            let res = resample(&sec.arc, &sec.spoke, h, angle, options.smooth);
+            let line = Line::new(&mut b, x, res.clone(), true, false, true);
+            st.push(Station {
+                sec,
+                res,
+                ids: line.ids.clone(),
+                tie,
+            });
+            lines.push(line);
+        }
+        for piece in cut.others {
+            let res = resample(&piece.pts, &piece.spoke, h, angle, options.smooth);
+            lines.push(Line::new(
+                &mut b,
+                x,
+                res,
+                false,
+                piece.closed,
+                piece.waterline,
+            ));
+        }
+        slices.push(Slice { x, lines });
     }
-    if dropped > 0 {
+    if slices.len() < 2 || st.is_empty() {
+        return Err(MeshError::NotFloating);
+    }
+    // strips between neighbouring stations: their pieces joined one to one where they
+    // match and the panels lie on the hull; elsewhere the FEM shell itself
+    let tiny = 1e-12 * slicer.scale * slicer.scale;
+    let grid = TriangleGrid::new(tri, pose, h);
+    let fraction = super::user::UserMeshOptions::default().max_offset_fraction;
+    let tol = 1e-9 * slicer.scale;
+    let min_area = 1e-4 * h * h;
+    let mut panels = Vec::new();
+    let mut patches: Vec<(f64, f64)> = Vec::new();
+    for w in slices.windows(2) {
+        let (a, c) = (&w[0], &w[1]);
+        let mut joined = Vec::new();
+        let fits = pair_lines(a, c, 0.1 * h).is_some_and(|pairs| {
+            for (i, j) in pairs {
+                let (p, q) = (&a.lines[i], &c.lines[j]);
+                strip(&p.res, &p.ids, &q.res, &q.ids, &mut joined);
+            }
+            on_hull(&grid, &b.mesh.vertices_earth, &joined, fraction, tiny)
+        });
+        if fits {
+            panels.extend(joined);
+        } else {
+            let (xa, xb) = (a.x, c.x);
+            shell_patch(
+                &mut b,
+                &slicer,
+                half,
+                xa,
+                xb,
+                |x| x > xa + tol && x < xb - tol,
+                min_area,
+                &mut panels,
+            );
+            patches.push((xa, xb));
+        }
+    }
+    // the ends: a transom or an end wall closed flat on the main arc; where the end
+    // station has other pieces (a bulb's flat nose), its face of the FEM shell
+    let ns = slices.len();
+    for (slice, aft) in [(&slices[0], true), (&slices[ns - 1], false)] {
+        let only_main = slice.lines.len() == 1 && slice.lines[0].main;
+        if only_main {
+            let s = if aft { &st[0] } else { &st[st.len() - 1] };
+            cap(&mut b, s, half, h, aft, &mut panels);
+        } else {
+            let x = slice.x;
+            let made = shell_patch(
+                &mut b,
+                &slicer,
+                half,
+                x,
+                x,
+                |c| (c - x).abs() <= 1e3 * tol,
+                min_area,
+                &mut panels,
+            );
+            if made > 0 {
+                patches.push((x, x));
+            }
+        }
+    }
+    if !patches.is_empty() {
+        let list: Vec<String> = patches
+            .iter()
+            .map(|&(xa, xb)| {
+                if xa == xb {
+                    format!("{xa:.2}")
+                } else {
+                    format!("{xa:.2}–{xb:.2}")
+                }
+            })
+            .collect();
         warnings.push(super::MeshWarning::new(
-            super::MeshWarningKind::DroppedPieces,
+            super::MeshWarningKind::ShellPatch,
             format!(
-                "{dropped} wetted pieces of sections apart from the main one were left out \
-                 (appendages or a second hull?)"
+                "the sections' pieces change between stations (a bulb, an aperture, an \
+                 appendage): the FEM shell itself is used as panels at x = {} m (model)",
+                list.join(", ")
             ),
         ));
     }
-    if st.len() < 2 {
-        return Err(MeshError::NotFloating);
-    }
-    let mut panels = Vec::new();
-    for w in st.windows(2) {
-        strip(&w[0], &w[1], &mut panels);
-    }
-    let n = st.len();
-    cap(&mut b, &st[0], half, h, true, &mut panels);
-    cap(&mut b, &st[n - 1], half, h, false, &mut panels);
     let v = &b.mesh.vertices_earth;
-    let tiny = 1e-12 * slicer.scale * slicer.scale;
     b.mesh.panels = panels
         .into_iter()
         .filter_map(normalise)
@@ -583,7 +878,12 @@ pub(crate) fn build(
         // built after everything else, so that the wetted panels and their vertex ids are
         // the same with and without the dry panels
         let mut sides: Vec<Vec<Station>> = vec![Vec::new(); if half { 1 } else { 2 }];
-        for s in &st {
+        // not from a point section under water (a bulb's nose)
+        let at_water = |s: &&Station| {
+            let end = s.sec.arc[s.sec.arc.len() - 1];
+            s.sec.depth.at(end) >= -0.05 * h
+        };
+        for s in st.iter().filter(at_water) {
             let last = s.ids.len() - 1;
             let ends = [
                 (true, s.sec.arc[s.sec.arc.len() - 1], s.ids[last]),
@@ -619,7 +919,7 @@ pub(crate) fn build(
         let mut dry = Vec::new();
         for side in &sides {
             for w in side.windows(2) {
-                strip(&w[0], &w[1], &mut dry);
+                strip(&w[0].res, &w[0].ids, &w[1].res, &w[1].ids, &mut dry);
             }
         }
         let v = &b.mesh.vertices_earth;
@@ -629,10 +929,14 @@ pub(crate) fn build(
             .filter(|p| area_vector(v, p).norm() > tiny)
             .collect();
     }
-    let knuckles = st.iter().map(|s| s.res.knuckles.len()).sum();
+    let knuckles = slices
+        .iter()
+        .flat_map(|s| &s.lines)
+        .map(|l| l.res.knuckles.len())
+        .sum();
     Ok(Built {
         mesh: b.mesh,
-        sections: st.len(),
+        sections: slices.len(),
         knuckles,
         warnings,
     })

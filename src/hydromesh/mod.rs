@@ -89,9 +89,21 @@
 //! that its right-hand normal is outward (counter-clockwise seen from the fluid, WAMIT's
 //! rule).
 //!
-//! Limits: every wetted section must be one arc reaching the waterline (no bulb forward
-//! of the stem, no fully submerged sections; a second wetted piece of a cut, such as a
-//! separate appendage, is left out with a warning).
+//! **Sections in several pieces.** A cut may have other wetted pieces besides the main
+//! arc (the deepest piece reaching the water): a bulb's loop ahead of the stem, the sole
+//! piece under a propeller aperture, a skeg or a second hull. Each is resampled like the
+//! main arc (a loop under water starts at its lowest point and closes on itself). Two
+//! neighbouring stations are joined piece by piece when their pieces pair one to one
+//! (each overlaps exactly one of the other station's, within 0.1 h, of the same kind) and
+//! every panel of the strip lies on the FEM hull as the mesh check wants it (centre
+//! within 0.25 of its size, normal out). Where they do not (a piece appears, vanishes,
+//! splits or joins: the bulb's root, the aperture's ends), the strip is **the FEM shell
+//! itself**: the hull's triangles clipped to the slab between the two stations, to the
+//! calm water and (half mesh) to the port side, each one panel (a fan of quadrilaterals
+//! where the clip leaves more corners; pieces under 1e-4 h² left out), with a
+//! `shell_patch` warning naming the x ranges. An end station with other pieces (a bulb's
+//! flat nose) is closed by the FEM faces in its plane. The lid and the panels above the
+//! waterline follow the main arcs only.
 
 mod build;
 pub mod files;
@@ -474,8 +486,9 @@ pub struct MeshQuality {
 pub enum MeshWarningKind {
     /// A station has no wetted section: skipped.
     MissingSection,
-    /// Wetted pieces of sections apart from the main one were left out.
-    DroppedPieces,
+    /// Where the pieces of neighbouring sections could not be joined one to one (a bulb,
+    /// an aperture), the FEM shell itself was used as panels.
+    ShellPatch,
     /// The largest panel is above λ_min/8.
     PanelSize,
     /// The mesh's volume is more than 1 % off the FEM hull's.
@@ -491,7 +504,7 @@ impl MeshWarningKind {
     pub fn name(self) -> &'static str {
         match self {
             MeshWarningKind::MissingSection => "missing_section",
-            MeshWarningKind::DroppedPieces => "dropped_pieces",
+            MeshWarningKind::ShellPatch => "shell_patch",
             MeshWarningKind::PanelSize => "panel_size",
             MeshWarningKind::VolumeError => "volume_error",
             MeshWarningKind::FewPanels => "few_panels",

@@ -230,6 +230,26 @@ impl Slicer {
         chains
     }
 
+    /// The surface's triangles that reach into the slab `xa ≤ x_model ≤ xb`, corners in
+    /// the model frame (m), outward.
+    pub fn triangles_between(&self, xa: f64, xb: f64) -> Vec<[Point3<f64>; 3]> {
+        let nb = self.bins.len();
+        let bin = |x: f64| (((x - self.x0) / self.dx).max(0.0) as usize).min(nb - 1);
+        let mut ids: Vec<u32> = (bin(xa)..=bin(xb))
+            .flat_map(|k| self.bins[k].iter().copied())
+            .collect();
+        ids.sort_unstable();
+        ids.dedup();
+        ids.into_iter()
+            .map(|i| self.tris[i as usize].map(|v| self.pts[v as usize]))
+            .filter(|t| {
+                let lo = t[0].x.min(t[1].x).min(t[2].x);
+                let hi = t[0].x.max(t[1].x).max(t[2].x);
+                hi >= xa && lo <= xb
+            })
+            .collect()
+    }
+
     /// True when the surface is its own mirror image about y = 0 at the sampled
     /// stations: every point of every cut lies within `1e-6 ×` the surface's size of the
     /// mirrored cut.
@@ -338,7 +358,8 @@ fn pieces_where(pts: &[P2], sp: &[bool], closed: bool, g: impl Fn(P2) -> f64) ->
     out
 }
 
-/// The wetted part of one transverse section.
+/// The wetted part of one transverse section: its main arc, the one the lid, the end caps
+/// and the panels above the waterline are built on.
 #[derive(Debug, Clone)]
 pub(crate) struct WetSection {
     /// Station (m, model x).
@@ -351,11 +372,35 @@ pub(crate) struct WetSection {
     pub spoke: Vec<bool>,
     /// Depth function of the section plane.
     pub depth: Depth,
-    /// Other wetted pieces of the cut that were left out (count).
-    pub dropped: usize,
 }
 
-/// The wetted section at `x` (`None` when the cut has no wetted part).
+/// A wetted piece of a cut besides the main arc: a bulb's loop, a sole piece under a
+/// propeller aperture, a second hull, an appendage.
+#[derive(Debug, Clone)]
+pub(crate) struct Piece {
+    /// `[y, z]` model (m), counter-clockwise seen from +x as the cut runs. A loop
+    /// (`closed`) starts at its lowest point and repeats it at its end.
+    pub pts: Vec<P2>,
+    /// Per point: a spoke point (see [`Chain::spoke`]).
+    pub spoke: Vec<bool>,
+    /// A closed loop wholly under water (full mesh), its first point repeated last.
+    pub closed: bool,
+    /// An end of the piece is on the calm water.
+    pub waterline: bool,
+}
+
+/// Every wetted piece of a cut: the main arc (the deepest piece reaching the calm
+/// water) and the others.
+#[derive(Debug, Clone)]
+pub(crate) struct WetCut {
+    /// The main arc; `None` when no piece reaches the water (only a bulb's loop, say).
+    pub main: Option<WetSection>,
+    /// The other pieces, longer than 1e-6 of the hull's size.
+    pub others: Vec<Piece>,
+}
+
+/// The main wetted section at `x` (`None` when no wetted piece of the cut reaches the
+/// calm water).
 pub(crate) fn wet_section(
     slicer: &Slicer,
     pose: &FloatingPosition,
@@ -363,6 +408,17 @@ pub(crate) fn wet_section(
     ties_forward: bool,
     half: bool,
 ) -> Option<WetSection> {
+    wet_cut(slicer, pose, x, ties_forward, half).main
+}
+
+/// Every wetted piece of the cut at `x` (see [`WetCut`]).
+pub(crate) fn wet_cut(
+    slicer: &Slicer,
+    pose: &FloatingPosition,
+    x: f64,
+    ties_forward: bool,
+    half: bool,
+) -> WetCut {
     let depth = Depth::new(pose, x);
     let tol = 1e-9 * slicer.scale;
     let chains = slicer.cut(x, ties_forward);
@@ -421,39 +477,70 @@ pub(crate) fn wet_section(
             }
         }
     }
-    if found.is_empty() {
-        return None;
-    }
-    // the main wetted piece: the one reaching deepest
+    // an end on the calm water (the ends of pieces cut there are interpolated onto it)
+    let on_water = |p: P2| depth.at(p).abs() <= 1e-7 * slicer.scale;
+    let reaches = |w: &Flagged| {
+        w.0.first().is_some_and(|&p| on_water(p)) || w.0.last().is_some_and(|&p| on_water(p))
+    };
+    // the main wetted piece: the deepest of those reaching the water
     let deepest = |w: &Flagged| {
         w.0.iter()
             .map(|&p| depth.at(p))
             .fold(f64::INFINITY, f64::min)
     };
     let best = (0..found.len())
-        .min_by(|&a, &b| deepest(&found[a]).total_cmp(&deepest(&found[b])))
-        .unwrap_or(0);
-    let dropped = found
-        .iter()
+        .filter(|&i| reaches(&found[i]))
+        .min_by(|&a, &b| deepest(&found[a]).total_cmp(&deepest(&found[b])));
+    let main = best.map(|best| {
+        let (mut arc, mut spoke) = found[best].clone();
+        if !half && arc.len() > 1 && arc[0][0] > arc[arc.len() - 1][0] + tol {
+            arc.reverse();
+            spoke.reverse();
+        }
+        if arc_length(&arc) <= tol {
+            arc.truncate(1);
+            spoke.truncate(1);
+        }
+        WetSection {
+            x,
+            arc,
+            spoke,
+            depth,
+        }
+    });
+    let others = found
+        .into_iter()
         .enumerate()
-        .filter(|(i, w)| *i != best && arc_length(&w.0) > 1e-6 * slicer.scale)
-        .count();
-    let (mut arc, mut spoke) = found.swap_remove(best);
-    if !half && arc.len() > 1 && arc[0][0] > arc[arc.len() - 1][0] + tol {
-        arc.reverse();
-        spoke.reverse();
-    }
-    if arc_length(&arc) <= tol {
-        arc.truncate(1);
-        spoke.truncate(1);
-    }
-    Some(WetSection {
-        x,
-        arc,
-        spoke,
-        depth,
-        dropped,
-    })
+        .filter(|(i, w)| Some(*i) != best && arc_length(&w.0) > 1e-6 * slicer.scale)
+        .map(|(_, (mut pts, mut spoke))| {
+            let waterline = on_water(pts[0]) || on_water(pts[pts.len() - 1]);
+            let closed = !waterline && pts.len() > 2 && dist(pts[0], pts[pts.len() - 1]) <= tol;
+            if closed {
+                // start at the lowest point (then the leftmost), so that the loops of
+                // neighbouring stations start at corresponding points
+                pts.pop();
+                spoke.pop();
+                let start = (0..pts.len())
+                    .min_by(|&a, &b| {
+                        pts[a][1]
+                            .total_cmp(&pts[b][1])
+                            .then(pts[a][0].total_cmp(&pts[b][0]))
+                    })
+                    .unwrap_or(0);
+                pts.rotate_left(start);
+                spoke.rotate_left(start);
+                pts.push(pts[0]);
+                spoke.push(spoke[0]);
+            }
+            Piece {
+                pts,
+                spoke,
+                closed,
+                waterline,
+            }
+        })
+        .collect();
+    WetCut { main, others }
 }
 
 /// The dry part of a section on one side: from the wetted arc's waterline end `w` up the

@@ -253,7 +253,7 @@ pub(crate) fn check_panels(
 
 /// The FEM hull's triangles in the earth frame, binned in a uniform grid of cubes so that
 /// the triangles near a point are found without looking at all of them.
-struct TriangleGrid {
+pub(crate) struct TriangleGrid {
     triangles: Vec<[Point3<f64>; 3]>,
     origin: Point3<f64>,
     cell: f64,
@@ -264,7 +264,7 @@ struct TriangleGrid {
 
 impl TriangleGrid {
     /// Bins the triangles of `tri` at `pose` in cubes of side about `cell` (m).
-    fn new(tri: &TriSurface, pose: &FloatingPosition, cell: f64) -> TriangleGrid {
+    pub(crate) fn new(tri: &TriSurface, pose: &FloatingPosition, cell: f64) -> TriangleGrid {
         let triangles: Vec<[Point3<f64>; 3]> = tri
             .triangles
             .iter()
@@ -309,7 +309,7 @@ impl TriangleGrid {
     /// The distance from `p` to the nearest triangle within `radius` (which must not
     /// exceed the cell size for the search to be complete) and that triangle's normal;
     /// `(∞, None)` when none is that near.
-    fn nearest(&self, p: &Point3<f64>, radius: f64) -> (f64, Option<Vector3<f64>>) {
+    pub(crate) fn nearest(&self, p: &Point3<f64>, radius: f64) -> (f64, Option<Vector3<f64>>) {
         let reach = (radius / self.cell).ceil().max(1.0) as isize;
         let at = |v: f64, a: usize| ((v - self.origin[a]) / self.cell).floor() as isize;
         let (ci, cj, cl) = (at(p.x, 0), at(p.y, 1), at(p.z, 2));
