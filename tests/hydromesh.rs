@@ -1511,3 +1511,127 @@ fn sections_in_several_pieces_are_meshed_on_the_hull() {
         );
     }
 }
+
+/// The committed meshes of hulls whose sections come in several pieces: (file, hull,
+/// position, options, rotation centre in the earth frame).
+fn several_piece_cases() -> Vec<(&'static str, TriSurface, FloatingPosition, MeshOptions)> {
+    vec![(
+        "bulb_box.gdf",
+        bulb_and_tunnel_box(),
+        FloatingPosition::level(3.0),
+        panels(600),
+    )]
+}
+
+/// Writes the committed meshes of [`several_piece_cases`] (run by hand, then
+/// `tests/oracle/make_several_pieces_oracle.py` with Capytaine).
+#[test]
+#[ignore = "writes the committed several-piece meshes: run by hand, then the oracle script"]
+fn export_several_piece_meshes() {
+    for (file, tri, pose, opts) in several_piece_cases() {
+        let r = build_mesh(&tri, &pose, &opts).unwrap();
+        write_to(&r.mesh, &oracle_dir().join(file));
+    }
+}
+
+/// seaload's BEM on the committed several-piece meshes (FEM-shell strips at the bulb's
+/// root and nose and at the tunnel's ends: triangles, fans, slivers against
+/// quadrilaterals) against Capytaine 3.0.0 on the same panels
+/// (`tests/oracle/hydromesh/several_pieces_capytaine.json`, made by
+/// `tests/oracle/make_several_pieces_oracle.py`): diagonal added mass and damping of every
+/// degree of freedom (against the largest of translations or rotations where a term is
+/// small), and |X| of surge, heave and pitch in head seas, within 0.5 % (2.2e-3 measured
+/// on the bulb box); and the committed file is still what the mesher makes.
+#[test]
+fn several_piece_meshes_solve_as_capytaine() {
+    use seaload::bem::mesh::BemMesh;
+    use seaload::bem::solve::{SolveOptions, solve};
+    let text = std::fs::read_to_string(oracle_dir().join("several_pieces_capytaine.json")).unwrap();
+    let oracle: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for (file, tri, pose, opts) in several_piece_cases() {
+        let built = build_mesh(&tri, &pose, &opts).unwrap();
+        let committed = read_mesh(&oracle_dir().join(file)).unwrap();
+        assert_eq!(
+            panel_coords(&built.mesh),
+            panel_coords(&committed),
+            "{file}: not what the mesher makes"
+        );
+        let case = &oracle["meshes"][file];
+        let c = case["rotation_center"].as_array().unwrap();
+        let center = Point3::new(
+            c[0].as_f64().unwrap(),
+            c[1].as_f64().unwrap(),
+            c[2].as_f64().unwrap(),
+        );
+        let bem = BemMesh::from_hydro_mesh(&committed, false, true, &center).unwrap();
+        let rows = case["results"].as_array().unwrap();
+        let omegas: Vec<f64> = rows.iter().map(|r| r["omega"].as_f64().unwrap()).collect();
+        let sol = solve(
+            &bem,
+            &SolveOptions {
+                rho: oracle["rho"].as_f64().unwrap(),
+                g: oracle["g"].as_f64().unwrap(),
+                rotation_center: center,
+                omegas,
+                headings_deg: vec![180.0],
+                threads: 2,
+                // Capytaine's one-point rule for the wave term: the same method on the same
+                // panels (seaload's default integrates the free-surface logarithm, which
+                // moves sway A by 1 % at 1.4 rad/s here)
+                surface_log: false,
+                ..SolveOptions::default()
+            },
+            None,
+            &|_, _| {},
+        )
+        .unwrap();
+        let res = &sol.results;
+        let mut worst = (0.0f64, String::new());
+        let mut note = |e: f64, what: String| {
+            if e > worst.0 {
+                worst = (e, what);
+            }
+        };
+        for (w, row) in rows.iter().enumerate() {
+            for i in 0..6 {
+                for (m, ours) in [
+                    ("added_mass", res.added_mass[w][i][i]),
+                    ("damping", res.damping[w][i][i]),
+                ] {
+                    let theirs = row[m][i][i].as_f64().unwrap();
+                    // translations and rotations apart: their units differ
+                    let peers = if i < 3 { 0..3 } else { 3..6 };
+                    let big = peers
+                        .map(|k| row[m][k][k].as_f64().unwrap().abs())
+                        .fold(0.0, f64::max);
+                    let e = (ours - theirs).abs() / theirs.abs().max(0.05 * big);
+                    note(
+                        e,
+                        format!(
+                            "{file} ω {} {m}[{i}][{i}]: {ours:.6e} against {theirs:.6e}",
+                            row["omega"]
+                        ),
+                    );
+                }
+            }
+            for i in [0usize, 2, 4] {
+                let x = &row["excitation"][i];
+                let theirs = x[0].as_f64().unwrap().hypot(x[1].as_f64().unwrap());
+                let ours = res.excitation.get(w, 0, i).norm();
+                let e = (ours - theirs).abs() / theirs;
+                note(
+                    e,
+                    format!(
+                        "{file} ω {} |X{i}|: {ours:.6e} against {theirs:.6e}",
+                        row["omega"]
+                    ),
+                );
+            }
+        }
+        eprintln!(
+            "{file}: worst difference from Capytaine {:.3e} ({})",
+            worst.0, worst.1
+        );
+        assert!(worst.0 < 5e-3, "{file}: {}", worst.1);
+    }
+}

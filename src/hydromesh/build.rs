@@ -5,7 +5,6 @@ use nalgebra::{Point3, Vector3};
 
 use super::section::{
     P2, Resampled, Slicer, WetSection, arc_length, dist, dry_arc, lerp, resample, wet_cut,
-    wet_section,
 };
 use super::user::TriangleGrid;
 use super::{HydroMesh, MeshError, MeshOptions};
@@ -98,29 +97,35 @@ fn stations(
     let length = xf - xa;
     let trials = ((4.0 * length / h).ceil() as usize).clamp(40, 4000);
     let descr = |x: f64, tie: bool| -> Option<Vec<P2>> {
-        let s = wet_section(slicer, pose, x, tie, half)?;
-        let total = arc_length(&s.arc);
+        // the main arc, or where there is none (ahead of a bulb's root) the first other
+        // piece, so that the stations follow a bulb's shape too
+        let cut = wet_cut(slicer, pose, x, tie, half);
+        let arc = match cut.main {
+            Some(s) => s.arc,
+            None => cut.others.into_iter().next()?.pts,
+        };
+        let total = arc_length(&arc);
         let q = 12;
         let mut out = Vec::with_capacity(q + 1);
         let mut acc = 0.0;
         let mut seg = 0;
         for k in 0..=q {
             let target = total * k as f64 / q as f64;
-            while seg + 2 < s.arc.len() && acc + dist(s.arc[seg], s.arc[seg + 1]) < target {
-                acc += dist(s.arc[seg], s.arc[seg + 1]);
+            while seg + 2 < arc.len() && acc + dist(arc[seg], arc[seg + 1]) < target {
+                acc += dist(arc[seg], arc[seg + 1]);
                 seg += 1;
             }
-            if s.arc.len() < 2 {
-                out.push(s.arc[0]);
+            if arc.len() < 2 {
+                out.push(arc[0]);
                 continue;
             }
-            let l = dist(s.arc[seg], s.arc[seg + 1]);
+            let l = dist(arc[seg], arc[seg + 1]);
             let t = if l > 0.0 {
                 ((target - acc) / l).clamp(0.0, 1.0)
             } else {
                 0.0
             };
-            out.push(lerp(s.arc[seg], s.arc[seg + 1], t));
+            out.push(lerp(arc[seg], arc[seg + 1], t));
         }
         Some(out)
     };
@@ -411,10 +416,11 @@ fn clip_polygon(poly: &[Point3<f64>], g: impl Fn(&Point3<f64>) -> f64) -> Vec<Po
     out
 }
 
-/// The FEM shell itself as panels where the sections cannot be joined: each hull
-/// triangle reaching into `xa ≤ x_model ≤ xb`, clipped to that slab, to the calm water
-/// and (half mesh) to the port side, as one panel (a quadrilateral fan where the clipped
-/// polygon has more corners). Triangles lying in a plane x = c count where `in_plane(c)`.
+/// The FEM shell itself as panels where the sections cannot be joined: each hull facet
+/// (FEM triangle or quadrilateral) reaching into `xa ≤ x_model ≤ xb`, clipped to that
+/// slab, to the calm water and (half mesh) to the port side, as one panel (a fan of
+/// quadrilaterals where the clipped polygon has more corners). Facets lying in a plane
+/// x = c count where `in_plane(c)`.
 /// Pieces with less than `min_area` (m²) are left out. Returns the panels made.
 #[allow(clippy::too_many_arguments)]
 fn shell_patch(
@@ -430,10 +436,9 @@ fn shell_patch(
     let tol = 1e-9 * slicer.scale;
     let pose = *b.pose;
     let before = out.len();
-    for t in slicer.triangles_between(xa - tol, xb + tol) {
-        let lo = t[0].x.min(t[1].x).min(t[2].x);
-        let hi = t[0].x.max(t[1].x).max(t[2].x);
-        let mut poly = t.to_vec();
+    for mut poly in slicer.facets_between(xa - tol, xb + tol) {
+        let lo = poly.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
+        let hi = poly.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
         if hi - lo <= tol {
             if !in_plane(0.5 * (lo + hi)) {
                 continue;

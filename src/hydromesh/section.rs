@@ -230,21 +230,42 @@ impl Slicer {
         chains
     }
 
-    /// The surface's triangles that reach into the slab `xa ≤ x_model ≤ xb`, corners in
-    /// the model frame (m), outward.
-    pub fn triangles_between(&self, xa: f64, xb: f64) -> Vec<[Point3<f64>; 3]> {
+    /// The surface's facets (its FEM triangles, and its quadrilaterals rebuilt from their
+    /// four triangles about the corner mean) that reach into the slab
+    /// `xa ≤ x_model ≤ xb`, corners in the model frame (m), outward.
+    pub fn facets_between(&self, xa: f64, xb: f64) -> Vec<Vec<Point3<f64>>> {
         let nb = self.bins.len();
         let bin = |x: f64| (((x - self.x0) / self.dx).max(0.0) as usize).min(nb - 1);
-        let mut ids: Vec<u32> = (bin(xa)..=bin(xb))
-            .flat_map(|k| self.bins[k].iter().copied())
+        let centre = |i: usize| self.tris[i][2];
+        // each triangle by the first triangle of its facet
+        let first = |i: usize| {
+            let mut i = i;
+            if centre(i) >= self.corner_points {
+                while i > 0 && centre(i - 1) == centre(i) {
+                    i -= 1;
+                }
+            }
+            i
+        };
+        let mut ids: Vec<usize> = (bin(xa)..=bin(xb))
+            .flat_map(|k| self.bins[k].iter().map(|&i| first(i as usize)))
             .collect();
         ids.sort_unstable();
         ids.dedup();
         ids.into_iter()
-            .map(|i| self.tris[i as usize].map(|v| self.pts[v as usize]))
-            .filter(|t| {
-                let lo = t[0].x.min(t[1].x).min(t[2].x);
-                let hi = t[0].x.max(t[1].x).max(t[2].x);
+            .map(|i| {
+                if centre(i) >= self.corner_points {
+                    (i..self.tris.len())
+                        .take_while(|&j| centre(j) == centre(i))
+                        .map(|j| self.pts[self.tris[j][0] as usize])
+                        .collect()
+                } else {
+                    self.tris[i].iter().map(|&v| self.pts[v as usize]).collect()
+                }
+            })
+            .filter(|f: &Vec<Point3<f64>>| {
+                let lo = f.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
+                let hi = f.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
                 hi >= xa && lo <= xb
             })
             .collect()
@@ -397,18 +418,6 @@ pub(crate) struct WetCut {
     pub main: Option<WetSection>,
     /// The other pieces, longer than 1e-6 of the hull's size.
     pub others: Vec<Piece>,
-}
-
-/// The main wetted section at `x` (`None` when no wetted piece of the cut reaches the
-/// calm water).
-pub(crate) fn wet_section(
-    slicer: &Slicer,
-    pose: &FloatingPosition,
-    x: f64,
-    ties_forward: bool,
-    half: bool,
-) -> Option<WetSection> {
-    wet_cut(slicer, pose, x, ties_forward, half).main
 }
 
 /// Every wetted piece of the cut at `x` (see [`WetCut`]).
