@@ -18,8 +18,8 @@ use std::process::Command;
 use nalgebra::{Point3, Vector3};
 use seaload::bdf::{ReadOptions, read_bdf, read_bdf_bytes};
 use seaload::fixture::{
-    BargeParams, Fixture, FrigateParams, WigleyParams, barge, frigate, wigley, write_fixture_bdf,
-    write_fixture_bdf_as,
+    BargeParams, ContainershipParams, Fixture, FrigateParams, WigleyParams, barge, containership,
+    frigate, wigley, write_fixture_bdf, write_fixture_bdf_as,
 };
 use seaload::model::Model;
 use seaload::model::mass::mass_model;
@@ -300,6 +300,243 @@ fn frigate_is_consistent_and_typical() {
     assert!(rel.abs() < 5e-3, "below-WL volume {below} ({rel:.2e})");
 }
 
+/// Where a cut's point lies: on a mesh edge (its two node ids, sorted), or where a cut
+/// segment leaves z ≤ the clip height (the segment's index).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum CutPoint {
+    Edge(u32, u32),
+    Clipped(usize),
+}
+
+/// A connected piece of a cut.
+#[derive(Debug)]
+struct Piece {
+    /// Every point has two segments (a closed loop); open pieces end where they were
+    /// clipped.
+    closed: bool,
+    segments: usize,
+    z_min: f64,
+    z_max: f64,
+}
+
+/// The cut of the faces (as triangles, quads split on their first diagonal, as
+/// [`triangles`]) by the plane x = `xc`, clipped to z ≤ `z_clip`, in connected pieces
+/// (points on the same mesh edge are one point), lowest first.
+fn cut_pieces(faces: &[(Vec<u32>, Vec<Point3<f64>>)], xc: f64, z_clip: f64) -> Vec<Piece> {
+    let mut segments: Vec<[(CutPoint, Point3<f64>); 2]> = Vec::new();
+    for (ids, pts) in faces {
+        let tris: Vec<[usize; 3]> = if ids.len() == 3 {
+            vec![[0, 1, 2]]
+        } else {
+            vec![[0, 1, 2], [0, 2, 3]]
+        };
+        for t in tris {
+            let mut ends = Vec::new();
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                let (pa, pb) = (pts[a], pts[b]);
+                assert!(
+                    (pa.x - xc).abs() > 1e-6,
+                    "node {} lies on the cut x = {xc}",
+                    ids[a]
+                );
+                if (pa.x < xc) != (pb.x < xc) {
+                    let s = (xc - pa.x) / (pb.x - pa.x);
+                    let key = CutPoint::Edge(ids[a].min(ids[b]), ids[a].max(ids[b]));
+                    ends.push((key, pa + s * (pb - pa)));
+                }
+            }
+            if ends.len() == 2 {
+                segments.push([ends[0], ends[1]]);
+            }
+        }
+    }
+    // clip to z ≤ z_clip
+    let mut kept: Vec<[(CutPoint, Point3<f64>); 2]> = Vec::new();
+    for (n, [a, b]) in segments.into_iter().enumerate() {
+        match (a.1.z <= z_clip, b.1.z <= z_clip) {
+            (true, true) => kept.push([a, b]),
+            (false, false) => {}
+            (ina, _) => {
+                let (lo, hi) = if ina { (a, b) } else { (b, a) };
+                let s = (z_clip - lo.1.z) / (hi.1.z - lo.1.z);
+                kept.push([lo, (CutPoint::Clipped(n), lo.1 + s * (hi.1 - lo.1))]);
+            }
+        }
+    }
+    // connected pieces by union-find on the points
+    let mut index: HashMap<CutPoint, usize> = HashMap::new();
+    let mut parent: Vec<usize> = Vec::new();
+    let mut degree: Vec<usize> = Vec::new();
+    let mut z: Vec<f64> = Vec::new();
+    fn find(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for seg in &kept {
+        let mut ends = [0; 2];
+        for (e, (key, p)) in seg.iter().enumerate() {
+            let i = *index.entry(*key).or_insert_with(|| {
+                parent.push(parent.len());
+                degree.push(0);
+                z.push(p.z);
+                parent.len() - 1
+            });
+            degree[i] += 1;
+            ends[e] = i;
+        }
+        let (ra, rb) = (find(&mut parent, ends[0]), find(&mut parent, ends[1]));
+        parent[ra] = rb;
+    }
+    let mut pieces: HashMap<usize, Piece> = HashMap::new();
+    for i in 0..parent.len() {
+        let r = find(&mut parent, i);
+        let piece = pieces.entry(r).or_insert(Piece {
+            closed: true,
+            segments: 0,
+            z_min: f64::INFINITY,
+            z_max: f64::NEG_INFINITY,
+        });
+        piece.closed &= degree[i] == 2;
+        piece.segments += degree[i];
+        piece.z_min = piece.z_min.min(z[i]);
+        piece.z_max = piece.z_max.max(z[i]);
+    }
+    let mut out: Vec<Piece> = pieces
+        .into_values()
+        .map(|p| Piece {
+            segments: p.segments / 2,
+            ..p
+        })
+        .collect();
+    out.sort_by(|a, b| a.z_min.total_cmp(&b.z_min));
+    out
+}
+
+#[test]
+fn containership_is_consistent_and_has_a_bulb_and_an_aperture() {
+    let p = ContainershipParams::default();
+    let fx = containership(&p).unwrap();
+    let f = check(&fx, 5e-3);
+    let model = round_trip(&fx);
+    let (l, t, d) = (p.length_m, p.draft_m, p.depth_m);
+    assert!(
+        (5_000..=8_000).contains(&model.elements.len()),
+        "{} elements at the default size",
+        model.elements.len()
+    );
+    let counts = model.element_counts();
+    assert!(counts["CTRIA3"] > 0 && counts["CQUAD4"] > counts["CTRIA3"]);
+    assert!(counts["CBAR"] > 0 && counts["CONM2"] > 10);
+    let props = mass_model(&model).unwrap().properties();
+    let (m, kg) = (props.total, props.cg_model.z);
+    println!(
+        "containership: {} nodes, {} shells ({counts:?}), mass {:.1} t, KG {kg:.3} m, ∇ {:.1} m³, LCB {:.3} m, VCB {:.3} m, enclosed {:.1} m³, mass rel {:.1e}, cg {:.1e} m, enclosed rel {:.2e}",
+        f.nodes,
+        f.shells,
+        m / 1000.0,
+        fx.design.displacement_volume_m3,
+        fx.design.cb_model[0],
+        fx.design.cb_model[2],
+        fx.design.enclosed_volume_m3,
+        f.mass_rel,
+        f.cg_err,
+        f.volume_rel
+    );
+    assert!((kg - 0.6 * d).abs() < 1e-6 * d, "KG {kg} m");
+    // a merchant hull: block coefficient 0.6 to 0.8, LCB near midships
+    let cb = fx.design.displacement_volume_m3 / (l * p.beam_m * t);
+    assert!((0.6..0.8).contains(&cb), "block coefficient {cb}");
+    assert!((0.45..0.52).contains(&(fx.design.cb_model[0] / l)));
+    // the displaced volume of the mesh below the waterline is the design's
+    let faces = surface(&fx, &model);
+    let below = volume_below(&faces, t);
+    let rel = (below - fx.design.displacement_volume_m3) / fx.design.displacement_volume_m3;
+    assert!(rel.abs() < 5e-3, "below-WL volume {below} ({rel:.2e})");
+
+    // the bulb: between the stem at the waterline (0.98 L) and the bulb's tip (1.01 L)
+    // the wetted section is one closed loop under water
+    let x_bulb = 0.9963 * l;
+    let bulb = cut_pieces(&faces, x_bulb, t);
+    assert_eq!(bulb.len(), 1, "x = {x_bulb}: {bulb:?}");
+    assert!(bulb[0].closed && bulb[0].segments >= 6, "{bulb:?}");
+    assert!(
+        bulb[0].z_max < 0.8 * t && bulb[0].z_min > 0.1 * t,
+        "the bulb at x = {x_bulb} is not under water off the keel: {bulb:?}"
+    );
+    // and the dry stem above the waterline is there too, separately
+    let whole = cut_pieces(&faces, x_bulb, f64::INFINITY);
+    assert_eq!(whole.len(), 2, "{whole:?}");
+    assert!(whole[1].closed && whole[1].z_min > t, "{whole:?}");
+    // the notch: just aft of the waterline stem, the bulb and the stem above it
+    let x_notch = 0.9771 * l;
+    let notch = cut_pieces(&faces, x_notch, t);
+    assert_eq!(notch.len(), 2, "x = {x_notch}: {notch:?}");
+    assert!(notch[0].closed && notch[0].z_max < 0.8 * t, "{notch:?}");
+    assert!(!notch[1].closed && notch[1].z_max == t, "{notch:?}");
+
+    // the aperture (0.03–0.06 L, 0.15–0.7 T): the hull above the hole, open at the
+    // waterline on both sides, and the sole piece below it, a closed loop under water
+    let x_aperture = 0.0401 * l;
+    let cut = cut_pieces(&faces, x_aperture, t);
+    assert_eq!(cut.len(), 2, "x = {x_aperture}: {cut:?}");
+    let (sole, hull) = (&cut[0], &cut[1]);
+    assert!(sole.closed, "{sole:?}");
+    assert!(
+        sole.z_min.abs() < 1e-9 && (sole.z_max - 0.15 * t).abs() < 1e-9,
+        "{sole:?}"
+    );
+    assert!(!hull.closed && hull.z_max == t, "{hull:?}");
+    assert!(
+        (hull.z_min - 0.7 * t).abs() < 1e-9,
+        "aperture top: {hull:?}"
+    );
+    // aft of the aperture (the stern post) and forward of it the skeg is whole
+    for x in [0.0251 * l, 0.0701 * l] {
+        let cut = cut_pieces(&faces, x, t);
+        assert!(
+            cut.len() == 1 && cut[0].z_min.abs() < 1e-9,
+            "x = {x}: {cut:?}"
+        );
+    }
+    // aft of the skeg the transom's lower edge is 0.85 T above the keel
+    let cut = cut_pieces(&faces, 0.0051 * l, t);
+    assert!(
+        cut.len() == 1 && (cut[0].z_min - 0.85 * t).abs() < 1e-9,
+        "{cut:?}"
+    );
+}
+
+#[test]
+fn containership_design_is_the_exact_hull_at_any_element_size() {
+    // the design values come from the analytic surface, not from the mesh: they agree
+    // between element sizes to the extrapolated quadrature's residual (measured 2e-9)
+    let a = containership(&ContainershipParams::default())
+        .unwrap()
+        .design;
+    let b = containership(&ContainershipParams {
+        element_size_m: 4.0,
+        ..Default::default()
+    })
+    .unwrap()
+    .design;
+    for (x, y, what) in [
+        (a.displacement_volume_m3, b.displacement_volume_m3, "∇"),
+        (
+            a.enclosed_volume_m3,
+            b.enclosed_volume_m3,
+            "enclosed volume",
+        ),
+        (a.cb_model[0], b.cb_model[0], "LCB"),
+        (a.cb_model[2], b.cb_model[2], "VCB"),
+    ] {
+        assert!((x - y).abs() < 1e-7 * x.abs(), "{what}: {x} vs {y}");
+    }
+}
+
 #[test]
 fn generation_is_deterministic() {
     let p = FrigateParams {
@@ -316,6 +553,8 @@ fn generation_is_deterministic() {
         bytes(wigley(&WigleyParams::default()).unwrap())
             == bytes(wigley(&WigleyParams::default()).unwrap())
     );
+    let c = ContainershipParams::default();
+    assert!(bytes(containership(&c).unwrap()) == bytes(containership(&c).unwrap()));
 }
 
 /// The committed fixtures and the parameters they were made with.
@@ -445,6 +684,11 @@ fn cli_rejects_bad_parameters_with_exit_2() {
         (vec!["fixture", "barge", "--length", "-5"], "length"),
         (vec!["fixture", "tanker"], "tanker"),
         (vec!["fixture", "frigate", "--draft", "20"], "draft"),
+        (
+            vec!["fixture", "containership", "--depth", "9"],
+            "depth_m = 9",
+        ),
+        (vec!["fixture", "containership", "--kg", "7"], "--kg"),
     ] {
         let r = seaload().args(&args).arg("-o").arg(&out).output().unwrap();
         let err = String::from_utf8_lossy(&r.stderr);

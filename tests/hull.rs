@@ -13,7 +13,10 @@
 use std::collections::{BTreeSet, HashMap};
 
 use nalgebra::{Point3, Vector3};
-use seaload::fixture::{BargeParams, Fixture, FrigateParams, WigleyParams, barge, frigate, wigley};
+use seaload::fixture::{
+    BargeParams, ContainershipParams, Fixture, FrigateParams, WigleyParams, barge, containership,
+    frigate, wigley,
+};
 use seaload::hull::{Hull, HullError, HullOptions, Selection, WarningKind, extract_hull};
 use seaload::model::{
     Element, ElementCard, ElementData, ElementKind, Id, Model, NamedSet, Node, NodeIds,
@@ -147,6 +150,25 @@ fn auto_selects_the_barge_and_wigley_envelopes() {
         println!(
             "{} (h = {} m): {n} elements selected, volume {v:.3} m³ vs design {:.3} m³",
             fx.name, fx.design.parameters[0].1, fx.design.enclosed_volume_m3
+        );
+    }
+}
+
+/// The containership's envelope is its outer shell and weather deck: the walk goes
+/// through the propeller aperture (the tunnel's walls are outer shell, the skeg's inside
+/// is not) and round the bulb; bulkheads and the second deck stay inside.
+#[test]
+fn auto_selects_the_containership_envelope_through_its_aperture() {
+    for h in [2.5, 4.0] {
+        let fx = containership(&ContainershipParams {
+            element_size_m: h,
+            ..ContainershipParams::default()
+        })
+        .unwrap();
+        let (n, v) = check_auto(&fx, 5e-3);
+        println!(
+            "containership (h = {h} m): {n} elements selected, volume {v:.3} m³ vs design {:.3} m³",
+            fx.design.enclosed_volume_m3
         );
     }
 }
@@ -312,6 +334,7 @@ fn orientation_does_not_depend_on_the_node_order() {
         (barge(&BargeParams::default()).unwrap(), 1),
         (wigley(&WigleyParams::default()).unwrap(), 2),
         (frigate(&FrigateParams::default()).unwrap(), 3),
+        (containership(&ContainershipParams::default()).unwrap(), 4),
     ] {
         let h = auto(&fx.model);
         let mut model = fx.model.clone();

@@ -4,7 +4,8 @@ use std::path::{Path, PathBuf};
 
 use super::{Cli, CliError, Exit, write_atomically};
 use seaload::fixture::{
-    BargeParams, Fixture, FrigateParams, WigleyParams, barge, frigate, wigley, write_fixture_bdf_as,
+    BargeParams, ContainershipParams, Fixture, FrigateParams, WigleyParams, barge, containership,
+    frigate, wigley, write_fixture_bdf_as,
 };
 
 /// The fixtures.
@@ -17,6 +18,9 @@ pub enum FixtureName {
     Wigley,
     /// A box barge with decks and bulkheads.
     Barge,
+    /// A containership (about 140 m, 18,800 t) with a bulbous bow, a propeller aperture
+    /// in its skeg and an immersed transom, decks, bulkheads and container stacks.
+    Containership,
 }
 
 /// Arguments of `fixture`.
@@ -94,6 +98,15 @@ impl FixtureArgs {
                 set(&mut p.draft_m, self.draft);
                 set(&mut p.depth_m, self.depth);
                 barge(&p).map_err(bad)
+            }
+            FixtureName::Containership => {
+                let mut p = ContainershipParams::default();
+                set(&mut p.element_size_m, self.element_size);
+                set(&mut p.length_m, self.length);
+                set(&mut p.beam_m, self.beam);
+                set(&mut p.draft_m, self.draft);
+                set(&mut p.depth_m, self.depth);
+                containership(&p).map_err(bad)
             }
         }
     }

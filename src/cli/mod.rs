@@ -129,8 +129,8 @@ pub enum Command {
     Info(info::InfoArgs),
     /// Convert a deck between Nastran BDF and Abaqus INP (by the output's extension).
     Convert(convert::ConvertArgs),
-    /// Write a parametric ship deck (frigate, wigley, barge), ballasted to float level at
-    /// its design draft.
+    /// Write a parametric ship deck (frigate, wigley, barge, containership), ballasted to
+    /// float level at its design draft.
     Fixture(fixture::FixtureArgs),
     /// Select the outer shell (auto, by property ids or by set), orient it out of the
     /// ship, check it and put Gauss points on it; optionally write it as .vtu.
