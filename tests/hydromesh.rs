@@ -6,7 +6,10 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Point3, Vector3};
-use seaload::fixture::{BargeParams, Fixture, FrigateParams, WigleyParams, barge, frigate, wigley};
+use seaload::fixture::{
+    BargeParams, ContainershipParams, Fixture, FrigateParams, WigleyParams, barge, containership,
+    frigate, wigley,
+};
 use seaload::hydromesh::{
     HydroMesh, MeshFormat, MeshOptions, PanelSize, Symmetry, build_mesh, read_mesh, write_mesh,
 };
@@ -1513,14 +1516,23 @@ fn sections_in_several_pieces_are_meshed_on_the_hull() {
 }
 
 /// The committed meshes of hulls whose sections come in several pieces: (file, hull,
-/// position, options, rotation centre in the earth frame).
+/// position, options).
 fn several_piece_cases() -> Vec<(&'static str, TriSurface, FloatingPosition, MeshOptions)> {
-    vec![(
-        "bulb_box.gdf",
-        bulb_and_tunnel_box(),
-        FloatingPosition::level(3.0),
-        panels(600),
-    )]
+    let ship = containership(&ContainershipParams::default()).unwrap();
+    vec![
+        (
+            "bulb_box.gdf",
+            bulb_and_tunnel_box(),
+            FloatingPosition::level(3.0),
+            panels(600),
+        ),
+        (
+            "containership.gdf",
+            surface(&ship),
+            level(&ship),
+            panels(1000),
+        ),
+    ]
 }
 
 /// Writes the committed meshes of [`several_piece_cases`] (run by hand, then
@@ -1530,18 +1542,47 @@ fn several_piece_cases() -> Vec<(&'static str, TriSurface, FloatingPosition, Mes
 fn export_several_piece_meshes() {
     for (file, tri, pose, opts) in several_piece_cases() {
         let r = build_mesh(&tri, &pose, &opts).unwrap();
-        write_to(&r.mesh, &oracle_dir().join(file));
+        write_to(&flat(&r.mesh), &oracle_dir().join(file));
     }
 }
 
+/// The hull panels as seaload's BEM solves them: each warped quadrilateral flattened as
+/// `BemMesh::from_hydro_mesh` does, so that a code reading the file solves the same
+/// planar panels.
+fn flat(m: &HydroMesh) -> HydroMesh {
+    use seaload::bem::mesh::{BemMesh, Symmetry as BemSymmetry};
+    let bem = BemMesh::from_hydro_mesh(m, false, true, &Point3::origin()).unwrap();
+    let mut out = HydroMesh {
+        vertices_earth: Vec::new(),
+        panels: Vec::new(),
+        lid_panels: Vec::new(),
+        dry_panels: Vec::new(),
+        symmetric_y: bem.symmetry == BemSymmetry::PortStarboard,
+    };
+    assert_eq!(out.symmetric_y, m.symmetric_y);
+    for p in &bem.hull {
+        let v = &p.vertices()[..p.vertex_count()];
+        let first = out.vertices_earth.len() as u32;
+        out.vertices_earth.extend_from_slice(v);
+        let id = |k: usize| first + k.min(v.len() - 1) as u32;
+        out.panels.push([id(0), id(1), id(2), id(3)]);
+    }
+    out
+}
+
 /// seaload's BEM on the committed several-piece meshes (FEM-shell strips at the bulb's
-/// root and nose and at the tunnel's ends: triangles, fans, slivers against
-/// quadrilaterals) against Capytaine 3.0.0 on the same panels
+/// root and nose, at the aperture's and the tunnel's ends: triangles, fans, slivers
+/// against quadrilaterals) against Capytaine 3.0.0 on the same panels
 /// (`tests/oracle/hydromesh/several_pieces_capytaine.json`, made by
 /// `tests/oracle/make_several_pieces_oracle.py`): diagonal added mass and damping of every
 /// degree of freedom (against the largest of translations or rotations where a term is
 /// small), and |X| of surge, heave and pitch in head seas, within 0.5 % (2.2e-3 measured
-/// on the bulb box); and the committed file is still what the mesher makes.
+/// on the bulb box, 2.4e-3 on the containership); and the committed file is still what
+/// the mesher makes. The files hold the panels flattened as seaload solves them ([`flat`]):
+/// given the warped quadrilaterals themselves, Capytaine (which takes a warped panel's
+/// corners as they are) differs from seaload by up to 2 % in A and B and 3 % in a small
+/// |X| on the containership, and by as much on the frigate's committed mesh, whatever
+/// the pieces.
 #[test]
 fn several_piece_meshes_solve_as_capytaine() {
     use seaload::bem::mesh::BemMesh;
@@ -1552,7 +1593,7 @@ fn several_piece_meshes_solve_as_capytaine() {
         let built = build_mesh(&tri, &pose, &opts).unwrap();
         let committed = read_mesh(&oracle_dir().join(file)).unwrap();
         assert_eq!(
-            panel_coords(&built.mesh),
+            panel_coords(&flat(&built.mesh)),
             panel_coords(&committed),
             "{file}: not what the mesher makes"
         );
@@ -1633,5 +1674,59 @@ fn several_piece_meshes_solve_as_capytaine() {
             worst.0, worst.1
         );
         assert!(worst.0 < 5e-3, "{file}: {}", worst.1);
+    }
+}
+
+/// The containership (bulbous bow, propeller aperture, immersed transom) meshes without
+/// edits: level (half mesh) and heeled (whole), volume and waterplane area within 1 % of
+/// the FEM hull's at the same position, the FEM shell used at the bulb and the aperture,
+/// and every hull panel's centre near the FEM surface (measured here on the hull's own
+/// faces, independently of the mesher's check): none bridges the water above the bulb or
+/// through the aperture; normals out, no panel crossing another.
+#[test]
+fn containership_meshes_to_one_percent_with_every_panel_on_the_hull() {
+    let ship = containership(&ContainershipParams::default()).unwrap();
+    let tri = surface(&ship);
+    let draft = ship.design.draft_m;
+    for (name, pose) in [
+        ("level", FloatingPosition::level(draft)),
+        (
+            "heeled",
+            FloatingPosition {
+                sinkage_m: draft,
+                heel_rad: 0.05,
+                trim_rad: 0.003,
+            },
+        ),
+    ] {
+        let r = build_mesh(
+            &tri,
+            &pose,
+            &MeshOptions {
+                // heeled, the lid's straight edges at the depth below the water cross the
+                // shallow stern's warped panels (the BEM puts the lid on z = 0, where they
+                // do not): left out there
+                lid: name == "level",
+                above_waterline: true,
+                ..panels(2000)
+            },
+        )
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let q = &r.quality;
+        eprintln!(
+            "containership {name}: {} panels, volume {:+.2e}, waterplane {:+.2e}, warnings {:?}",
+            q.panels, q.volume_error_rel, q.waterplane_area_error_rel, q.warnings
+        );
+        assert!(q.volume_error_rel.abs() < 1e-2, "{name}");
+        assert!(q.waterplane_area_error_rel.abs() < 1e-2, "{name}");
+        assert!(
+            q.warnings.iter().any(|w| w.kind.name() == "shell_patch"),
+            "{name}"
+        );
+        let full = r.mesh.full();
+        no_crossing(&full, name);
+        let offset = normals_out(&full, &tri, &r.position, name);
+        eprintln!("containership {name}: largest centre offset {offset:.3} of the panel size");
+        assert!(offset < 0.25, "{name}: {offset}");
     }
 }

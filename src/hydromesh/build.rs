@@ -96,10 +96,11 @@ fn stations(
 ) -> Vec<f64> {
     let length = xf - xa;
     let trials = ((4.0 * length / h).ceil() as usize).clamp(40, 4000);
-    let descr = |x: f64, tie: bool| -> Option<Vec<P2>> {
+    let descr = |x: f64, tie: bool| -> Option<(usize, Vec<P2>)> {
         // the main arc, or where there is none (ahead of a bulb's root) the first other
-        // piece, so that the stations follow a bulb's shape too
+        // piece, so that the stations follow a bulb's shape too; with the count of pieces
         let cut = wet_cut(slicer, pose, x, tie, half);
+        let pieces = usize::from(cut.main.is_some()) + cut.others.len();
         let arc = match cut.main {
             Some(s) => s.arc,
             None => cut.others.into_iter().next()?.pts,
@@ -127,12 +128,12 @@ fn stations(
             };
             out.push(lerp(arc[seg], arc[seg + 1], t));
         }
-        Some(out)
+        Some((pieces, out))
     };
     let xs: Vec<f64> = (0..=trials)
         .map(|k| xa + length * k as f64 / trials as f64)
         .collect();
-    let ds: Vec<Option<Vec<P2>>> = xs
+    let ds: Vec<Option<(usize, Vec<P2>)>> = xs
         .iter()
         .enumerate()
         .map(|(k, &x)| descr(x, k == trials))
@@ -141,7 +142,9 @@ fn stations(
     for k in 1..xs.len() {
         let dx = xs[k] - xs[k - 1];
         let d = match (&ds[k - 1], &ds[k]) {
-            (Some(a), Some(b)) => {
+            // where the count of pieces changes the strip is the FEM shell: stations
+            // crowded at the jump would only make slivers
+            (Some((na, a)), Some((nb, b))) if na == nb => {
                 let sum: f64 = a.iter().zip(b).map(|(p, q)| dist(*p, *q).powi(2)).sum();
                 (sum / a.len() as f64).sqrt()
             }
@@ -416,12 +419,67 @@ fn clip_polygon(poly: &[Point3<f64>], g: impl Fn(&Point3<f64>) -> f64) -> Vec<Po
     out
 }
 
+/// A flat quadrilateral or triangle (model frame) as panels of `out`: itself, or where
+/// its longest edge is above `h` (m) divided into n × n (bilinear for a quadrilateral,
+/// barycentric rows for a triangle), n = ⌈longest / h⌉.
+fn subdivide(b: &mut Builder, c: &[Point3<f64>], h: f64, out: &mut Vec<[u32; 4]>) {
+    let k = c.len();
+    let longest = (0..k)
+        .map(|j| (c[(j + 1) % k] - c[j]).norm())
+        .fold(0.0, f64::max);
+    let n = ((longest / h - 1e-9).ceil() as usize).max(1);
+    let mut vertex = |p: Point3<f64>| b.vertex(p.x, [p.y, p.z]);
+    if k == 4 {
+        let at = |u: f64, v: f64| {
+            Point3::from(
+                c[0].coords * ((1.0 - u) * (1.0 - v))
+                    + c[1].coords * (u * (1.0 - v))
+                    + c[2].coords * (u * v)
+                    + c[3].coords * ((1.0 - u) * v),
+            )
+        };
+        let mut grid = Vec::with_capacity((n + 1) * (n + 1));
+        for j in 0..=n {
+            for i in 0..=n {
+                grid.push(vertex(at(i as f64 / n as f64, j as f64 / n as f64)));
+            }
+        }
+        let id = |i: usize, j: usize| grid[j * (n + 1) + i];
+        for j in 0..n {
+            for i in 0..n {
+                out.push([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+    } else {
+        // rows j = 0..=n from the edge c0–c1 to the corner c2, row j with n − j + 1 points
+        let at = |i: usize, j: usize| {
+            let (u, v) = (i as f64 / n as f64, j as f64 / n as f64);
+            Point3::from(c[0].coords * (1.0 - u - v) + c[1].coords * u + c[2].coords * v)
+        };
+        let rows: Vec<Vec<u32>> = (0..=n)
+            .map(|j| (0..=n - j).map(|i| vertex(at(i, j))).collect())
+            .collect();
+        for j in 0..n {
+            for i in 0..n - j {
+                let (a, bb, d) = (rows[j][i], rows[j][i + 1], rows[j + 1][i]);
+                out.push([a, bb, d, d]);
+                if i + 1 < n - j {
+                    let e = rows[j + 1][i + 1];
+                    out.push([bb, e, d, d]);
+                }
+            }
+        }
+    }
+}
+
 /// The FEM shell itself as panels where the sections cannot be joined: each hull facet
 /// (FEM triangle or quadrilateral) reaching into `xa ≤ x_model ≤ xb`, clipped to that
 /// slab, to the calm water and (half mesh) to the port side, as one panel (a fan of
 /// quadrilaterals where the clipped polygon has more corners). Facets lying in a plane
 /// x = c count where `in_plane(c)`.
-/// Pieces with less than `min_area` (m²) are left out. Returns the panels made.
+/// Pieces under 1e-4 h², and slivers the clip leaves (narrower than h / 20 and than a
+/// tenth of their facet), are left out; panels longer than the panel size `h` (m) are
+/// divided. Returns the panels made.
 #[allow(clippy::too_many_arguments)]
 fn shell_patch(
     b: &mut Builder,
@@ -430,13 +488,28 @@ fn shell_patch(
     xa: f64,
     xb: f64,
     in_plane: impl Fn(f64) -> bool,
-    min_area: f64,
+    h: f64,
     out: &mut Vec<[u32; 4]>,
 ) -> usize {
     let tol = 1e-9 * slicer.scale;
+    let min_area = 1e-4 * h * h;
     let pose = *b.pose;
     let before = out.len();
+    // area (m²) and width (area over the longest edge, m) of a polygon
+    let measure = |poly: &[Point3<f64>]| {
+        let n = poly.len();
+        let mut area = Vector3::zeros();
+        for i in 1..n.saturating_sub(1) {
+            area += (poly[i] - poly[0]).cross(&(poly[i + 1] - poly[0]));
+        }
+        let area = 0.5 * area.norm();
+        let longest = (0..n)
+            .map(|j| (poly[(j + 1) % n] - poly[j]).norm())
+            .fold(0.0, f64::max);
+        (area, if longest > 0.0 { area / longest } else { 0.0 })
+    };
     for mut poly in slicer.facets_between(xa - tol, xb + tol) {
+        let (_, facet_width) = measure(&poly);
         let lo = poly.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
         let hi = poly.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
         if hi - lo <= tol {
@@ -451,29 +524,61 @@ fn shell_patch(
         if half {
             poly = clip_polygon(&poly, |p| -p.y);
         }
-        poly.dedup_by(|p, q| (*p - *q).norm() <= tol);
-        while poly.len() > 1 && (poly[0] - poly[poly.len() - 1]).norm() <= tol {
-            poly.pop();
+        // corners closer than h / 100 merged (a clip next to an FEM node leaves a short
+        // edge), the one kept on every plane the other is on (the water, the centreline,
+        // a station plane)
+        let planes = |p: &Point3<f64>| {
+            u8::from(pose.to_earth(p).z.abs() <= tol)
+                | u8::from(half && p.y.abs() <= tol) << 1
+                | u8::from((p.x - xa).abs() <= tol) << 2
+                | u8::from((p.x - xb).abs() <= tol) << 3
+        };
+        let mut k = 0;
+        while poly.len() > 2 && k < poly.len() {
+            let j = (k + 1) % poly.len();
+            let d = (poly[k] - poly[j]).norm();
+            let (pk, pj) = (planes(&poly[k]), planes(&poly[j]));
+            let drop = if pk & pj == pk {
+                Some(k)
+            } else if pk & pj == pj {
+                Some(j)
+            } else {
+                None
+            };
+            match drop {
+                Some(i) if d <= 0.01 * h => {
+                    poly.remove(i);
+                    k = k.saturating_sub(1);
+                }
+                _ if d <= tol => {
+                    poly.remove(j);
+                }
+                _ => k += 1,
+            }
         }
         let n = poly.len();
         if n < 3 {
             continue;
         }
-        let mut area = Vector3::zeros();
-        for i in 1..n - 1 {
-            area += (poly[i] - poly[0]).cross(&(poly[i + 1] - poly[0]));
-        }
-        if 0.5 * area.norm() < min_area {
+        // a sliver the clip cut off a facet (a row of FEM nodes just below the water, a
+        // facet barely reaching into the slab) is left out: the gap is narrower than
+        // h / 20, where a panel that thin would be a poor collocation panel
+        let (area, width) = measure(&poly);
+        if area < min_area || (width < 0.05 * h && width < 0.1 * facet_width) {
             continue;
         }
-        let ids: Vec<u32> = poly.iter().map(|p| b.vertex(p.x, [p.y, p.z])).collect();
+        // a fan of quadrilaterals (a triangle last when the count is odd), each divided
+        // into n × n where its longest edge is above the panel size (FEM elements coarser
+        // than the hydro mesh)
         let mut k = 1;
-        while k + 2 < n {
-            out.push([ids[0], ids[k], ids[k + 1], ids[k + 2]]);
+        while k + 1 < n {
+            let piece: Vec<Point3<f64>> = if k + 2 < n {
+                vec![poly[0], poly[k], poly[k + 1], poly[k + 2]]
+            } else {
+                vec![poly[0], poly[k], poly[k + 1]]
+            };
+            subdivide(b, &piece, h, out);
             k += 2;
-        }
-        if k + 1 < n {
-            out.push([ids[0], ids[k], ids[k + 1], ids[k + 1]]);
         }
     }
     out.len() - before
@@ -747,7 +852,6 @@ pub(crate) fn build(
     let grid = TriangleGrid::new(tri, pose, h);
     let fraction = super::user::UserMeshOptions::default().max_offset_fraction;
     let tol = 1e-9 * slicer.scale;
-    let min_area = 1e-4 * h * h;
     let mut panels = Vec::new();
     let mut patches: Vec<(f64, f64)> = Vec::new();
     for w in slices.windows(2) {
@@ -771,7 +875,7 @@ pub(crate) fn build(
                 xa,
                 xb,
                 |x| x > xa + tol && x < xb - tol,
-                min_area,
+                h,
                 &mut panels,
             );
             patches.push((xa, xb));
@@ -794,7 +898,7 @@ pub(crate) fn build(
                 x,
                 x,
                 |c| (c - x).abs() <= 1e3 * tol,
-                min_area,
+                h,
                 &mut panels,
             );
             if made > 0 {

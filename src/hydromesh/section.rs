@@ -442,7 +442,12 @@ pub(crate) fn wet_cut(
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
                 (l.min(p[0]), h.max(p[0]))
             });
+        let reaches_water = chain.pts.iter().any(|&p| depth.at(p) >= 0.0);
         if hi - lo <= tol.max(1e-9 * chain.extent()) {
+            if !reaches_water {
+                // a point or line under water (a bulb's tip): nothing to mesh here
+                continue;
+            }
             // a section of no breadth (a stem or sternpost on the centreline): the
             // straight line from its lowest point to the waterline
             let y = chain.pts[0][0];

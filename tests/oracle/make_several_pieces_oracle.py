@@ -6,8 +6,11 @@ Input: the meshes committed in tests/oracle/hydromesh/, written by
     cargo test --release --test hydromesh -- --ignored export_several_piece_meshes
 as WAMIT GDF half meshes (ISY = 1):
 
-- bulb_box.gdf  a box barge 60 x 12 m at draft 3 m with a bulb box ahead of its bow wall
-                and a tunnel through its stern (tests/hydromesh.rs, bulb_and_tunnel_box)
+- bulb_box.gdf       a box barge 60 x 12 m at draft 3 m with a bulb box ahead of its bow
+                     wall and a tunnel through its stern (tests/hydromesh.rs,
+                     bulb_and_tunnel_box)
+- containership.gdf  the containership fixture (defaults: bulbous bow, propeller aperture,
+                     immersed transom) level at its design draft, about 1000 panels
 
 Each is read by Capytaine's own GDF reader (`cpt.load_mesh`, a reflection-symmetric mesh)
 and solved with BEMSolver() defaults (Delhommeau Green function, deep water) for the six
@@ -36,6 +39,7 @@ DOFS = ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"]
 CASES = {
     # file: (rotation centre in the mesh's frame, frequencies rad/s)
     "bulb_box.gdf": ((32.0, 0.0, 0.0), [0.6, 1.0, 1.4]),
+    "containership.gdf": ((70.0, 0.0, -0.8), [0.4, 0.7, 1.0]),
 }
 
 
