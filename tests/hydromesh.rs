@@ -1416,6 +1416,66 @@ fn bulb_and_tunnel_box() -> TriSurface {
     })
 }
 
+/// A box barge 60 × 12 m (draft 3 m) on twin skegs: aft of x = 15 m its bottom is raised
+/// to 1.5 m above the keel but for two skegs 2 m wide (2 ≤ |y| ≤ 4 m) that run down to the
+/// keel and on 3 m aft of the transom (the cuts there are two loops, one a side, apart
+/// from the centreline).
+fn twin_skeg_box() -> TriSurface {
+    voxel_hull(0.5, [126, 24, 12], [-3.0, -6.0, 0.0], |x, y, z| {
+        let skeg = (2.0..4.0).contains(&y.abs()) && z < 1.5;
+        let hull = (0.0..60.0).contains(&x) && (x >= 15.0 || z >= 1.5);
+        hull || skeg && x < 15.0
+    })
+}
+
+/// Twin skegs standing out aft of the transom: pieces apart from the centreline (a loop
+/// each side in the half mesh) joined station to station and closed by their FEM end
+/// faces; the exact volume and waterplane to 1 %, every panel on the hull.
+#[test]
+fn twin_skegs_aft_of_the_transom_are_meshed_on_the_hull() {
+    let tri = twin_skeg_box();
+    let volume = 60.0 * 12.0 * 3.0 - 15.0 * 8.0 * 1.5 + 3.0 * 2.0 * 2.0 * 1.5;
+    let waterplane = 60.0 * 12.0;
+    for (name, symmetry) in [("half", Symmetry::Auto), ("whole", Symmetry::None)] {
+        let r = build_mesh(
+            &tri,
+            &FloatingPosition::level(3.0),
+            &MeshOptions {
+                symmetry,
+                above_waterline: true,
+                ..panels(1500)
+            },
+        )
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(r.mesh.symmetric_y, name == "half", "{name}");
+        let (v, a) = (r.mesh.volume_m3(), r.mesh.waterplane_area_m2());
+        eprintln!(
+            "twin skegs {name}: {} panels (half {}), volume {v:.3} ({volume}), waterplane {a:.3}, {:?}",
+            r.mesh.panels.len(),
+            r.mesh.symmetric_y,
+            r.quality.warnings
+        );
+        assert!((v - volume).abs() < 0.01 * volume, "{name}: volume {v}");
+        assert!(
+            (a - waterplane).abs() < 0.01 * waterplane,
+            "{name}: waterplane {a}"
+        );
+        let full = r.mesh.full();
+        no_crossing(&full, name);
+        let offset = normals_out(&full, &tri, &r.position, name);
+        assert!(
+            offset < 0.25,
+            "{name}: a panel centre {offset} of its size off the hull"
+        );
+        // the skegs' aft ends (x = −3 m, 0 ≤ z ≤ 1.5 m model) are closed
+        let closed = full.panels.iter().any(|p| {
+            let c = full.corners(p);
+            c.iter().all(|q| (q.x + 3.0).abs() < 1e-6) && full.area_vector(p).x < 0.0
+        });
+        assert!(closed, "{name}: the skegs' aft faces");
+    }
+}
+
 /// Sections in several pieces: a bulb whose cuts are loops under water, a tunnel whose
 /// cuts are two pieces. The mesh holds the box's exact volume and waterplane to 1 %,
 /// every panel on the hull (none across the water above the bulb or through the tunnel),

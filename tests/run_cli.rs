@@ -674,3 +674,61 @@ fn hydro_mesh_on_the_command_line_replaces_the_mesher_and_bad_ones_stop_the_run(
     assert!(err.contains("bad.gdf:5:"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The containership fixture (bulbous bow, propeller aperture, immersed transom) runs
+/// through `seaload run` as it is: its mesh uses the FEM shell at the bulb and the
+/// aperture (`shell_patch`), holds the FEM hull's volume to 1 %, and the event load cases
+/// reproduce the simulated hydrodynamic forces as on the barge.
+#[test]
+fn containership_runs_through_without_edits() {
+    let dir = temp_dir("containership");
+    let cfg = dir.join("containership.toml");
+    std::fs::write(
+        &cfg,
+        r#"[model]
+fixture = "containership"
+
+[hydro]
+omega = { min = 0.3, max = 1.2, count = 6 }
+panels = 500
+
+[sea]
+hs = 8.0
+tp = 11.0
+components = 40
+
+[simulation]
+duration = 20.0
+dt = 0.1
+"#,
+    )
+    .unwrap();
+    let out = run(&dir, &["run", cfg.to_str().unwrap(), "-o", "a"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let s = summary(&dir.join("a"));
+    assert_eq!(s["status"], "complete");
+    let mesh = &s["mesh"];
+    let kinds: Vec<&str> = mesh["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["kind"].as_str().unwrap())
+        .collect();
+    assert!(kinds.contains(&"shell_patch"), "{kinds:?}");
+    let v = mesh["volume_error_rel"].as_f64().unwrap();
+    let a = mesh["waterplane_area_error_rel"].as_f64().unwrap();
+    assert!(
+        v.abs() < 0.01 && a.abs() < 0.01,
+        "volume {v}, waterplane {a}"
+    );
+    let events = s["events"]["events"].as_array().unwrap();
+    assert!(!events.is_empty());
+    for e in events {
+        let f = e["hydrodynamic_agreement"]["force_rel"].as_f64().unwrap();
+        assert!(f < 0.01, "{}: force {f}", e["label"]);
+    }
+    let ratio = s["check"]["sections_ratio"].as_f64().unwrap();
+    assert!(ratio <= 1e-6, "decks against sections.csv: {ratio}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -74,9 +74,9 @@
 //!    nor the hull forward or aft of the wetted extent (a bow or stern overhang).
 //!
 //! **Symmetry.** With [`Symmetry::Auto`] a hull whose cuts are their own mirror images
-//! about y = 0 (within 1e-6 of its size) and whose heel is below 1e-6 rad is meshed on
-//! its port half (y ≥ 0) at zero heel, [`HydroMesh::symmetric_y`] set; any other is
-//! meshed whole.
+//! about y = 0 within 1e-6 of its size (every point's mirror image on the cut, on its own
+//! piece or another: twin skegs) and whose heel is below 1e-6 rad is meshed on its port
+//! half (y ≥ 0) at zero heel, [`HydroMesh::symmetric_y`] set; any other is meshed whole.
 //!
 //! **Panel size.** `h` from [`PanelSize`]: a number of panels N on the whole wetted
 //! surface (`h = √(S / N)`, S the FEM hull's wetted area, then scaled once by

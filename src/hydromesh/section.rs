@@ -277,20 +277,25 @@ impl Slicer {
     pub fn mirror_symmetric(&self, stations: &[f64]) -> bool {
         let tol = 1e-6 * self.scale;
         for &c in stations {
-            for chain in self.cut(c, false) {
-                let mirrored: Vec<P2> = chain.pts.iter().map(|p| [-p[0], p[1]]).collect();
-                let n = chain.pts.len();
-                for p in &mirrored {
-                    let mut best = f64::INFINITY;
+            // against every chain of the cut: the mirror image of a piece off the
+            // centreline (a skeg, a second hull) is another piece
+            let chains = self.cut(c, false);
+            let nearest = |p: P2| {
+                let mut best = f64::INFINITY;
+                for chain in &chains {
+                    let n = chain.pts.len();
                     let segs = if chain.closed { n } else { n.saturating_sub(1) };
                     for s in 0..segs.max(1) {
                         let a = chain.pts[s];
                         let b = chain.pts[(s + 1) % n];
-                        best = best.min(point_segment(*p, a, b));
+                        best = best.min(point_segment(p, a, b));
                     }
-                    if best > tol {
-                        return false;
-                    }
+                }
+                best
+            };
+            for chain in &chains {
+                if chain.pts.iter().any(|p| nearest([-p[0], p[1]]) > tol) {
+                    return false;
                 }
             }
         }
