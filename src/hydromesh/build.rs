@@ -284,7 +284,7 @@ struct Line {
     res: Resampled,
     /// Vertex ids of `res.pts` (a loop's last is its first).
     ids: Vec<u32>,
-    /// The station's main arc (see [`WetCut`]).
+    /// The station's main arc (see [`super::section::WetCut`]).
     main: bool,
     /// A loop wholly under water.
     closed: bool,
