@@ -1636,8 +1636,8 @@ fn flat(m: &HydroMesh) -> HydroMesh {
 /// (`tests/oracle/hydromesh/several_pieces_capytaine.json`, made by
 /// `tests/oracle/make_several_pieces_oracle.py`): diagonal added mass and damping of every
 /// degree of freedom (against the largest of translations or rotations where a term is
-/// small), and |X| of surge, heave and pitch in head seas, within 0.5 % (2.2e-3 measured
-/// on the bulb box, 2.4e-3 on the containership); and the committed file is still what
+/// small), and |X| of surge, heave and pitch in head seas, within 0.5 % (1.6e-3 measured
+/// on the bulb box, 2.2e-3 on the containership); and the committed file is still what
 /// the mesher makes. The files hold the panels flattened as seaload solves them ([`flat`]):
 /// given the warped quadrilaterals themselves, Capytaine (which takes a warped panel's
 /// corners as they are) differs from seaload by up to 2 % in A and B and 3 % in a small

@@ -20,6 +20,10 @@ pub(crate) struct Built {
     pub sections: usize,
     pub knuckles: usize,
     pub warnings: Vec<super::MeshWarning>,
+    /// Panels (in `mesh.panels`, this half for a half mesh) and their area (m²) taken
+    /// from the FEM shell where the sections' pieces could not be joined.
+    pub patch_panels: usize,
+    pub patch_area_m2: f64,
 }
 
 /// One station ready for meshing.
@@ -477,8 +481,8 @@ fn subdivide(b: &mut Builder, c: &[Point3<f64>], h: f64, out: &mut Vec<[u32; 4]>
 /// slab, to the calm water and (half mesh) to the port side, as one panel (a fan of
 /// quadrilaterals where the clipped polygon has more corners). Facets lying in a plane
 /// x = c count where `in_plane(c)`.
-/// Pieces under 1e-4 h², and slivers the clip leaves (narrower than h / 20 and than a
-/// tenth of their facet), are left out; panels longer than the panel size `h` (m) are
+/// Pieces under 1e-4 h², and slivers the waterline leaves (within h / 20 of the water,
+/// narrower than h / 20 and than a tenth of their facet), are left out; panels longer than the panel size `h` (m) are
 /// divided. Returns the panels made.
 #[allow(clippy::too_many_arguments)]
 fn shell_patch(
@@ -523,6 +527,11 @@ fn shell_patch(
         poly = clip_polygon(&poly, |p| pose.to_earth(p).z);
         if half {
             poly = clip_polygon(&poly, |p| -p.y);
+            // a facet in the symmetry plane (where the hull's two sides meet in one
+            // sheet) would be its own mirror image: two coincident panels
+            if poly.iter().all(|p| p.y.abs() <= 1e-6 * h) {
+                continue;
+            }
         }
         // corners closer than h / 100 merged (a clip next to an FEM node leaves a short
         // edge), the one kept on every plane the other is on (the water, the centreline,
@@ -560,11 +569,14 @@ fn shell_patch(
         if n < 3 {
             continue;
         }
-        // a sliver the clip cut off a facet (a row of FEM nodes just below the water, a
-        // facet barely reaching into the slab) is left out: the gap is narrower than
-        // h / 20, where a panel that thin would be a poor collocation panel
+        // a sliver the waterline cut off a facet (a row of FEM nodes just below the
+        // water) is left out: a gap narrower than h / 20 at the water, where it weighs
+        // nothing in the volume (z n_z ≈ 0) and a panel that thin would be a poor
+        // collocation panel. Slivers a station plane cuts off stay: left out on the
+        // bottom they would cost volume (z n_z is largest there)
         let (area, width) = measure(&poly);
-        if area < min_area || (width < 0.05 * h && width < 0.1 * facet_width) {
+        let at_water = poly.iter().all(|p| pose.to_earth(p).z >= -0.05 * h);
+        if area < min_area || (at_water && width < 0.05 * h && width < 0.1 * facet_width) {
             continue;
         }
         // a fan of quadrilaterals (a triangle last when the count is odd), each divided
@@ -715,6 +727,31 @@ pub(crate) fn area_vector(v: &[Point3<f64>], p: &[u32; 4]) -> Vector3<f64> {
     0.5 * (c - a).cross(&(d - b))
 }
 
+/// A quadrilateral that is not convex in its mean plane (a twisted FEM facet, a fold at a
+/// raked edge) as two triangles, split along the diagonal whose triangles both face the
+/// quadrilateral's way; anything else as it is.
+fn convex_pieces(v: &[Point3<f64>], p: [u32; 4]) -> Vec<[u32; 4]> {
+    if HydroMesh::is_triangle(&p) {
+        return vec![p];
+    }
+    let n = area_vector(v, &p);
+    let c = p.map(|i| v[i as usize]);
+    let turn = |k: usize| {
+        let (a, b, d) = (c[k], c[(k + 1) % 4], c[(k + 2) % 4]);
+        (b - a).cross(&(d - b)).dot(&n)
+    };
+    if (0..4).all(|k| turn(k) > 0.0) {
+        return vec![p];
+    }
+    let faces = |t: [usize; 3]| (c[t[1]] - c[t[0]]).cross(&(c[t[2]] - c[t[0]])).dot(&n) > 0.0;
+    let tri = |t: [usize; 3]| [p[t[0]], p[t[1]], p[t[2]], p[t[2]]];
+    if faces([0, 1, 2]) && faces([0, 2, 3]) {
+        vec![tri([0, 1, 2]), tri([0, 2, 3])]
+    } else {
+        vec![tri([1, 2, 3]), tri([1, 3, 0])]
+    }
+}
+
 /// Removes repeated corners: a quadrilateral with two equal corners becomes a triangle
 /// (its last corner repeated), one with fewer than three distinct corners is dropped.
 fn normalise(p: [u32; 4]) -> Option<[u32; 4]> {
@@ -831,7 +868,10 @@ pub(crate) fn build(
             lines.push(line);
         }
         for piece in cut.others {
-            let res = resample(&piece.pts, &piece.spoke, h, angle, options.smooth);
+            // at least four steps on a small piece (a sole piece, a thin skeg's loop), so
+            // that its knuckles are kept and it does not fold onto its chord
+            let hp = h.min(arc_length(&piece.pts) / 4.0);
+            let res = resample(&piece.pts, &piece.spoke, hp, angle, options.smooth);
             lines.push(Line::new(
                 &mut b,
                 x,
@@ -854,6 +894,8 @@ pub(crate) fn build(
     let tol = 1e-9 * slicer.scale;
     let mut panels = Vec::new();
     let mut patches: Vec<(f64, f64)> = Vec::new();
+    // indices in `panels` of those from the FEM shell
+    let mut patched: Vec<usize> = Vec::new();
     for w in slices.windows(2) {
         let (a, c) = (&w[0], &w[1]);
         let mut joined = Vec::new();
@@ -868,6 +910,7 @@ pub(crate) fn build(
             panels.extend(joined);
         } else {
             let (xa, xb) = (a.x, c.x);
+            let first = panels.len();
             shell_patch(
                 &mut b,
                 &slicer,
@@ -878,6 +921,7 @@ pub(crate) fn build(
                 h,
                 &mut panels,
             );
+            patched.extend(first..panels.len());
             patches.push((xa, xb));
         }
     }
@@ -891,6 +935,7 @@ pub(crate) fn build(
             cap(&mut b, s, half, h, aft, &mut panels);
         } else {
             let x = slice.x;
+            let first = panels.len();
             let made = shell_patch(
                 &mut b,
                 &slicer,
@@ -901,6 +946,7 @@ pub(crate) fn build(
                 h,
                 &mut panels,
             );
+            patched.extend(first..panels.len());
             if made > 0 {
                 patches.push((x, x));
             }
@@ -927,10 +973,18 @@ pub(crate) fn build(
         ));
     }
     let v = &b.mesh.vertices_earth;
+    let patch_area_m2: f64 = patched
+        .iter()
+        .map(|&k| area_vector(v, &panels[k]).norm())
+        .sum();
+    let patch_panels = patched.len();
     b.mesh.panels = panels
         .into_iter()
         .filter_map(normalise)
+        .flat_map(|p| convex_pieces(v, p))
         .filter(|p| area_vector(v, p).norm() > tiny)
+        // a panel in the symmetry plane of a half mesh would be its own mirror image
+        .filter(|p| !half || p.iter().any(|&i| v[i as usize].y.abs() > 1e-6 * h))
         .collect();
     if options.lid {
         let mut lid = Vec::new();
@@ -1048,5 +1102,7 @@ pub(crate) fn build(
         sections: slices.len(),
         knuckles,
         warnings,
+        patch_panels,
+        patch_area_m2,
     })
 }

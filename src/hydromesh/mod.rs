@@ -645,9 +645,14 @@ pub fn build_mesh(
     let mut h = h;
     if let PanelSize::Panels(n) = options.size {
         // rows rounded up and rows closing make more panels than S / h²: one more pass
-        // with the size scaled by the square root of the excess
-        let made = built.mesh.panels.len() * if half { 2 } else { 1 };
-        let ratio = made as f64 / n as f64;
+        // with the size scaled by the square root of the excess. Panels from the FEM
+        // shell (FEM-sized, whatever h) are left out of the count, with their share of
+        // the area: coarsening the rest for them would only make it less accurate
+        let sym = if half { 2 } else { 1 };
+        let made =
+            (built.mesh.panels.len() - built.patch_panels.min(built.mesh.panels.len())) * sym;
+        let share = 1.0 - (sym as f64 * built.patch_area_m2 / hs.wetted_area_m2).clamp(0.0, 1.0);
+        let ratio = made as f64 / (n as f64 * share).max(1.0);
         if !(0.9..=1.1).contains(&ratio) {
             h *= ratio.sqrt();
             let lid_depth = options

@@ -20,6 +20,11 @@ excitation is the diffraction force plus the Froude-Krylov force, per metre of w
 amplitude, as (re, im); Capytaine's time convention is seaload's (e^{-i omega t}), and the
 Rust test compares magnitudes only.
 
+Capytaine's wavelength and irregular-frequency check is switched off
+(`_check_wavelength=False`): on some symmetric meshes its connected-components step fails
+with an IndexError (Capytaine 3.0.0); it only warns, and the frequencies here are below
+the meshes' limits.
+
 Usage (Capytaine is not needed in CI):
     python3 -m venv /tmp/capy && /tmp/capy/bin/pip install capytaine==3.0.0
     /tmp/capy/bin/python tests/oracle/make_several_pieces_oracle.py
@@ -73,12 +78,12 @@ def main():
             b = np.zeros((6, 6))
             for j, dof in enumerate(DOFS):
                 r = solver.solve(cpt.RadiationProblem(body=body, radiating_dof=dof, omega=omega,
-                                                      rho=RHO, g=G))
+                                                      rho=RHO, g=G), _check_wavelength=False)
                 for i, other in enumerate(DOFS):
                     a[i, j] = r.added_mass[other]
                     b[i, j] = r.radiation_damping[other]
             d = solver.solve(cpt.DiffractionProblem(body=body, wave_direction=np.pi, omega=omega,
-                                                    rho=RHO, g=G))
+                                                    rho=RHO, g=G), _check_wavelength=False)
             fk = froude_krylov_force(d)
             x = [[float(np.real(d.forces[dof] + fk[dof])), float(np.imag(d.forces[dof] + fk[dof]))]
                  for dof in DOFS]
