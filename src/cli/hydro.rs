@@ -18,7 +18,7 @@ use seaload::bem::solve::{BodyDynamics, SolveOptions, solve};
 use seaload::bem::{database, wamit};
 use seaload::hull::{Hull, HullOptions, Selection};
 use seaload::hydromesh::{MeshOptions, PanelSize, Symmetry as MeshSymmetry, build_mesh, read_mesh};
-use seaload::hydrostatics::{BalanceError, FloatingPosition};
+use seaload::hydrostatics::FloatingPosition;
 use seaload::report::vtu::write_projection_vtu;
 use seaload::transfer::{Transfer, TransferOptions, storage, transfer};
 
@@ -60,15 +60,9 @@ fn prepare_model(
             ));
         }
     }
-    let balanced = ship.balance(job.rho, job.g).map_err(|e| {
-        let exit = match e.kind {
-            seaload::pipeline::ErrorKind::Balance(
-                BalanceError::BadInput { .. } | BalanceError::NoVolume { .. },
-            ) => Exit::BadInput,
-            _ => Exit::CheckFailed,
-        };
-        CliError::new(format!("error: {file}: balance: {}", e.kind), exit)
-    })?;
+    let balanced = ship
+        .balance(job.rho, job.g)
+        .map_err(|e| super::balance_failure(&file, &e))?;
     let built = build_mesh(
         &ship.surface,
         &balanced.position,

@@ -18,7 +18,7 @@ use seaload::hydromesh::{
     MeshFormat, MeshOptions, MeshQuality, PanelSize, Symmetry, UserMeshOptions, build_mesh,
     check_user_mesh, read_mesh, write_mesh,
 };
-use seaload::hydrostatics::{BalanceError, FloatingPosition};
+use seaload::hydrostatics::FloatingPosition;
 
 /// Arguments of `mesh`.
 #[derive(Debug, clap::Args)]
@@ -155,15 +155,9 @@ fn floated(
             writeln!(err, "warning: outer shell: {line}")?;
         }
     }
-    let balanced = ship.balance(args.water.rho, args.water.g).map_err(|e| {
-        let exit = match e.kind {
-            seaload::pipeline::ErrorKind::Balance(
-                BalanceError::BadInput { .. } | BalanceError::NoVolume { .. },
-            ) => Exit::BadInput,
-            _ => Exit::CheckFailed,
-        };
-        CliError::new(format!("error: {file}: balance: {}", e.kind), exit)
-    })?;
+    let balanced = ship
+        .balance(args.water.rho, args.water.g)
+        .map_err(|e| super::balance_failure(&file, &e))?;
     Ok((ship, balanced))
 }
 

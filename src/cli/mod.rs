@@ -345,6 +345,22 @@ impl WaterArgs {
     }
 }
 
+/// The error of a failed still-water balance of `file`: exit 2 where the input cannot
+/// float (bad options, no volume), 1 where the balance itself did not converge.
+pub(crate) fn balance_failure(
+    file: &dyn fmt::Display,
+    e: &seaload::pipeline::PipelineError,
+) -> CliError {
+    use seaload::hydrostatics::BalanceError;
+    let exit = match e.kind {
+        seaload::pipeline::ErrorKind::Balance(
+            BalanceError::BadInput { .. } | BalanceError::NoVolume { .. },
+        ) => Exit::BadInput,
+        _ => Exit::CheckFailed,
+    };
+    CliError::new(format!("error: {file}: balance: {}", e.kind), exit)
+}
+
 /// `FILE_<what>.EXT` next to `path` (a mesh's lid, its dry part).
 pub fn side_path(path: &std::path::Path, what: &str) -> PathBuf {
     let stem = path
