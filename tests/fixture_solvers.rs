@@ -159,14 +159,14 @@ fn check(name: &str, mystran: bool, ccx: bool) {
 
 #[test]
 fn fixtures_weigh_their_design_mass_in_mystran() {
-    for name in ["barge", "wigley", "frigate"] {
+    for name in ["barge", "wigley", "frigate", "containership"] {
         check(name, true, false);
     }
 }
 
 #[test]
 fn fixtures_weigh_their_design_mass_in_calculix() {
-    for name in ["barge", "wigley", "frigate"] {
+    for name in ["barge", "wigley", "frigate", "containership"] {
         check(name, false, true);
     }
 }

@@ -584,6 +584,14 @@ fn committed() -> Vec<(&'static str, Fixture)> {
             })
             .unwrap(),
         ),
+        (
+            "fixtures/containership.bdf",
+            containership(&ContainershipParams {
+                element_size_m: 5.0,
+                ..Default::default()
+            })
+            .unwrap(),
+        ),
     ]
 }
 

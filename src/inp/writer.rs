@@ -1314,7 +1314,52 @@ pub fn write_inp_with(
                 .into(),
         );
     }
-    for pl in &placed {
+    // the nodes an offset mass is tied to: its grid, and for CalculiX the ring around it
+    let tied_of = |pl: &Placed| -> Vec<Id> {
+        let mut t = vec![pl.grid];
+        t.extend(rings.get(&pl.grid).into_iter().flatten().copied());
+        t
+    };
+    // a node may be in one rigid body only (CalculiX and Abaqus): offset masses whose
+    // ties share a node (two on one grid, neighbouring grids whose rings overlap) are
+    // tied as one rigid body, written with the first of them
+    let mut group_first: Vec<usize> = (0..placed.len()).collect();
+    {
+        let root = |g: &mut Vec<usize>, mut i: usize| {
+            while g[i] != i {
+                g[i] = g[g[i]];
+                i = g[i];
+            }
+            i
+        };
+        let mut owner: HashMap<Id, usize> = HashMap::new();
+        for (k, pl) in placed.iter().enumerate() {
+            if pl.node == pl.grid {
+                continue;
+            }
+            for n in tied_of(pl) {
+                match owner.get(&n) {
+                    Some(&o) => {
+                        let (a, b) = (root(&mut group_first, o), root(&mut group_first, k));
+                        group_first[a.max(b)] = a.min(b);
+                    }
+                    None => {
+                        owner.insert(n, k);
+                    }
+                }
+            }
+        }
+        for k in 0..placed.len() {
+            group_first[k] = root(&mut group_first, k);
+        }
+    }
+    let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
+    for (k, pl) in placed.iter().enumerate() {
+        if pl.node != pl.grid {
+            groups.entry(group_first[k]).or_default().push(k);
+        }
+    }
+    for (k, pl) in placed.iter().enumerate() {
         if pl.mass != 0.0 {
             writeln!(out, "*ELEMENT, TYPE=MASS, ELSET=MASS-{}", pl.id)?;
             writeln!(out, "{}, {}", pl.id, pl.node)?;
@@ -1342,11 +1387,24 @@ pub fn write_inp_with(
             .map(|x| real(x / f.inertia));
             writeln!(out, "{}", s.join(", "))?;
         }
-        if pl.node != pl.grid {
+        if pl.node != pl.grid && group_first[k] == k {
             writeln!(out, "*NSET, NSET=TIE-{}", pl.id)?;
-            let mut tied = vec![pl.grid];
-            tied.extend(rings.get(&pl.grid).into_iter().flatten().copied());
-            if tied.len() > 1 {
+            let members = &groups[&k];
+            let mut tied = tied_of(pl);
+            if members.len() > 1 {
+                // one rigid body for the offset masses whose ties share a node: their
+                // grids and rings, then the other mass nodes, each node once
+                let mut seen: std::collections::HashSet<Id> = tied.iter().copied().collect();
+                for &m in &members[1..] {
+                    for n in tied_of(&placed[m]).into_iter().chain([placed[m].node]) {
+                        if seen.insert(n) {
+                            tied.push(n);
+                        }
+                    }
+                }
+                // every mass node of the group stays a node when read back
+                kept_nodes += members.len();
+            } else if tied.len() > 1 {
                 // tied to more than its grid, the mass node stays a node when read
                 // back (its mass and where it is are the same)
                 kept_nodes += 1;
