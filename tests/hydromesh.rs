@@ -1546,6 +1546,15 @@ fn sections_in_several_pieces_are_meshed_on_the_hull() {
         let full = r.mesh.full();
         no_crossing(&full, name);
         let offset = normals_out(&full, &tri, &r.position, name);
+        eprintln!(
+            "bulb box {name}: {} panels, volume {:.4} m3 ({:+.2e}), waterplane {:.4} m2, \
+             largest centre offset {offset:.3}, {:?}",
+            r.mesh.panels.len(),
+            r.mesh.volume_m3(),
+            r.mesh.volume_m3() / volume - 1.0,
+            r.mesh.waterplane_area_m2(),
+            r.quality.warnings
+        );
         assert!(
             offset < 0.05,
             "{name}: a panel centre {offset} of its size off the hull"

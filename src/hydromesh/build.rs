@@ -6,7 +6,7 @@ use nalgebra::{Point3, Vector3};
 use super::section::{
     P2, Resampled, Slicer, WetSection, arc_length, dist, dry_arc, lerp, resample, wet_cut,
 };
-use super::user::TriangleGrid;
+use super::user::{Fit, TriangleGrid, panel_fit};
 use super::{HydroMesh, MeshError, MeshOptions};
 use crate::hydrostatics::FloatingPosition;
 
@@ -377,9 +377,8 @@ fn pair_lines(a: &Slice, b: &Slice, margin: f64) -> Option<Vec<(usize, usize)>> 
     Some(pairs)
 }
 
-/// True when every panel of `panels` (those with area) lies on the FEM hull as the mesh
-/// check wants it ([`super::user::check_panels`]): its centre within `fraction` of its
-/// longest edge from the hull, its normal on the side of the nearest hull triangle's.
+/// True when every panel of `panels` (those with area) passes the mesh check
+/// ([`super::user::panel_fit`]): on the FEM hull, normal out.
 fn on_hull(
     grid: &TriangleGrid,
     v: &[Point3<f64>],
@@ -389,20 +388,9 @@ fn on_hull(
 ) -> bool {
     panels.iter().filter_map(|&p| normalise(p)).all(|p| {
         let area = area_vector(v, &p);
-        if area.norm() <= tiny {
-            return true;
-        }
         let k = if HydroMesh::is_triangle(&p) { 3 } else { 4 };
         let c: Vec<Point3<f64>> = p[..k].iter().map(|&i| v[i as usize]).collect();
-        let centre = Point3::from(c.iter().fold(Vector3::zeros(), |s, q| s + q.coords) / k as f64);
-        let size = (0..k)
-            .map(|j| (c[(j + 1) % k] - c[j]).norm())
-            .fold(0.0, f64::max);
-        let limit = fraction * size;
-        match grid.nearest(&centre, limit) {
-            (d, Some(n)) => d <= limit && area.dot(&n) > 0.0,
-            _ => false,
-        }
+        area.norm() <= tiny || panel_fit(grid, &c, &area, fraction) == Fit::On
     })
 }
 
@@ -483,7 +471,7 @@ fn subdivide(b: &mut Builder, c: &[Point3<f64>], h: f64, out: &mut Vec<[u32; 4]>
 /// x = c count where `in_plane(c)`.
 /// Pieces under 1e-4 h², and slivers the waterline leaves (within h / 20 of the water,
 /// narrower than h / 20 and than a tenth of their facet), are left out; panels longer than the panel size `h` (m) are
-/// divided. Returns the panels made.
+/// divided.
 #[allow(clippy::too_many_arguments)]
 fn shell_patch(
     b: &mut Builder,
@@ -494,11 +482,10 @@ fn shell_patch(
     in_plane: impl Fn(f64) -> bool,
     h: f64,
     out: &mut Vec<[u32; 4]>,
-) -> usize {
+) {
     let tol = 1e-9 * slicer.scale;
     let min_area = 1e-4 * h * h;
     let pose = *b.pose;
-    let before = out.len();
     // area (m²) and width (area over the longest edge, m) of a polygon
     let measure = |poly: &[Point3<f64>]| {
         let n = poly.len();
@@ -593,7 +580,6 @@ fn shell_patch(
             k += 2;
         }
     }
-    out.len() - before
 }
 
 /// The closing path of an end section in its plane: for a half mesh from the keel up the
@@ -936,7 +922,7 @@ pub(crate) fn build(
         } else {
             let x = slice.x;
             let first = panels.len();
-            let made = shell_patch(
+            shell_patch(
                 &mut b,
                 &slicer,
                 half,
@@ -947,7 +933,7 @@ pub(crate) fn build(
                 &mut panels,
             );
             patched.extend(first..panels.len());
-            if made > 0 {
+            if panels.len() > first {
                 patches.push((x, x));
             }
         }

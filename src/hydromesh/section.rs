@@ -280,22 +280,21 @@ impl Slicer {
             // against every chain of the cut: the mirror image of a piece off the
             // centreline (a skeg, a second hull) is another piece
             let chains = self.cut(c, false);
-            let nearest = |p: P2| {
-                let mut best = f64::INFINITY;
-                for chain in &chains {
-                    let n = chain.pts.len();
-                    let segs = if chain.closed { n } else { n.saturating_sub(1) };
-                    for s in 0..segs.max(1) {
-                        let a = chain.pts[s];
-                        let b = chain.pts[(s + 1) % n];
-                        best = best.min(point_segment(p, a, b));
-                    }
-                }
-                best
+            let distance = |p: P2, chain: &Chain| {
+                let n = chain.pts.len();
+                let segs = if chain.closed { n } else { n.saturating_sub(1) };
+                (0..segs.max(1))
+                    .map(|s| point_segment(p, chain.pts[s], chain.pts[(s + 1) % n]))
+                    .fold(f64::INFINITY, f64::min)
             };
             for chain in &chains {
-                if chain.pts.iter().any(|p| nearest([-p[0], p[1]]) > tol) {
-                    return false;
+                for p in &chain.pts {
+                    let m = [-p[0], p[1]];
+                    // its own chain first: the other chains only for a piece off the
+                    // centreline
+                    if distance(m, chain) > tol && chains.iter().all(|o| distance(m, o) > tol) {
+                        return false;
+                    }
                 }
             }
         }

@@ -176,15 +176,16 @@ pub(crate) fn check_panels(
     let mut inward = Vec::new();
     for (k, p) in mesh.panels.iter().enumerate() {
         let c = centre(p);
-        let limit = options.max_offset_fraction * sizes[k];
-        let (d, normal) = grid.nearest(&c, limit);
-        match normal {
-            Some(n) if d <= limit => {
-                if mesh.area_vector(p).dot(&n) <= 0.0 {
-                    inward.push((k, at(&c)));
-                }
-            }
-            _ => {
+        let fit = panel_fit(
+            &grid,
+            &mesh.corners(p),
+            &mesh.area_vector(p),
+            options.max_offset_fraction,
+        );
+        match fit {
+            Fit::On => {}
+            Fit::Inward => inward.push((k, at(&c))),
+            Fit::Off => {
                 let d = grid.nearest_anywhere(&c);
                 off.push((
                     k,
@@ -249,6 +250,46 @@ pub(crate) fn check_panels(
         )));
     }
     Ok(())
+}
+
+/// How a panel stands against the FEM hull.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Fit {
+    /// Its centre within the fraction of its longest edge of the hull, its normal on
+    /// the side of the nearest hull triangle's.
+    On,
+    /// On the hull, its normal into the ship.
+    Inward,
+    /// Farther from the hull than that (across water, or not this hull).
+    Off,
+}
+
+/// The check every hydro-mesh panel passes, for a panel of `corners` (earth frame, m)
+/// with area vector `area`: the user's mesh and each strip of the section mesher's
+/// ([`super::build_mesh`]) are held to the same rule.
+pub(crate) fn panel_fit(
+    grid: &TriangleGrid,
+    corners: &[Point3<f64>],
+    area: &Vector3<f64>,
+    fraction: f64,
+) -> Fit {
+    let k = corners.len();
+    let centre =
+        Point3::from(corners.iter().fold(Vector3::zeros(), |s, q| s + q.coords) / k as f64);
+    let size = (0..k)
+        .map(|j| (corners[(j + 1) % k] - corners[j]).norm())
+        .fold(0.0, f64::max);
+    let limit = fraction * size;
+    match grid.nearest(&centre, limit) {
+        (d, Some(n)) if d <= limit => {
+            if area.dot(&n) > 0.0 {
+                Fit::On
+            } else {
+                Fit::Inward
+            }
+        }
+        _ => Fit::Off,
+    }
 }
 
 /// The FEM hull's triangles in the earth frame, binned in a uniform grid of cubes so that
