@@ -27,6 +27,8 @@ pub struct UnitSystem {
 
 /// Inch in metres (exact).
 const INCH_M: f64 = 0.0254;
+/// One knot in m/s (the international nautical mile, 1852 m, per hour; exact).
+pub const KNOT_M_S: f64 = 1852.0 / 3600.0;
 /// Pound-force in newtons (exact by definition of the pound and standard gravity).
 const LBF_N: f64 = 4.448_221_615_260_5;
 

@@ -125,11 +125,13 @@ fn mesh_json_database_and_wamit_agree() {
     let a33 = v["added_mass"][0][2][2].as_f64().unwrap();
     assert!(a33 > 500.0 && a33 < 3000.0, "{a33}");
 
-    // the database file holds the same results, plus its header
+    // the database file is what --json printed: the results with their header
     let text = std::fs::read_to_string(&db).unwrap();
     let file: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(file, v);
     assert_eq!(file["format"], "seaload-hydro");
-    assert_eq!(file["version"], 1);
+    assert_eq!(file["version"], 2);
+    assert_eq!(file["index_order"], "force,motion");
     assert!(
         file["conventions"]["time_dependence"]
             .as_str()
@@ -137,12 +139,14 @@ fn mesh_json_database_and_wamit_agree() {
             .contains("exp(-i omega t)")
     );
     let mut stripped = file.as_object().unwrap().clone();
-    for k in ["format", "version", "conventions", "units"] {
+    for k in ["format", "version", "index_order", "conventions", "units"] {
         stripped.remove(k);
     }
-    assert_eq!(serde_json::Value::Object(stripped), v);
     let results = database::read(&db).unwrap();
-    assert_eq!(serde_json::to_value(&results).unwrap(), v);
+    assert_eq!(
+        serde_json::to_value(&results).unwrap(),
+        serde_json::Value::Object(stripped)
+    );
 
     // the WAMIT export reads back to the same numbers (7 significant digits)
     let w = wamit::read(

@@ -353,7 +353,14 @@ fn configuration_errors_name_file_line_and_key() {
 /// grids, so its decks hold 12 MOMENT cards instead of force couples; sections.csv gained
 /// its moment reference columns, check.json and the summary the sections' comparison,
 /// the sections' values are unchanged; tested in tests/loads.rs against MYSTRAN and
-/// CalculiX). The run
+/// CalculiX), and since the radiation matrices are in WAMIT's order, force on i due to the
+/// motion of j (issue 19): hydro.json is version 2 (its matrices transposed, the
+/// encounter arrays added; its values, and hydro.1/.3/.4, unchanged), and the time
+/// domain on the FEM outer shell now takes the shell's own coefficients in that order;
+/// before, it used their transpose, and there their heave–pitch couplings are not
+/// symmetric (they integrate the hydro mesh's potentials over the FEM faces): the heave
+/// moved 0.15 % and the pitch 0.53 % of their largest values, the sections and check
+/// with them. The run
 /// must write the same: every word the same, every number within 1e-6 of its value or
 /// 1e-9 of the file's largest (the last digits of a solve may differ between CPUs);
 /// `timings_s`, the version and the cache key (a hash of the bits of the inputs) are

@@ -345,26 +345,27 @@ fn group_scales(v: impl Fn(usize, usize) -> f64) -> [f64; 2] {
 /// force (or moment) term of the same matrix.
 fn assert_nodal_sums(c: &Case, t: &Transfer) {
     let n = &t.nodal;
+    // the coefficients are [force][motion]: the resultant of mode i is column i
     let s = &t.struct_coefficients;
     let r = c.position.rotation();
     let r = r.matrix();
     let mut worst = 0.0f64;
-    let sc = group_scales(|i, j| s.added_mass_inf[i][j].abs());
+    let sc = group_scales(|i, j| s.added_mass_inf[j][i].abs());
     for i in 0..6 {
         let sum = to_earth6(r, n.resultant_model(|a| n.added_mass_inf[a][i]));
         for j in 0..6 {
-            worst = worst.max((sum[j] - s.added_mass_inf[i][j]).abs() / sc[j / 3]);
+            worst = worst.max((sum[j] - s.added_mass_inf[j][i]).abs() / sc[j / 3]);
         }
     }
     for iw in 0..n.omega_rad_s.len() {
-        let sa = group_scales(|i, j| s.added_mass[iw][i][j].abs());
-        let sb = group_scales(|i, j| s.damping[iw][i][j].abs());
+        let sa = group_scales(|i, j| s.added_mass[iw][j][i].abs());
+        let sb = group_scales(|i, j| s.damping[iw][j][i].abs());
         for i in 0..6 {
             let a = to_earth6(r, n.resultant_model(|k| n.added_mass[iw][k][i]));
             let b = to_earth6(r, n.resultant_model(|k| n.damping[iw][k][i]));
             for j in 0..6 {
-                worst = worst.max((a[j] - s.added_mass[iw][i][j]).abs() / sa[j / 3]);
-                worst = worst.max((b[j] - s.damping[iw][i][j]).abs() / sb[j / 3]);
+                worst = worst.max((a[j] - s.added_mass[iw][j][i]).abs() / sa[j / 3]);
+                worst = worst.max((b[j] - s.damping[iw][j][i]).abs() / sb[j / 3]);
             }
         }
         for ib in 0..n.heading_deg.len() {
@@ -383,22 +384,22 @@ fn assert_nodal_sums(c: &Case, t: &Transfer) {
     // the library's own sums (what `seaload run` gives the simulation on the FEM shell)
     let g = n.integrated(&c.position);
     let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-10 * scale;
-    let sc = group_scales(|i, j| s.added_mass_inf[i][j].abs());
+    let sc = group_scales(|i, j| s.added_mass_inf[j][i].abs());
     for i in 0..6 {
         for j in 0..6 {
             assert!(close(
                 g.added_mass_inf[i][j],
                 s.added_mass_inf[i][j],
-                sc[j / 3]
+                sc[i / 3]
             ));
         }
     }
     for iw in 0..n.omega_rad_s.len() {
-        let sb = group_scales(|i, j| s.damping[iw][i][j].abs());
+        let sb = group_scales(|i, j| s.damping[iw][j][i].abs());
         let sd = group_scales(|_, j| s.diffraction.get(iw, 0, j).norm());
         for i in 0..6 {
             for j in 0..6 {
-                assert!(close(g.damping[iw][i][j], s.damping[iw][i][j], sb[j / 3]));
+                assert!(close(g.damping[iw][i][j], s.damping[iw][i][j], sb[i / 3]));
             }
             let e = (g.diffraction.get(iw, 0, i) - s.diffraction.get(iw, 0, i)).norm();
             assert!(e <= 1e-10 * sd[i / 3]);

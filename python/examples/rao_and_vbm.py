@@ -28,7 +28,7 @@ out_dir = sys.argv[1] if len(sys.argv) > 1 else None
 run = seaload.run(config, until="check", output_dir=out_dir, overwrite=True)
 print(run, "stage timings (s):", run.summary["timings_s"]["stages"])
 
-# %% The frequency-domain database: numpy arrays, index order "radiating,influenced"
+# %% The frequency-domain database: numpy arrays, index order "force,motion"
 hydro = run.hydro
 omega = hydro.omega
 heave = np.abs(hydro.rao[:, 0, 2])  # m/m, first heading

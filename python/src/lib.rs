@@ -5,8 +5,8 @@
 //! it: progress bars, pandas frames, the documented signatures.
 //!
 //! Conventions are the library's (SI units, model frame, `exp(−iωt)`, β the direction of
-//! propagation, added mass `[w][i][j]` with `i` the radiating and `j` the influenced dof,
-//! as Capytaine's `(radiating_dof, influenced_dof)`).
+//! propagation, added mass `[w][i][j]` the force on dof `i` due to the motion of dof `j`,
+//! WAMIT's order: `"force,motion"`).
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -1223,10 +1223,12 @@ impl PyEvent {
 /// A frequency-domain database (hydro.json, formats/hydro.md): deep or finite water,
 /// rotations and moments about `rotation_center`.
 ///
-/// Index order: `added_mass[w, i, j]` and `damping[w, i, j]` are the force on dof `j`
-/// due to the motion of dof `i` (`i` radiating, `j` influenced, as Capytaine's
-/// `(radiating_dof, influenced_dof)`); at zero speed the matrices are symmetric up to
-/// the solver's discretisation. `excitation[w, b, j]` is per unit wave amplitude, with
+/// Index order: `added_mass[w, i, j]` and `damping[w, i, j]` are the force on dof `i`
+/// due to the motion of dof `j` (WAMIT's and the textbooks' order, the database file's
+/// `"index_order": "force,motion"`; Capytaine's `(radiating_dof, influenced_dof)` is the
+/// transpose); at zero speed the matrices are symmetric up to the solver's
+/// discretisation, at forward speed they are not. `excitation[w, b, j]` is per unit wave
+/// amplitude, with
 /// `exp(-i omega t)` time dependence.
 #[pyclass(module = "seaload", name = "HydroDatabase", frozen)]
 struct PyHydro {
@@ -1235,10 +1237,10 @@ struct PyHydro {
 
 #[pymethods]
 impl PyHydro {
-    /// `"radiating,influenced"`: see the class documentation.
+    /// `"force,motion"`: see the class documentation.
     #[classattr]
     fn index_order() -> &'static str {
-        "radiating,influenced"
+        seaload::bem::database::INDEX_ORDER
     }
 
     /// The degrees of freedom, in order.

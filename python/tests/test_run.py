@@ -50,7 +50,7 @@ def test_event_nodal_forces_balance_gravity_as_the_summary_says(barge_run):
 def test_hydro_database_matches_hydro_json(barge_run, tmp_path):
     h = barge_run.hydro
     data = json.loads(barge_run.file("hydro.json"))
-    assert h.index_order == "radiating,influenced"
+    assert h.index_order == data["index_order"] == "force,motion"
     np.testing.assert_array_equal(h.omega, data["omega"])
     np.testing.assert_array_equal(h.heading_deg, data["heading_deg"])
     assert h.added_mass.shape == (len(data["omega"]), 6, 6)

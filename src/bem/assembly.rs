@@ -189,6 +189,11 @@ pub struct RankineCache {
     y_direct: Vec<[f64; 6]>,
     /// The same for the mirrored sources.
     y_mirror: Vec<[f64; 6]>,
+    /// `Σ_a W_am ∂/∂x_a ∫_b(1/r + 1/r₁)` per source `b`: the Rankine part of the forces of
+    /// `∂φ/∂x` (the forward-speed pressure term).
+    yx_direct: Vec<[f64; 6]>,
+    /// The same for the mirrored sources.
+    yx_mirror: Vec<[f64; 6]>,
 }
 
 impl RankineCache {
@@ -196,61 +201,65 @@ impl RankineCache {
     pub fn bytes(&self) -> usize {
         8 * (self.direct.len() + self.mirror.len())
             + 48 * (self.y_direct.len() + self.y_mirror.len())
+            + 48 * (self.yx_direct.len() + self.yx_mirror.len())
     }
 }
 
-/// Rankine integrals `(∫_b(1/r + s_i/r₁), n_a·∇∫_b(1/r + s_i/r₁))` at `x` with normal `n`.
+/// Rankine integrals `(∫_b(1/r + s_i/r₁), n_a·∇∫_b(1/r + s_i/r₁), ∂/∂x ∫_b(1/r + s_i/r₁))`
+/// at `x` with normal `n`.
 fn rankine_pair(
     panel: &Panel,
     x: Point3<f64>,
     n: &Vector3<f64>,
     image_sign: f64,
     opt: &RankineOptions,
-) -> (f64, f64) {
+) -> (f64, f64, f64) {
     let d = rankine_panel_with(panel, x, opt);
     let i = rankine_panel_image_with(panel, x, opt);
-    (
-        d.potential + image_sign * i.potential,
-        n.dot(&(d.gradient + image_sign * i.gradient)),
-    )
+    let grad = d.gradient + image_sign * i.gradient;
+    (d.potential + image_sign * i.potential, n.dot(&grad), grad.x)
 }
 
 /// Compute the Rankine cache (in parallel over the source panels, in the current rayon
 /// pool).
 pub fn rankine_cache(geo: &Geometry) -> RankineCache {
     let n = geo.len();
-    let column = |sources: &[Panel], b: usize, col: &mut [f64]| -> [f64; 6] {
+    let column = |sources: &[Panel], b: usize, col: &mut [f64]| -> ([f64; 6], [f64; 6]) {
         let mut y = [0.0; 6];
+        let mut yx = [0.0; 6];
         for a in 0..n {
             let pa = &geo.panels[a];
-            let (s, k) = rankine_pair(&sources[b], pa.centroid, &pa.normal, 1.0, &geo.rankine);
+            let (s, k, gx) = rankine_pair(&sources[b], pa.centroid, &pa.normal, 1.0, &geo.rankine);
             col[a] = k;
             for m in 0..6 {
                 y[m] += geo.weights[a][m] * s;
+                yx[m] += geo.weights[a][m] * gx;
             }
         }
-        y
+        (y, yx)
     };
     let build = |sources: &[Panel]| {
         let mut k = vec![0.0; n * n];
-        let y: Vec<[f64; 6]> = k
+        let (y, yx): (Vec<[f64; 6]>, Vec<[f64; 6]>) = k
             .par_chunks_mut(n.max(1))
             .enumerate()
             .map(|(b, col)| column(sources, b, col))
-            .collect();
-        (k, y)
+            .unzip();
+        (k, y, yx)
     };
-    let (direct, y_direct) = build(&geo.panels);
-    let (mirror, y_mirror) = if geo.symmetric() {
+    let (direct, y_direct, yx_direct) = build(&geo.panels);
+    let (mirror, y_mirror, yx_mirror) = if geo.symmetric() {
         build(&geo.mirrors)
     } else {
-        (Vec::new(), Vec::new())
+        (Vec::new(), Vec::new(), Vec::new())
     };
     RankineCache {
         direct,
         mirror,
         y_direct,
         y_mirror,
+        yx_direct,
+        yx_mirror,
     }
 }
 
@@ -337,6 +346,32 @@ pub fn assemble_into(
     cache: Option<&RankineCache>,
     mats: &mut [Mat<C64>],
 ) -> Vec<Vec<[C64; 6]>> {
+    assemble_into_with(geo, surface, cache, mats, false).y
+}
+
+/// One projection `N × 6` (or `ns·N × 6` for all systems) of the assembly.
+type Projection = Vec<[C64; 6]>;
+
+/// The projections of one assembly: `Y^s` and, when asked for, `Y_x^s`.
+pub struct Projections {
+    /// `Y^s_bm = Σ_a W_am S^s_ab`, one `Vec` per system.
+    pub y: Vec<Vec<[C64; 6]>>,
+    /// `Y_x^s_bm = Σ_a W_am ∂S^s_ab/∂x_a`, the weights of the forces of `∂φ/∂x` on the
+    /// hull (the forward-speed term of the pressure), with the jump `½ n_x` of a source
+    /// sheet seen from the fluid on the diagonal; empty unless asked for.
+    pub yx: Vec<Vec<[C64; 6]>>,
+}
+
+/// [`assemble_into`], and with `with_x` the projections `Y_x` of the x-derivative of the
+/// potential on the collocation points (`∂φ/∂x(x_a) = Σ_b ∂S_ab/∂x_a σ_b`), computed in
+/// the same pass from the same Green-function evaluations.
+pub fn assemble_into_with(
+    geo: &Geometry,
+    surface: Surface<'_>,
+    cache: Option<&RankineCache>,
+    mats: &mut [Mat<C64>],
+    with_x: bool,
+) -> Projections {
     let n = geo.len();
     let signs = geo.signs();
     let ns = signs.len();
@@ -363,7 +398,7 @@ pub fn assemble_into(
     // the contribution of one ordered pair (collocation a, source b) for the direct
     // (mirror = false) or the mirrored source: (S, n_a·∇S) before the factor −1/4π, the
     // wave part excepted (added by the caller)
-    let rankine_of = |a: usize, b: usize, mirror: bool| -> (f64, f64) {
+    let rankine_of = |a: usize, b: usize, mirror: bool| -> (f64, f64, f64) {
         let pa = &geo.panels[a];
         if let Some(c) = cache {
             let k = if mirror {
@@ -371,7 +406,7 @@ pub fn assemble_into(
             } else {
                 c.direct[a + b * n]
             };
-            (0.0, k) // S is accounted for through the cached Y
+            (0.0, k, 0.0) // S and ∂S/∂x are accounted for through the cached Y, Y_x
         } else {
             let src = if mirror {
                 &geo.mirrors[b]
@@ -381,21 +416,24 @@ pub fn assemble_into(
             rankine_pair(src, pa.centroid, &pa.normal, image_sign, &geo.rankine)
         }
     };
-    // near-surface correction of the one-point wave rule: (ΔS, n_a·Δ∇S)
-    let log_correction = |a: usize, src: &Panel| -> (f64, f64) {
-        let Some((c, k)) = log else { return (0.0, 0.0) };
+    // near-surface correction of the one-point wave rule: (ΔS, n_a·Δ∇S, Δ∂S/∂x)
+    let log_correction = |a: usize, src: &Panel| -> (f64, f64, f64) {
+        let Some((c, k)) = log else {
+            return (0.0, 0.0, 0.0);
+        };
         let pa = &geo.panels[a];
         let x = pa.centroid;
         let img = Point3::new(src.centroid.x, src.centroid.y, -src.centroid.z);
         let lim = geo.rankine.far_ratio * src.radius;
         if (x - img).norm_squared() >= lim * lim {
-            return (0.0, 0.0);
+            return (0.0, 0.0, 0.0);
         }
         let (v, gh) = surface_log_integral(src, x, c, k);
         let inv_r1 = rankine_panel_image_with(src, x, &geo.rankine).potential;
         let grad = gh + Vector3::new(0.0, 0.0, -c * inv_r1);
         let (g1, grad1) = surface_log_at(x, wave_point(x, src), c, k);
-        (v - g1 * src.area, pa.normal.dot(&(grad - grad1 * src.area)))
+        let d = grad - grad1 * src.area;
+        (v - g1 * src.area, pa.normal.dot(&d), d.x)
     };
 
     // few, large chunks: every chunk owns an N × 6 accumulator of Y. The chunks are
@@ -403,14 +441,15 @@ pub fn assemble_into(
     // their order, so that Y, and with it the whole solve, has the same bits whatever
     // the thread count and from run to run (a rayon `fold` groups the tasks as the
     // threads happen to take them: the last bits of the results moved)
-    let chunks = deterministic_chunks(tasks.len(), ns * n * std::mem::size_of::<[C64; 6]>());
+    let nx = if with_x { ns * n } else { 0 };
+    let chunks = deterministic_chunks(tasks.len(), (ns * n + nx) * std::mem::size_of::<[C64; 6]>());
     let chunk_len = tasks.len().div_ceil(chunks).max(1);
-    let y_parts: Vec<Vec<[C64; 6]>> = tasks
+    let y_parts: Vec<(Projection, Projection)> = tasks
         .par_chunks(chunk_len)
         .map(|chunk| {
-            chunk
-                .iter()
-                .fold(vec![[zero; 6]; ns * n], |mut yacc, &(ti, tj)| {
+            chunk.iter().fold(
+                (vec![[zero; 6]; ns * n], vec![[zero; 6]; nx]),
+                |(mut yacc, mut yxacc), &(ti, tj)| {
                     let ia = ti * TILE..((ti + 1) * TILE).min(n);
                     for a in ia {
                         let jb0 = if ti == tj { a } else { tj * TILE };
@@ -422,18 +461,21 @@ pub fn assemble_into(
                             let mut k_ab = [zero; 2];
                             let mut s_ba = [zero; 2];
                             let mut k_ba = [zero; 2];
+                            let mut x_ab = [zero; 2];
+                            let mut x_ba = [zero; 2];
                             for (mi, mirror) in [false, true].into_iter().enumerate() {
                                 if mirror && !geo.symmetric() {
                                     continue;
                                 }
-                                let (mut sab, mut kab) = rankine_of(a, b, mirror);
-                                let (mut sba, mut kba) = if a != b {
+                                let (mut sab, mut kab, mut xab) = rankine_of(a, b, mirror);
+                                let (mut sba, mut kba, mut xba) = if a != b {
                                     rankine_of(b, a, mirror)
                                 } else {
-                                    (0.0, 0.0)
+                                    (0.0, 0.0, 0.0)
                                 };
                                 let (mut wsab, mut wkab, mut wsba, mut wkba) =
                                     (zero, zero, zero, zero);
+                                let (mut wxab, mut wxba) = (zero, zero);
                                 if let Some(w) = wave {
                                     let (sa, sb) = if mirror {
                                         (&geo.mirrors[a], &geo.mirrors[b])
@@ -455,9 +497,11 @@ pub fn assemble_into(
                                     let na = pa.normal;
                                     wsab = g * pb.area;
                                     wkab = (dr * (na.x * ex + na.y * ey) + dz * na.z) * pb.area;
-                                    let (c1, c2) = log_correction(a, sb);
+                                    wxab = dr * ex * pb.area;
+                                    let (c1, c2, c3) = log_correction(a, sb);
                                     sab += c1;
                                     kab += c2;
+                                    xab += c3;
                                     if a != b {
                                         // the field point b and the source a (or a'): for the
                                         // mirror, |x_b − c_a'| = |x_a − c_b'| and the direction
@@ -474,9 +518,11 @@ pub fn assemble_into(
                                         wsba = g * pa.area;
                                         wkba = (dr * (nb.x * ex2 + nb.y * ey2) + dzeta * nb.z)
                                             * pa.area;
-                                        let (c1, c2) = log_correction(b, sa);
+                                        wxba = dr * ex2 * pa.area;
+                                        let (c1, c2, c3) = log_correction(b, sa);
                                         sba += c1;
                                         kba += c2;
+                                        xba += c3;
                                     }
                                 }
                                 for (si, &s) in signs.iter().enumerate() {
@@ -485,6 +531,8 @@ pub fn assemble_into(
                                     k_ab[si] += (wkab + kab) * f;
                                     s_ba[si] += (wsba + sba) * f;
                                     k_ba[si] += (wkba + kba) * f;
+                                    x_ab[si] += (wxab + xab) * f;
+                                    x_ba[si] += (wxba + xba) * f;
                                 }
                             }
                             for si in 0..ns {
@@ -500,6 +548,22 @@ pub fn assemble_into(
                                 let y = &mut yacc[si * n + b];
                                 for m in 0..6 {
                                     y[m] += sab * geo.weights[a][m];
+                                }
+                                if with_x {
+                                    // the jump ½σn of the gradient on the panel itself
+                                    let diag_x = if a == b { jump[a] * pa.normal.x } else { 0.0 };
+                                    let xab = C64::new(diag_x, 0.0) - x_ab[si] * inv4pi;
+                                    let yx = &mut yxacc[si * n + b];
+                                    for m in 0..6 {
+                                        yx[m] += xab * geo.weights[a][m];
+                                    }
+                                    if a != b {
+                                        let xba = -x_ba[si] * inv4pi;
+                                        let yx = &mut yxacc[si * n + a];
+                                        for m in 0..6 {
+                                            yx[m] += xba * geo.weights[b][m];
+                                        }
+                                    }
                                 }
                                 if a != b {
                                     let kba = -k_ba[si] * inv4pi;
@@ -517,13 +581,20 @@ pub fn assemble_into(
                             }
                         }
                     }
-                    yacc
-                })
+                    (yacc, yxacc)
+                },
+            )
         })
         .collect();
     let mut y = vec![[zero; 6]; ns * n];
-    for part in y_parts {
+    let mut yx = vec![[zero; 6]; nx];
+    for (part, xpart) in y_parts {
         for (t, p) in y.iter_mut().zip(part) {
+            for m in 0..6 {
+                t[m] += p[m];
+            }
+        }
+        for (t, p) in yx.iter_mut().zip(xpart) {
             for m in 0..6 {
                 t[m] += p[m];
             }
@@ -538,9 +609,25 @@ pub fn assemble_into(
                         v += s * c.y_mirror[b][m];
                     }
                     y[si * n + b][m] += C64::new(-v * inv4pi, 0.0);
+                    if with_x {
+                        let mut v = c.yx_direct[b][m];
+                        if geo.symmetric() {
+                            v += s * c.yx_mirror[b][m];
+                        }
+                        yx[si * n + b][m] += C64::new(-v * inv4pi, 0.0);
+                    }
                 }
             }
         }
     }
-    (0..ns).map(|si| y[si * n..(si + 1) * n].to_vec()).collect()
+    Projections {
+        y: (0..ns).map(|si| y[si * n..(si + 1) * n].to_vec()).collect(),
+        yx: if with_x {
+            (0..ns)
+                .map(|si| yx[si * n..(si + 1) * n].to_vec())
+                .collect()
+        } else {
+            Vec::new()
+        },
+    }
 }

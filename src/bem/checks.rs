@@ -34,6 +34,16 @@ pub enum Warning {
         /// Number of edges shared by two panels with the same direction.
         edges: usize,
     },
+    /// At forward speed, wave pairs whose `τ = U ω_e / g` lies near 1/4, where the group
+    /// velocity of the waves the ship makes equals its speed (following seas): the
+    /// encounter-frequency approach, which uses the zero-speed Green function, is least
+    /// reliable there.
+    NearQuarterTau {
+        /// The pairs `(ω rad/s, heading deg, τ)`, at most ten.
+        pairs: Vec<(f64, f64, f64)>,
+        /// How many pairs in all.
+        count: usize,
+    },
     /// The dense matrices need more memory than allowed.
     NotEnoughMemory {
         /// Bytes needed by the system matrices.
@@ -51,6 +61,7 @@ impl Warning {
             Warning::NonPositiveVolume { .. } => "non_positive_volume",
             Warning::InconsistentNormals { .. } => "inconsistent_normals",
             Warning::NotEnoughMemory { .. } => "not_enough_memory",
+            Warning::NearQuarterTau { .. } => "near_quarter_tau",
         }
     }
 }
@@ -76,6 +87,19 @@ impl fmt::Display for Warning {
                     "{edges} shared edges have neighbours with opposite normals"
                 )
             }
+            Warning::NearQuarterTau { pairs, count } => {
+                write!(
+                    f,
+                    "{count} wave pairs have tau = U omega_e / g within 0.05 of 1/4 (following seas, where the encounter-frequency approach is least reliable):"
+                )?;
+                for (w, b, tau) in pairs {
+                    write!(f, " omega {w} rad/s heading {b} deg (tau {tau:.3});")?;
+                }
+                if *count > pairs.len() {
+                    write!(f, " ...")?;
+                }
+                Ok(())
+            }
             Warning::NotEnoughMemory { needed, limit } => write!(
                 f,
                 "the dense BEM matrices need {needed} bytes, more than the {limit} allowed"
@@ -90,7 +114,49 @@ pub fn check(mesh: &BemMesh, options: &SolveOptions, system_bytes: u64) -> Vec<W
     let mut out = Vec::new();
     let all: Vec<_> = mesh.hull.iter().chain(&mesh.lid).collect();
     let max_radius = all.iter().map(|p| p.radius).fold(0.0, f64::max);
-    if let Some(omega) = options.omegas.iter().copied().reduce(f64::max)
+    let u = options.speed_m_s;
+    let wavenumber = |omega: f64| {
+        let nu = omega * omega / options.g;
+        match options.depth {
+            Some(h) if h.is_finite() && h > 0.0 => {
+                crate::bem::green::finite_depth::wavenumber(nu, h).max(nu)
+            }
+            _ => nu,
+        }
+    };
+    // at speed the Green function's waves are those of the encounter frequencies
+    let encounter: Vec<(f64, f64, f64)> = options
+        .omegas
+        .iter()
+        .flat_map(|&w| {
+            options.headings_deg.iter().map(move |&b| {
+                let we = crate::bem::solve::encounter_omega(w, wavenumber(w), u, b.to_radians());
+                (w, b, we)
+            })
+        })
+        .collect();
+    if u > 0.0 {
+        let near: Vec<(f64, f64, f64)> = encounter
+            .iter()
+            .map(|&(w, b, we)| (w, b, u * we / options.g))
+            .filter(|&(_, _, tau)| (tau - 0.25).abs() < 0.05)
+            .collect();
+        if !near.is_empty() {
+            out.push(Warning::NearQuarterTau {
+                count: near.len(),
+                pairs: near.into_iter().take(10).collect(),
+            });
+        }
+    }
+    let highest = if u > 0.0 {
+        encounter
+            .iter()
+            .map(|&(w, _, we)| we.abs().max(w))
+            .reduce(f64::max)
+    } else {
+        options.omegas.iter().copied().reduce(f64::max)
+    };
+    if let Some(omega) = highest
         && omega > 0.0
     {
         // λ/8 = π/(4k): deep water k = ω²/g, finite depth the (larger) k₀ of

@@ -2,14 +2,16 @@
 //! (documented field by field in `formats/hydro.md`).
 //!
 //! ```text
-//! {"format": "seaload-hydro", "version": 1,
+//! {"format": "seaload-hydro", "version": 2, "index_order": "force,motion",
 //!  "conventions": {…}, "units": {…},
 //!  "rho": …, "g": …, …every field of HydroResults…}
 //! ```
 //!
 //! `conventions` and `units` are descriptive strings for a human or another program; the
 //! reader checks `format` and `version` and reads the [`HydroResults`] fields, checking
-//! that the array sizes agree with `omega` and `heading_deg`.
+//! that the array sizes agree with `omega` and `heading_deg`. Version 1 (before forward
+//! speed: radiation matrices in Capytaine's order `[motion][force]`, no encounter arrays)
+//! is still read: its matrices are transposed and the encounter arrays filled.
 
 use std::io::{Read, Write};
 use std::path::Path;
@@ -20,8 +22,10 @@ use crate::bem::results::{ComplexArray, HydroResults};
 
 /// The value of the `format` key.
 pub const FORMAT: &str = "seaload-hydro";
-/// The version this code writes and reads.
-pub const VERSION: u64 = 1;
+/// The version this code writes (it reads this one and 1).
+pub const VERSION: u64 = 2;
+/// The value of `index_order`: `[i][j]` is the force on `i` due to the motion of `j`.
+pub const INDEX_ORDER: &str = "force,motion";
 
 /// What can go wrong reading a database file.
 #[derive(Debug, thiserror::Error)]
@@ -58,7 +62,7 @@ pub enum DatabaseError {
     },
     /// A version this code does not read.
     #[error(
-        "{path}: database version {found} is not supported (this seaload reads version {VERSION})"
+        "{path}: database version {found} is not supported (this seaload reads versions 1 and {VERSION})"
     )]
     Version {
         /// The file.
@@ -88,6 +92,7 @@ struct Conventions {
     radiation_index: &'static str,
     excitation: &'static str,
     rao: &'static str,
+    forward_speed: &'static str,
 }
 
 const CONVENTIONS: Conventions = Conventions {
@@ -97,9 +102,10 @@ const CONVENTIONS: Conventions = Conventions {
     rotation_center: "point (earth frame) about which rotations and moments are taken: the CG for a model",
     wave: "incident elevation eta = Re(a exp(i(k(x cos beta + y sin beta) - omega t))), a = 1 m, deep water k = omega^2/g",
     heading: "beta = direction of propagation, degrees from +x towards +y; 180 = head seas",
-    radiation_index: "added_mass[w][i][j], damping[w][i][j]: force on dof j due to the motion of dof i",
+    radiation_index: "added_mass[w][i][j], damping[w][i][j]: force on dof i due to the motion of dof j (WAMIT's order; see index_order)",
     excitation: "excitation = froude_krylov + diffraction, [w][b][dof], per unit wave amplitude",
     rao: "rao[w][b][dof]: motion of the rotation centre per unit wave amplitude (m/m, rad/m)",
+    forward_speed: "the ship moves along +x at speed_m_s; encounter_omega[w][b] = omega - k U cos(beta); added_mass[w], damping[w] at the encounter frequency omega[w]; added_mass_encounter[w][b], damping_encounter[w][b] at the pair's encounter frequency; excitation and rao indexed by the absolute omega, Re(X exp(-i omega_e t)) at the moving ship",
 };
 
 /// Descriptive strings written under `"units"`.
@@ -140,6 +146,7 @@ const UNITS: Units = Units {
 struct FileOut<'a> {
     format: &'static str,
     version: u64,
+    index_order: &'static str,
     conventions: Conventions,
     units: Units,
     #[serde(flatten)]
@@ -151,6 +158,7 @@ pub fn write(results: &HydroResults, out: &mut impl Write) -> std::io::Result<()
     let file = FileOut {
         format: FORMAT,
         version: VERSION,
+        index_order: INDEX_ORDER,
         conventions: CONVENTIONS,
         units: UNITS,
         results,
@@ -190,17 +198,37 @@ pub fn from_str(text: &str, name: &str) -> Result<HydroResults, DatabaseError> {
             });
         }
     }
-    match value.get("version") {
-        Some(v) if v.as_u64() == Some(VERSION) => {}
+    let version = match value.get("version") {
+        Some(v) if v.as_u64() == Some(VERSION) || v.as_u64() == Some(1) => v.as_u64(),
         other => {
             return Err(DatabaseError::Version {
                 path: name.to_string(),
                 found: other.map_or("missing".to_string(), |v| v.to_string()),
             });
         }
+    };
+    if version == Some(VERSION) {
+        match value.get("index_order") {
+            Some(serde_json::Value::String(s)) if s == INDEX_ORDER => {}
+            other => {
+                return Err(DatabaseError::Inconsistent {
+                    path: name.to_string(),
+                    message: format!(
+                        "\"index_order\" is {}, expected \"{INDEX_ORDER}\"",
+                        other.map_or("missing".to_string(), |v| v.to_string())
+                    ),
+                });
+            }
+        }
     }
     // Re-parse the text (not the Value) so that type errors keep their line and column.
-    let results: HydroResults = serde_json::from_str(text).map_err(json_err)?;
+    let mut results: HydroResults = serde_json::from_str(text).map_err(json_err)?;
+    if version == Some(1) {
+        // Capytaine's order [motion][force] then, zero speed, no encounter arrays
+        results.transpose_radiation();
+        results.speed_m_s = 0.0;
+    }
+    results.fill_zero_speed_encounter();
     check_sizes(&results).map_err(|message| DatabaseError::Inconsistent {
         path: name.to_string(),
         message,
@@ -222,6 +250,39 @@ fn check_sizes(r: &HydroResults) -> Result<(), String> {
                 "\"{key}\" has {n} frequencies but \"omega\" has {nw}"
             ));
         }
+    }
+    let per_pair = [
+        (
+            "encounter_omega",
+            r.encounter_omega.iter().map(Vec::len).collect::<Vec<_>>(),
+        ),
+        (
+            "added_mass_encounter",
+            r.added_mass_encounter.iter().map(Vec::len).collect(),
+        ),
+        (
+            "damping_encounter",
+            r.damping_encounter.iter().map(Vec::len).collect(),
+        ),
+    ];
+    for (key, rows) in per_pair {
+        if rows.len() != nw {
+            return Err(format!(
+                "\"{key}\" has {} frequencies but \"omega\" has {nw}",
+                rows.len()
+            ));
+        }
+        if let Some((w, n)) = rows.iter().enumerate().find(|(_, n)| **n != nb) {
+            return Err(format!(
+                "\"{key}[{w}]\" has {n} headings but \"heading_deg\" has {nb}"
+            ));
+        }
+    }
+    if !(r.speed_m_s.is_finite() && r.speed_m_s >= 0.0) {
+        return Err(format!(
+            "\"speed_m_s\" is {}: a speed >= 0 is expected",
+            r.speed_m_s
+        ));
     }
     let mut arrays: Vec<(&str, &ComplexArray)> = vec![
         ("excitation", &r.excitation),
@@ -283,8 +344,14 @@ pub(crate) mod tests {
             }
             a
         };
-        HydroResults {
+        let mut r = HydroResults {
             added_mass_zero: None,
+            speed_m_s: 0.0,
+            damping_inf: [[0.0; 6]; 6],
+            encounter_omega: Vec::new(),
+            added_mass_encounter: Vec::new(),
+            damping_encounter: Vec::new(),
+            speed_terms: None,
             rho: 1025.0,
             g: 9.81,
             depth: None,
@@ -309,7 +376,9 @@ pub(crate) mod tests {
             }),
             mass_matrix: Some(m6(1.0e4)),
             rao: Some(cplx(0.8)),
-        }
+        };
+        r.fill_zero_speed_encounter();
+        r
     }
 
     #[test]
@@ -328,7 +397,7 @@ pub(crate) mod tests {
         let mut buf = Vec::new();
         write(&r, &mut buf).unwrap();
         let text = String::from_utf8(buf).unwrap();
-        let e = from_str(&text.replace("\"version\": 1", "\"version\": 7"), "db.json")
+        let e = from_str(&text.replace("\"version\": 2", "\"version\": 7"), "db.json")
             .unwrap_err()
             .to_string();
         assert!(e.contains("db.json") && e.contains("version 7"), "{e}");
@@ -344,5 +413,40 @@ pub(crate) mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("\"damping\" has 2 frequencies"), "{e}");
+        let e = from_str(
+            &text.replace(
+                "\"index_order\": \"force,motion\"",
+                "\"index_order\": \"motion,force\"",
+            ),
+            "db.json",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("index_order"), "{e}");
+    }
+
+    /// A version-1 file (Capytaine's `[motion][force]` order, no speed, no encounter
+    /// arrays) reads as the same database in this version's order.
+    #[test]
+    fn version_one_files_are_transposed_when_read() {
+        let r = sample();
+        let mut old = r.clone();
+        old.transpose_radiation();
+        let mut value = serde_json::to_value(&old).unwrap();
+        let map = value.as_object_mut().unwrap();
+        for key in [
+            "speed_m_s",
+            "damping_inf",
+            "encounter_omega",
+            "added_mass_encounter",
+            "damping_encounter",
+        ] {
+            map.remove(key);
+        }
+        map.insert("format".into(), FORMAT.into());
+        map.insert("version".into(), 1.into());
+        let back = from_str(&value.to_string(), "v1.json").unwrap();
+        assert_ne!(old.added_mass[1][0][3], old.added_mass[1][3][0]);
+        assert_eq!(back, r);
     }
 }

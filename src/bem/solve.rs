@@ -50,7 +50,9 @@ use faer::linalg::lu::partial_pivoting::solve::{
 use faer::{Mat, Par, c32};
 use nalgebra::{Matrix6, Point3, Vector6};
 
-use crate::bem::assembly::{Geometry, RankineCache, Surface, assemble_into, rankine_cache};
+use crate::bem::assembly::{
+    Geometry, Projections, RankineCache, Surface, assemble_into_with, rankine_cache,
+};
 use crate::bem::checks::{Warning, check};
 use crate::bem::cpu::ClearVectorState;
 use crate::bem::green::finite_depth::{FiniteDepth, MAX_KH, wavenumber as wavenumber_of};
@@ -58,7 +60,7 @@ use crate::bem::green::rankine::RankineOptions;
 use crate::bem::kernel::{C64, DeepWater, FiniteDepthInfinite, FiniteDepthWater};
 use crate::bem::mesh::BemMesh;
 use crate::bem::panel::Panel;
-use crate::bem::results::{ComplexArray, HydroResults, Hydrostatics};
+use crate::bem::results::{ComplexArray, HydroResults, Hydrostatics, SpeedTerms};
 
 /// Whether to keep the ω-independent Rankine matrices between frequencies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -109,6 +111,94 @@ pub struct SolveOptions {
     /// ignored in finite depth (whose ω → 0 limit is not implemented) and when ω = 0 is
     /// among the frequencies (its added mass is taken).
     pub zero_frequency_limit: bool,
+    /// Forward speed U (m/s, ≥ 0) of the ship along +x: the encounter-frequency approach
+    /// ([`crate::bem::results`]). Default 0; U = 0 is the zero-speed solve, unchanged.
+    pub speed_m_s: f64,
+}
+
+/// The encounter frequency `ω_e = ω − k U cos β` (rad/s, signed) of a wave of angular
+/// frequency `omega` (rad/s) and wavenumber `k` (1/m) propagating towards `beta_rad`
+/// (seaload's heading, 180° = head seas) for a ship moving along +x at `speed_m_s`.
+pub fn encounter_omega(omega: f64, k: f64, speed_m_s: f64, beta_rad: f64) -> f64 {
+    if speed_m_s == 0.0 {
+        omega
+    } else {
+        omega - k * speed_m_s * beta_rad.cos()
+    }
+}
+
+/// The wavenumber (1/m) of the incident wave at `omega` (rad/s): `ω²/g` in deep water, the
+/// root `k₀` of `ω² = g k₀ tanh k₀h` in water of depth `h`, and (as the solve does) with
+/// the vertical profile of finite depth only while `k₀h ≤ MAX_KH`.
+fn incident_wavenumber(omega: f64, g: f64, depth: Option<f64>) -> (f64, Option<f64>) {
+    let nu = omega * omega / g;
+    match depth {
+        Some(h) if omega > 0.0 && wavenumber_of(nu, h) * h <= MAX_KH => {
+            (wavenumber_of(nu, h), Some(h))
+        }
+        _ => (nu, None),
+    }
+}
+
+/// A 6×6 coefficient matrix, `[i][j]`.
+type Matrix6x6 = [[f64; 6]; 6];
+
+/// Relative tolerance within which two encounter frequencies are one solve.
+const SAME_FREQUENCY: f64 = 1e-12;
+
+/// The speed terms of the radiation potentials: the potential of unit motion in mode `j`
+/// at speed U is `ψ_j = −iω_e ψ⁰_j + U Σ_k SPEED_MODES[j][k] ψ⁰_k`, `ψ⁰_k` the potential of
+/// unit velocity (`∂ψ⁰_k/∂n = n_k`): the body condition `∂ψ_j/∂n = −iω_e n_j − U (∂d_j/∂x)·n`
+/// with `d_j` the displacement field of mode j, `(∂d/∂x)·n = −n_z` for pitch (heave's
+/// normal) and `n_y` for yaw (sway's).
+const SPEED_MODES: [(usize, usize, f64); 2] = [(4, 2, 1.0), (5, 1, -1.0)];
+
+/// The radiation force `F[i][j]` on mode `i` per unit motion of mode `j` at `omega`
+/// (rad/s) split by powers of the speed, `F = F₀ + U F₁ + U² F₂`, from the integrals
+/// `I[j][i] = ∫ψ⁰_j n_i dS` and `X[j][i] = ∫∂ψ⁰_j/∂x n_i dS` (radiating, influenced) and
+/// the pressure `p = ρ(iω_e ψ + U ∂ψ/∂x)`:
+/// `F = −ρ[ω² I + iωU (C·I − X) + U² C·X]`, `(C·I)[j][i] = Σ_k C_jk I[k][i]`.
+fn radiation_force_parts(
+    rho: f64,
+    omega: f64,
+    i_int: &[[C64; 6]; 6],
+    x_int: &[[C64; 6]; 6],
+) -> [[[C64; 6]; 6]; 3] {
+    let mut ci = [[C64::new(0.0, 0.0); 6]; 6];
+    let mut cx = ci;
+    for &(j, k, c) in &SPEED_MODES {
+        for i in 0..6 {
+            ci[j][i] += c * i_int[k][i];
+            cx[j][i] += c * x_int[k][i];
+        }
+    }
+    [
+        std::array::from_fn(|i| std::array::from_fn(|j| -rho * omega * omega * i_int[j][i])),
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| -rho * C64::new(0.0, omega) * (ci[j][i] - x_int[j][i]))
+        }),
+        std::array::from_fn(|i| std::array::from_fn(|j| -rho * cx[j][i])),
+    ]
+}
+
+/// [`radiation_force_parts`] summed at speed `u` (m/s).
+fn radiation_force_at_speed(
+    rho: f64,
+    omega: f64,
+    u: f64,
+    i_int: &[[C64; 6]; 6],
+    x_int: &[[C64; 6]; 6],
+) -> [[C64; 6]; 6] {
+    let [f0, f1, f2] = radiation_force_parts(rho, omega, i_int, x_int);
+    std::array::from_fn(|i| std::array::from_fn(|j| f0[i][j] + u * f1[i][j] + u * u * f2[i][j]))
+}
+
+/// `(Re F/ω², Im F/ω)`: added mass and damping of a radiation force per unit motion.
+fn coefficients_of(f: &[[C64; 6]; 6], omega: f64) -> ([[f64; 6]; 6], [[f64; 6]; 6]) {
+    (
+        std::array::from_fn(|i| std::array::from_fn(|j| f[i][j].re / (omega * omega))),
+        std::array::from_fn(|i| std::array::from_fn(|j| f[i][j].im / omega)),
+    )
 }
 
 /// How the dense systems are solved.
@@ -152,6 +242,7 @@ impl Default for SolveOptions {
             depth: None,
             linear_solver: LinearSolver::Auto,
             zero_frequency_limit: false,
+            speed_m_s: 0.0,
         }
     }
 }
@@ -260,6 +351,27 @@ pub enum SolveError {
     /// The thread pool could not be built.
     #[error("thread pool: {0}")]
     Threads(String),
+    /// A forward speed that is negative or not finite.
+    #[error(
+        "invalid forward speed {speed_m_s} m/s (must be finite and >= 0; a ship going astern is not modelled)"
+    )]
+    InvalidSpeed {
+        /// The value given (m/s).
+        speed_m_s: f64,
+    },
+    /// A frequency that cannot be solved at forward speed: ω = 0, or a wave pair whose
+    /// encounter frequency is zero (the ship riding with the wave: no radiation problem).
+    #[error("at forward speed {speed_m_s} m/s, omega = {omega} rad/s{}: {reason}", heading_deg.map_or(String::new(), |b| format!(", heading {b} deg")))]
+    Encounter {
+        /// The absolute frequency (rad/s).
+        omega: f64,
+        /// The heading (degrees), when a pair.
+        heading_deg: Option<f64>,
+        /// The speed (m/s).
+        speed_m_s: f64,
+        /// Why.
+        reason: String,
+    },
     /// The dense matrices and stored source strengths would not fit in the memory that
     /// is available ([`memory_needed_bytes`], [`crate::bem::cpu::available_memory_bytes`]).
     #[error(
@@ -328,6 +440,14 @@ pub struct SourceStrengths {
     /// Green function: [`crate::bem::field`] evaluates the deep-water one and is not yet
     /// valid for them.
     pub depth: Option<f64>,
+    /// Forward speed (m/s) of the solve. At speed the radiation sources `[w]` are those at
+    /// the encounter frequency `omega[w]` (per unit velocity, without the speed terms) and
+    /// the diffraction sources `[w][b]` belong to the Green function of the pair's
+    /// `|ω_e|` (wavenumber in `diffraction_wavenumber`), conjugated where `ω_e < 0`.
+    pub speed_m_s: f64,
+    /// The wavenumber (1/m) of the Green function of each diffraction source set `[w][b]`
+    /// (= `wavenumber[w]` at zero speed).
+    pub diffraction_wavenumber: Vec<Vec<f64>>,
 }
 
 /// Everything a solve returns.
@@ -461,6 +581,38 @@ pub fn solve(
             return Err(SolveError::InvalidOmega { omega: w });
         }
     }
+    let u = options.speed_m_s;
+    if !(u.is_finite() && u >= 0.0) {
+        return Err(SolveError::InvalidSpeed { speed_m_s: u });
+    }
+    if u > 0.0 {
+        for &w in &options.omegas {
+            let encounter = |reason: &str, heading_deg| SolveError::Encounter {
+                omega: w,
+                heading_deg,
+                speed_m_s: u,
+                reason: reason.into(),
+            };
+            if w == 0.0 {
+                return Err(encounter(
+                    "the omega -> 0 limit is zero-speed only (the speed terms grow as 1/omega_e^2)",
+                    None,
+                ));
+            }
+            let k = incident_wavenumber(w, options.g, options.depth).0;
+            for &b in &options.headings_deg {
+                let we = encounter_omega(w, k, u, b.to_radians());
+                if we.abs() <= 1e-9 * w {
+                    return Err(encounter(
+                        &format!(
+                            "the encounter frequency is {we:.3e} rad/s: the ship rides with the wave and no radiation problem exists; leave this frequency out"
+                        ),
+                        Some(b),
+                    ));
+                }
+            }
+        }
+    }
     if let Some(h) = options.depth {
         if !(h.is_finite() && h > 0.0) {
             return Err(SolveError::InvalidDepth { depth: h });
@@ -586,29 +738,89 @@ fn solve_all(
 ) -> Result<(HydroResults, SourceStrengths, LinearSolveStats), SolveError> {
     let nw = options.omegas.len();
     let nb = options.headings_deg.len();
-    let total = nw + 1;
     let (rho, g) = (options.rho, options.g);
-    let mut added_mass = Vec::with_capacity(nw);
-    let mut damping = Vec::with_capacity(nw);
+    let u = options.speed_m_s;
+    let with_x = u > 0.0;
+    let zero6 = [[0.0; 6]; 6];
+    let mut added_mass = vec![zero6; nw];
+    let mut damping = vec![zero6; nw];
+    let mut added_mass_encounter = vec![vec![zero6; nb]; nw];
+    let mut damping_encounter = vec![vec![zero6; nb]; nw];
     let mut fk = ComplexArray::zeros(nw, nb);
     let mut diff = ComplexArray::zeros(nw, nb);
     let mut exc = ComplexArray::zeros(nw, nb);
-    let mut src_rad = Vec::with_capacity(nw);
-    let mut src_diff = Vec::with_capacity(nw);
-    let mut wavenumber = Vec::with_capacity(nw);
+    let mut src_rad: Vec<[Vec<C64>; 6]> = (0..nw)
+        .map(|_| std::array::from_fn(|_| Vec::new()))
+        .collect();
+    let mut src_diff: Vec<Vec<Vec<C64>>> = vec![vec![Vec::new(); nb]; nw];
+    let mut diffraction_wavenumber = vec![vec![0.0; nb]; nw];
+    let mut wavenumber = vec![0.0; nw];
+    // at speed, the (A, B) of the U⁰, U¹, U² parts on the grid
+    let mut speed_parts = (
+        vec![(zero6, zero6); if with_x { nw } else { 0 }],
+        vec![(zero6, zero6); if with_x { nw } else { 0 }],
+        vec![(zero6, zero6); if with_x { nw } else { 0 }],
+    );
     let par = if threads > 1 {
         Par::rayon(threads)
     } else {
         Par::Seq
     };
-
     let depth = options.depth;
+
+    // the solves: one per frequency of the grid (the radiation grid, in the encounter
+    // frequency at speed) and, at speed, one per other |ω_e| of a wave pair
+    struct Job {
+        omega: f64,
+        grid: Option<usize>,
+        pairs: Vec<(usize, usize)>,
+    }
+    let mut encounter = vec![vec![0.0; nb]; nw];
+    let mut jobs: Vec<Job> = options
+        .omegas
+        .iter()
+        .enumerate()
+        .map(|(iw, &w)| Job {
+            omega: w,
+            grid: Some(iw),
+            pairs: if with_x {
+                Vec::new()
+            } else {
+                (0..nb).map(|ib| (iw, ib)).collect()
+            },
+        })
+        .collect();
+    for (iw, &w) in options.omegas.iter().enumerate() {
+        let k = incident_wavenumber(w, g, depth).0;
+        for (ib, &b) in options.headings_deg.iter().enumerate() {
+            let we = encounter_omega(w, k, u, b.to_radians());
+            encounter[iw][ib] = we;
+            if !with_x {
+                continue;
+            }
+            let target = we.abs();
+            match jobs
+                .iter_mut()
+                .find(|j| (j.omega - target).abs() <= SAME_FREQUENCY * target)
+            {
+                Some(j) => j.pairs.push((iw, ib)),
+                None => jobs.push(Job {
+                    omega: target,
+                    grid: None,
+                    pairs: vec![(iw, ib)],
+                }),
+            }
+        }
+    }
+    let total = jobs.len() + 1;
+
     let mut work = Workspace::new(geo.len(), geo.signs().len(), options.precision);
     let mut stats = LinearSolveStats::default();
-    for (iw, &omega) in options.omegas.iter().enumerate() {
+    for (done, job) in jobs.iter().enumerate() {
         if options.cancel.is_cancelled() {
             return Err(SolveError::Cancelled);
         }
+        let omega = job.omega;
         let nu = omega * omega / g;
         let deep = DeepWater {
             k: nu,
@@ -635,47 +847,101 @@ fn solve_all(
         // the vertical profile of the incident wave: finite depth only with the finite
         // Green function
         let profile_depth = finite.as_ref().map(|f| f.green.depth());
-        wavenumber.push(k);
+        if let Some(iw) = job.grid {
+            wavenumber[iw] = k;
+        }
         let surface = match (&finite, omega > 0.0) {
             (Some(f), _) => Surface::Wave(f),
             (None, true) => Surface::Wave(&deep),
             (None, false) => Surface::Limit { image_sign: 1.0 },
         };
-        let ys = assemble_into(geo, surface, cache, &mut work.k);
+        // the incident waves at their absolute frequency and wavenumber; at zero speed
+        // those of this solve
+        let waves: Vec<Incident> = job
+            .pairs
+            .iter()
+            .map(|&(iw, ib)| Incident {
+                omega: options.omegas[iw],
+                k: if with_x {
+                    incident_wavenumber(options.omegas[iw], g, depth)
+                } else {
+                    (k, profile_depth)
+                },
+                beta: options.headings_deg[ib].to_radians(),
+                conjugate: encounter[iw][ib] < 0.0,
+            })
+            .collect();
+        let proj = assemble_into_with(geo, surface, cache, &mut work.k, with_x);
         let out = solve_systems(
             geo,
             &mut work,
-            ys,
+            proj,
             omega,
-            (k, profile_depth),
             g,
-            &options.headings_deg,
+            &waves,
             par,
             options.linear_solver,
         )?;
         out.solved.iter().for_each(|&x| stats.add(x));
-        let mut am = [[0.0; 6]; 6];
-        let mut bd = [[0.0; 6]; 6];
-        for i in 0..6 {
-            for j in 0..6 {
-                am[i][j] = -rho * out.rad_integrals[i][j].re;
-                bd[i][j] = -omega * rho * out.rad_integrals[i][j].im;
+        let mut am = zero6;
+        let mut bd = zero6;
+        if with_x {
+            let f =
+                radiation_force_at_speed(rho, omega, u, &out.rad_integrals, &out.rad_x_integrals);
+            (am, bd) = coefficients_of(&f, omega);
+            if let Some(iw) = job.grid {
+                let parts =
+                    radiation_force_parts(rho, omega, &out.rad_integrals, &out.rad_x_integrals);
+                let coef = parts.map(|f| coefficients_of(&f, omega));
+                speed_parts.0[iw] = coef[0];
+                speed_parts.1[iw] = coef[1];
+                speed_parts.2[iw] = coef[2];
+            }
+        } else {
+            // [force][motion]: the integrals are [radiating][influenced]
+            for i in 0..6 {
+                for j in 0..6 {
+                    am[i][j] = -rho * out.rad_integrals[j][i].re;
+                    bd[i][j] = -omega * rho * out.rad_integrals[j][i].im;
+                }
             }
         }
-        added_mass.push(am);
-        damping.push(bd);
-        for (ib, &beta) in options.headings_deg.iter().enumerate() {
-            let f = froude_krylov(geo, rho, g, (k, profile_depth), beta.to_radians());
+        let SystemOutput {
+            rad_sources,
+            diff_sources,
+            diff_integrals,
+            diff_x_integrals,
+            ..
+        } = out;
+        for (p, (&(iw, ib), wave)) in job.pairs.iter().zip(&waves).enumerate() {
+            added_mass_encounter[iw][ib] = am;
+            damping_encounter[iw][ib] = bd;
+            let f = froude_krylov(geo, rho, g, wave.k, wave.beta);
             for j in 0..6 {
-                let d = C64::new(0.0, -omega * rho) * out.diff_integrals[ib][j];
+                // p = ρ(iω_e φ_d + U ∂φ_d/∂x), F = −∫ p n dS; back from the conjugate problem
+                let mut d = C64::new(0.0, -omega * rho) * diff_integrals[p][j];
+                if with_x {
+                    d -= rho * u * diff_x_integrals[p][j];
+                }
+                if wave.conjugate {
+                    d = d.conj();
+                }
                 fk.set(iw, ib, j, f[j]);
                 diff.set(iw, ib, j, d);
                 exc.set(iw, ib, j, f[j] + d);
             }
+            diffraction_wavenumber[iw][ib] = k;
         }
-        src_rad.push(out.rad_sources);
-        src_diff.push(out.diff_sources);
-        progress(iw + 1, total);
+        for (p, v) in diff_sources.into_iter().enumerate() {
+            let (iw, ib) = job.pairs[p];
+            src_diff[iw][ib] = v;
+        }
+        if let Some(iw) = job.grid {
+            added_mass[iw] = am;
+            damping[iw] = bd;
+            src_rad[iw] = rad_sources;
+        }
+        progress(done + 1, total);
     }
 
     if options.cancel.is_cancelled() {
@@ -688,40 +954,75 @@ fn solve_all(
         Some(b) => Surface::Wave(b),
         None => Surface::Limit { image_sign: -1.0 },
     };
-    let ys = assemble_into(geo, surface, None, &mut work.k);
+    let proj = assemble_into_with(geo, surface, None, &mut work.k, with_x);
     let out = solve_systems(
         geo,
         &mut work,
-        ys,
+        proj,
         f64::INFINITY,
-        (f64::INFINITY, None),
         g,
         &[],
         par,
         options.linear_solver,
     )?;
     out.solved.iter().for_each(|&x| stats.add(x));
-    let mut added_mass_inf = [[0.0; 6]; 6];
+    let mut added_mass_inf = zero6;
+    let mut damping_inf = zero6;
     for i in 0..6 {
         for j in 0..6 {
-            added_mass_inf[i][j] = -rho * out.rad_integrals[i][j].re;
+            added_mass_inf[i][j] = -rho * out.rad_integrals[j][i].re;
         }
     }
+    let mut speed_inf = (zero6, zero6);
+    if with_x {
+        // B(∞) = lim Im F/ω = −ρU Re(C·I − X) (the U¹ part of F over ω; I, X real at ∞)
+        // and lim ω²A₂ = −ρ Re(C·X) (the U² part, ω-independent)
+        let [_, f1, f2] = radiation_force_parts(rho, 1.0, &out.rad_integrals, &out.rad_x_integrals);
+        for i in 0..6 {
+            for j in 0..6 {
+                speed_inf.0[i][j] = f1[i][j].im;
+                speed_inf.1[i][j] = f2[i][j].re;
+                damping_inf[i][j] = u * f1[i][j].im;
+            }
+        }
+    }
+    let speed_terms = with_x.then(|| {
+        let split =
+            |v: &[(Matrix6x6, Matrix6x6)]| -> (Vec<_>, Vec<_>) { v.iter().copied().unzip() };
+        let (a0, b0) = split(&speed_parts.0);
+        let (a1, b1) = split(&speed_parts.1);
+        let (a2, b2) = split(&speed_parts.2);
+        SpeedTerms {
+            added_mass_u0: a0,
+            damping_u0: b0,
+            added_mass_u1: a1,
+            damping_u1: b1,
+            added_mass_u2: a2,
+            damping_u2: b2,
+            damping_inf_u1: speed_inf.0,
+            force_inf_u2: speed_inf.1,
+        }
+    });
     let radiation_inf = out.rad_sources.map(|v| v.iter().map(|c| c.re).collect());
 
-    // A(0), deep water: the image of sign +1 in z = 0 (∂φ/∂z = 0 there)
+    // A(0), deep water: the image of sign +1 in z = 0 (∂φ/∂z = 0 there); zero speed
     let zero_index = options.omegas.iter().position(|&w| w == 0.0);
     let added_mass_zero = match zero_index {
         Some(w) => Some(added_mass[w]),
         None if options.zero_frequency_limit && depth.is_none() => {
             work.gmres_allowed.fill(true);
-            let ys = assemble_into(geo, Surface::Limit { image_sign: 1.0 }, cache, &mut work.k);
+            let proj = assemble_into_with(
+                geo,
+                Surface::Limit { image_sign: 1.0 },
+                cache,
+                &mut work.k,
+                false,
+            );
             let out = solve_systems(
                 geo,
                 &mut work,
-                ys,
+                proj,
                 0.0,
-                (0.0, None),
                 g,
                 &[],
                 par,
@@ -729,7 +1030,7 @@ fn solve_all(
             )?;
             out.solved.iter().for_each(|&x| stats.add(x));
             Some(std::array::from_fn(|i| {
-                std::array::from_fn(|j| -rho * out.rad_integrals[i][j].re)
+                std::array::from_fn(|j| -rho * out.rad_integrals[j][i].re)
             }))
         }
         None => None,
@@ -738,20 +1039,21 @@ fn solve_all(
 
     let rao = dynamics.map(|d| {
         let mut rao = ComplexArray::zeros(nw, nb);
-        for (iw, &omega) in options.omegas.iter().enumerate() {
-            let mut m = Matrix6::<C64>::zeros();
-            for i in 0..6 {
-                for j in 0..6 {
-                    // equation of dof i: Σ_j (…)_ij X_j; A[j][i] is the force on i due to j
-                    let a = d.mass_matrix[i][j] + added_mass[iw][j][i];
-                    let b = damping[iw][j][i] + d.external_damping[i][j];
-                    m[(i, j)] = C64::new(-omega * omega * a + d.stiffness[i][j], -omega * b);
-                }
-            }
-            let lu = m.lu();
+        for iw in 0..nw {
             for ib in 0..nb {
+                let we = encounter[iw][ib];
+                let (a_e, b_e) = (&added_mass_encounter[iw][ib], &damping_encounter[iw][ib]);
+                let mut m = Matrix6::<C64>::zeros();
+                for i in 0..6 {
+                    for j in 0..6 {
+                        // equation of dof i: Σ_j (…)_ij X_j, A[i][j] the force on i due to j
+                        let a = d.mass_matrix[i][j] + a_e[i][j];
+                        let b = b_e[i][j] + d.external_damping[i][j];
+                        m[(i, j)] = C64::new(-we * we * a + d.stiffness[i][j], -we * b);
+                    }
+                }
                 let f = Vector6::from_fn(|j, _| exc.get(iw, ib, j));
-                if let Some(x) = lu.solve(&f) {
+                if let Some(x) = m.lu().solve(&f) {
                     for j in 0..6 {
                         rao.set(iw, ib, j, x[j]);
                     }
@@ -774,9 +1076,15 @@ fn solve_all(
         omega: options.omegas.clone(),
         wavenumber: wavenumber.clone(),
         heading_deg: options.headings_deg.clone(),
+        speed_m_s: u,
         added_mass,
         damping,
         added_mass_inf,
+        damping_inf,
+        encounter_omega: encounter,
+        added_mass_encounter,
+        damping_encounter,
+        speed_terms,
         excitation: exc,
         froude_krylov: fk,
         diffraction: diff,
@@ -796,6 +1104,8 @@ fn solve_all(
         radiation_inf,
         surface_log: options.surface_log,
         depth,
+        speed_m_s: u,
+        diffraction_wavenumber,
     };
     Ok((results, sources, stats))
 }
@@ -866,20 +1176,40 @@ fn diffraction_bc(p: &Panel, g: f64, omega: f64, (k, depth): (f64, Option<f64>),
 struct SystemOutput {
     solved: Vec<Solved>,
     rad_integrals: [[C64; 6]; 6],
+    /// `∫ ∂ψ_r/∂x n_m dS` `[r][m]` (zero unless the x projections were assembled).
+    rad_x_integrals: [[C64; 6]; 6],
     diff_integrals: Vec<[C64; 6]>,
+    diff_x_integrals: Vec<[C64; 6]>,
     rad_sources: [Vec<C64>; 6],
     diff_sources: Vec<Vec<C64>>,
+}
+
+/// The incident wave of one diffraction problem: absolute frequency (rad/s), wavenumber
+/// and the depth of its vertical profile, direction of propagation (rad), and whether the
+/// problem is solved conjugated (a negative encounter frequency, solved at `|ω_e|`).
+#[derive(Clone, Copy)]
+struct Incident {
+    omega: f64,
+    k: (f64, Option<f64>),
+    beta: f64,
+    conjugate: bool,
+}
+
+impl Incident {
+    fn bc(&self, p: &Panel, g: f64) -> C64 {
+        let v = diffraction_bc(p, g, self.omega, self.k, self.beta);
+        if self.conjugate { v.conj() } else { v }
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
 fn solve_systems(
     geo: &Geometry,
     work: &mut Workspace,
-    ys: Vec<Vec<[C64; 6]>>,
+    proj: Projections,
     omega: f64,
-    k: (f64, Option<f64>),
     g: f64,
-    headings_deg: &[f64],
+    waves: &[Incident],
     par: Par,
     linear_solver: LinearSolver,
 ) -> Result<SystemOutput, SolveError> {
@@ -889,19 +1219,15 @@ fn solve_systems(
     let nfull = if sym { 2 * n } else { n };
     let zero = C64::new(0.0, 0.0);
     let with_diffraction = omega.is_finite() && omega > 0.0;
-    let nb = if with_diffraction {
-        headings_deg.len()
-    } else {
-        0
-    };
+    let nb = if with_diffraction { waves.len() } else { 0 };
     // diffraction condition on the half and on its image
     let bc: Vec<(Vec<C64>, Vec<C64>)> = (0..nb)
         .map(|ib| {
-            let beta = headings_deg[ib].to_radians();
+            let wave = &waves[ib];
             let direct = (0..n)
                 .map(|a| {
                     if a < nh {
-                        diffraction_bc(&geo.panels[a], g, omega, k, beta)
+                        wave.bc(&geo.panels[a], g)
                     } else {
                         zero
                     }
@@ -911,7 +1237,7 @@ fn solve_systems(
                 (0..n)
                     .map(|a| {
                         if a < nh {
-                            diffraction_bc(&geo.mirrors[a], g, omega, k, beta)
+                            wave.bc(&geo.mirrors[a], g)
                         } else {
                             zero
                         }
@@ -925,10 +1251,14 @@ fn solve_systems(
         .collect();
 
     let mut rad_integrals = [[zero; 6]; 6];
-    let mut diff_integrals = vec![[zero; 6]; headings_deg.len()];
+    let mut rad_x_integrals = [[zero; 6]; 6];
+    let mut diff_integrals = vec![[zero; 6]; waves.len()];
+    let mut diff_x_integrals = vec![[zero; 6]; waves.len()];
     let mut rad_sources: [Vec<C64>; 6] = std::array::from_fn(|_| vec![zero; nfull]);
-    let mut diff_sources = vec![vec![zero; nfull]; headings_deg.len()];
+    let mut diff_sources = vec![vec![zero; nfull]; waves.len()];
     let factor = if sym { 2.0 } else { 1.0 };
+    let Projections { y: ys, yx: yxs } = proj;
+    let mut yxs = yxs.into_iter();
 
     let Workspace {
         k: mats,
@@ -937,6 +1267,7 @@ fn solve_systems(
     } = work;
     let mut solved = Vec::new();
     for (si, (k_mat, y)) in mats.iter_mut().zip(ys).enumerate() {
+        let yx = yxs.next();
         let modes: Vec<usize> = if !sym {
             (0..6).collect()
         } else if si == 0 {
@@ -983,14 +1314,20 @@ fn solve_systems(
                 solved.push(Solved::Lu { after_gmres: tried });
             }
         }
+        let project = |w: &[[C64; 6]], c: usize, m: usize| -> C64 {
+            let mut acc = zero;
+            for b in 0..n {
+                acc += w[b][m] * rhs[(b, c)];
+            }
+            acc * factor
+        };
         // forces: I_m = factor Σ_b Y_bm σ_b, for the modes of this parity
         for (c, &r) in modes.iter().enumerate() {
             for &m in &modes {
-                let mut acc = zero;
-                for b in 0..n {
-                    acc += y[b][m] * rhs[(b, c)];
+                rad_integrals[r][m] = project(&y, c, m);
+                if let Some(yx) = &yx {
+                    rad_x_integrals[r][m] = project(yx, c, m);
                 }
-                rad_integrals[r][m] = acc * factor;
             }
             for b in 0..n {
                 rad_sources[r][b] = rhs[(b, c)];
@@ -1002,11 +1339,10 @@ fn solve_systems(
         for ib in 0..nb {
             let c = modes.len() + ib;
             for &m in &modes {
-                let mut acc = zero;
-                for b in 0..n {
-                    acc += y[b][m] * rhs[(b, c)];
+                diff_integrals[ib][m] = project(&y, c, m);
+                if let Some(yx) = &yx {
+                    diff_x_integrals[ib][m] = project(yx, c, m);
                 }
-                diff_integrals[ib][m] = acc * factor;
             }
             for b in 0..n {
                 diff_sources[ib][b] += rhs[(b, c)];
@@ -1019,7 +1355,9 @@ fn solve_systems(
     Ok(SystemOutput {
         solved,
         rad_integrals,
+        rad_x_integrals,
         diff_integrals,
+        diff_x_integrals,
         rad_sources,
         diff_sources,
     })

@@ -7,7 +7,11 @@
 //!   `I, J ≤ 3`, `5` for `I, J ≥ 4`, `4` otherwise; `PER = 2π/ω` (s), and the two limits
 //!   `PER = −1` (infinite period, ω = 0) and `PER = 0` (zero period, ω = ∞) with `Ā` only.
 //!   WAMIT's `A_IJ` is the force in direction `I` due to the motion of mode `J`: it is
-//!   seaload's `added_mass[w][J−1][I−1]` (seaload keeps Capytaine's index order).
+//!   seaload's `added_mass[w][I−1][J−1]` (seaload uses WAMIT's index order).
+//! - Forward speed: a database at speed has radiation coefficients per wave pair (at each
+//!   pair's encounter frequency), which the `.1` layout (one matrix per period) has no
+//!   place for; `seaload hydro --speed … --wamit` is refused, and these writers are for
+//!   zero-speed databases ([`HydroResults::speed_m_s`] = 0).
 //! - `.3`: `PER BETA I Mod Pha Re Im` of `X̄ = X/(ρ g a L^m)`, `m = 2` for forces (`I ≤ 3`),
 //!   `3` for moments; `a` = 1 m the wave amplitude, `BETA` in degrees.
 //! - `.4`: the same columns for the RAOs `ξ̄ = ξ/(a/L^n)`, `n = 0` for translations and
@@ -180,7 +184,7 @@ pub fn write_1(results: &HydroResults, ulen: f64, out: &mut impl Write) -> std::
      -> std::io::Result<()> {
         for wi in 0..6 {
             for wj in 0..6 {
-                // WAMIT (I, J): force I due to mode J = seaload [J][I]
+                // WAMIT (I, J): force I due to mode J = seaload [I][J]
                 let k = k_radiation(wi, wj);
                 let scale = rho * ulen.powi(k);
                 write!(
@@ -189,10 +193,10 @@ pub fn write_1(results: &HydroResults, ulen: f64, out: &mut impl Write) -> std::
                     e14(per),
                     wi + 1,
                     wj + 1,
-                    e14(a[wj][wi] / scale)
+                    e14(a[wi][wj] / scale)
                 )?;
                 if let (Some(b), Some(w)) = (b, omega) {
-                    write!(out, " {}", e14(b[wj][wi] / (scale * w)))?;
+                    write!(out, " {}", e14(b[wi][wj] / (scale * w)))?;
                 }
                 writeln!(out)?;
             }
@@ -401,7 +405,7 @@ pub fn read(prefix: &Path, scale: &WamitScale) -> Result<WamitData, WamitError> 
         );
         let s = scale.rho * scale.ulen.powi(k_radiation(wi, wj));
         if per == 0.0 {
-            added_mass_inf.get_or_insert([[0.0; 6]; 6])[wj][wi] = v[3] * s;
+            added_mass_inf.get_or_insert([[0.0; 6]; 6])[wi][wj] = v[3] * s;
             continue;
         }
         if per < 0.0 && per != -1.0 {
@@ -416,7 +420,7 @@ pub fn read(prefix: &Path, scale: &WamitScale) -> Result<WamitData, WamitError> 
             added_mass.push([[0.0; 6]; 6]);
             damping.push([[0.0; 6]; 6]);
         }
-        added_mass[w][wj][wi] = v[3] * s;
+        added_mass[w][wi][wj] = v[3] * s;
         if per > 0.0 {
             let Some(&b) = v.get(4) else {
                 return Err(WamitError::Parse {
@@ -425,7 +429,7 @@ pub fn read(prefix: &Path, scale: &WamitScale) -> Result<WamitData, WamitError> 
                     message: format!("period {per} s: the damping column is missing"),
                 });
             };
-            damping[w][wj][wi] = b * s * omega_of_period(per);
+            damping[w][wi][wj] = b * s * omega_of_period(per);
         }
     }
     let omega = periods
@@ -625,9 +629,9 @@ mod tests {
         r.heading_deg = vec![180.0];
         let mut a = [[0.0; 6]; 6];
         let mut b = [[0.0; 6]; 6];
-        // force on pitch (j = 4) due to surge (i = 0): WAMIT's (I, J) = (5, 1), k = 4
-        a[0][4] = 8000.0;
-        b[0][4] = 4000.0;
+        // force on pitch (i = 4) due to surge (j = 0): WAMIT's (I, J) = (5, 1), k = 4
+        a[4][0] = 8000.0;
+        b[4][0] = 4000.0;
         r.added_mass = vec![a];
         r.damping = vec![b];
         let mut x = ComplexArray::zeros(1, 1);

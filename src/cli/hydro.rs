@@ -11,7 +11,7 @@ use std::path::Path;
 use nalgebra::Point3;
 
 use super::hull::warning_line;
-use super::{Cli, CliError, DeckArgs, Exit, MassArgs, write_atomically, write_json};
+use super::{Cli, CliError, DeckArgs, Exit, MassArgs, write_atomically};
 use seaload::bem::mesh::BemMesh;
 use seaload::bem::results::HydroResults;
 use seaload::bem::solve::{BodyDynamics, SolveOptions, solve};
@@ -196,6 +196,7 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
         headings_deg: job.headings_deg.clone(),
         threads: cli.threads.unwrap_or(0),
         depth: job.depth,
+        speed_m_s: job.speed_m_s,
         linear_solver: job.linear_solver,
         // the PER = −1 block of the WAMIT .1 file (deep water)
         zero_frequency_limit: job.wamit.is_some(),
@@ -296,7 +297,8 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if args.json {
-        write_json(&mut out, results)?;
+        // the database file's own form: format, version and index order say what it is
+        seaload::bem::database::write(results, &mut out)?;
     } else if !cli.quiet {
         summary(&mut out, &prepared.name, results, &job, elapsed)?;
         if let (Some((t, seconds)), Some(tj)) = (&transferred, &job.transfer) {
@@ -385,6 +387,14 @@ fn summary(
         r.rotation_center[1],
         r.rotation_center[2],
     )?;
+    if r.speed_m_s > 0.0 {
+        writeln!(
+            out,
+            "forward speed {:.3} m/s ({:.2} kn): A and B below at the encounter frequency omega; per heading in the database's added_mass_encounter",
+            r.speed_m_s,
+            r.speed_m_s / seaload::units::KNOT_M_S
+        )?;
+    }
     writeln!(
         out,
         "{:>10} {:>12} {:>12} {:>12} {:>12}",

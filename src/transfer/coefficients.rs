@@ -95,9 +95,10 @@ pub struct RigidCoefficients {
     pub wavenumber: Vec<f64>,
     /// Headings (deg).
     pub heading_deg: Vec<f64>,
-    /// `A[w][i][j]` (kg, kg·m, kg·m²): force on `j` per unit acceleration of `i`.
+    /// `A[w][i][j]` (kg, kg·m, kg·m²): force on `i` per unit acceleration of `j` (the
+    /// database's order, [`crate::bem::results`]).
     pub added_mass: Vec<[[f64; 6]; 6]>,
-    /// `B[w][i][j]` (kg/s, …).
+    /// `B[w][i][j]` (kg/s, …), same order.
     pub damping: Vec<[[f64; 6]; 6]>,
     /// `A(∞)[i][j]`.
     pub added_mass_inf: [[f64; 6]; 6],
@@ -579,15 +580,16 @@ fn run(
     for iw in 0..nw {
         for i in 0..6 {
             for j in 0..6 {
-                added_mass[iw][i][j] = -rho * rigid_rad[iw][i][j].re;
-                damping[iw][i][j] = -r.omega[iw] * rho * rigid_rad[iw][i][j].im;
+                // rigid_rad is [radiating][influenced]; the coefficients [force][motion]
+                added_mass[iw][i][j] = -rho * rigid_rad[iw][j][i].re;
+                damping[iw][i][j] = -r.omega[iw] * rho * rigid_rad[iw][j][i].im;
             }
         }
     }
     let mut added_mass_inf = [[0.0; 6]; 6];
     for i in 0..6 {
         for j in 0..6 {
-            added_mass_inf[i][j] = -rho * rigid_inf[i][j];
+            added_mass_inf[i][j] = -rho * rigid_inf[j][i];
         }
     }
     let mut diffraction = ComplexArray::zeros(nw, nb);

@@ -153,8 +153,11 @@ impl NodalCoefficients {
         let real = |v: [f64; 6]| to_earth(v.map(|x| C64::new(x, 0.0))).map(|z| z.re);
         let nw = self.omega_rad_s.len();
         let nb = self.heading_deg.len();
-        let matrix =
-            |row: &dyn Fn(usize) -> [f64; 6]| -> [[f64; 6]; 6] { std::array::from_fn(row) };
+        // the resultant of mode j's nodal forces is column j: [force][motion]
+        let matrix = |column: &dyn Fn(usize) -> [f64; 6]| -> [[f64; 6]; 6] {
+            let cols: [[f64; 6]; 6] = std::array::from_fn(column);
+            std::array::from_fn(|i| std::array::from_fn(|j| cols[j][i]))
+        };
         let added_mass_inf = matrix(&|i| real(self.resultant_model(|a| self.added_mass_inf[a][i])));
         let added_mass = (0..nw)
             .map(|w| matrix(&|i| real(self.resultant_model(|a| self.added_mass[w][a][i]))))

@@ -50,6 +50,18 @@ pub struct HydroArgs {
     /// with a depth, --omega 0 is not available.
     #[arg(long, value_name = "M")]
     depth: Option<String>,
+    /// Forward speed (m/s) along +x, the encounter-frequency approach: coefficients at
+    /// each (omega, heading) pair's encounter frequency omega - k U cos(beta). Default 0.
+    #[arg(
+        long,
+        value_name = "M/S",
+        conflicts_with = "speed_kn",
+        allow_hyphen_values = true
+    )]
+    speed: Option<f64>,
+    /// Forward speed in knots (1 kn = 1852/3600 m/s), instead of --speed.
+    #[arg(long, value_name = "KN", allow_hyphen_values = true)]
+    speed_kn: Option<f64>,
     /// Rotation centre `x,y,z` (m, earth frame) of the modes, moments and RAOs. Default:
     /// the CG for a model, the origin for a mesh.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
@@ -139,6 +151,8 @@ pub(super) struct Job {
     pub(super) rotation_center: Option<Point3<f64>>,
     /// Water depth (m), `None` for deep water.
     pub(super) depth: Option<f64>,
+    /// Forward speed (m/s), 0 by default.
+    pub(super) speed_m_s: f64,
     pub(super) lid: bool,
     pub(super) symmetry: bool,
     pub(super) linear_solver: LinearSolver,
@@ -273,6 +287,35 @@ pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         }
         _ => None,
     };
+    let speed_m_s = match (args.speed, args.speed_kn) {
+        (Some(u), _) => (u, "--speed", u),
+        (None, Some(kn)) => (kn * seaload::units::KNOT_M_S, "--speed-kn", kn),
+        (None, None) => (0.0, "--speed", 0.0),
+    };
+    let (speed_m_s, speed_flag, speed_given) = speed_m_s;
+    if !(speed_m_s.is_finite() && speed_m_s >= 0.0) {
+        return Err(bad(
+            speed_flag,
+            &speed_given.to_string(),
+            "must be a speed >= 0 (the ship moves along +x)",
+        ));
+    }
+    if speed_m_s > 0.0 {
+        let refuse = |why: &str| Err(bad(speed_flag, &speed_given.to_string(), why));
+        if omegas.contains(&0.0) {
+            return refuse("the ω → 0 limit (--omega 0) is zero-speed only");
+        }
+        if args.wamit.is_some() {
+            return refuse(
+                "WAMIT's .1 layout has one radiation matrix per period and no place for the coefficients at each heading's encounter frequency: leave out --wamit at speed",
+            );
+        }
+        if args.transfer {
+            return refuse(
+                "the pressure transfer to the FEM mesh is zero-speed only in this version (its U ∂φ/∂x term is not in yet): leave out --transfer at speed",
+            );
+        }
+    }
     let rotation_center = args
         .rotation_center
         .as_deref()
@@ -303,7 +346,19 @@ pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         (Some(model), _) => {
             let selection = parse_selection(&args.select)
                 .map_err(|e| CliError::input(format!("error: --select: {e}")))?;
-            let w_max = omegas.iter().copied().fold(0.0, f64::max);
+            // the panels resolve the waves of the Green function: at speed those of the
+            // highest encounter frequency (deep water)
+            let w_max = omegas
+                .iter()
+                .flat_map(|&w| {
+                    headings_deg.iter().map(move |&b| {
+                        let k = w * w / args.water.g;
+                        seaload::bem::solve::encounter_omega(w, k, speed_m_s, b.to_radians())
+                            .abs()
+                            .max(w)
+                    })
+                })
+                .fold(0.0, f64::max);
             let size = match (args.panels, args.omega_max) {
                 (Some(0), _) => return Err(bad("--panels", "0", "must be at least 1")),
                 (Some(n), _) => PanelSize::Panels(n),
@@ -390,6 +445,7 @@ pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         g: args.water.g,
         rotation_center,
         depth,
+        speed_m_s,
         lid,
         symmetry,
         linear_solver,
