@@ -47,6 +47,17 @@ struct Setup {
 }
 
 fn setup(f: Fixture, panels: usize, omegas: Vec<f64>, above_waterline: bool) -> Setup {
+    setup_at_speed(f, panels, omegas, above_waterline, 0.0)
+}
+
+/// [`setup`] with the database solved at forward speed `speed_m_s` (head seas).
+fn setup_at_speed(
+    f: Fixture,
+    panels: usize,
+    omegas: Vec<f64>,
+    above_waterline: bool,
+    speed_m_s: f64,
+) -> Setup {
     let hull = extract_hull(&f.model, &HullOptions::default()).unwrap();
     let masses = mass_model(&f.model).unwrap();
     let mass = masses.properties();
@@ -94,6 +105,7 @@ fn setup(f: Fixture, panels: usize, omegas: Vec<f64>, above_waterline: bool) -> 
         rotation_center: cg,
         omegas,
         headings_deg: vec![180.0],
+        speed_m_s,
         ..SolveOptions::default()
     };
     let dynamics = BodyDynamics {
@@ -265,6 +277,76 @@ fn regular_waves_between_the_frequencies_match_the_rao_solved_there() {
             worst_fd[dof] < 0.01,
             "dof {dof}: interpolated RAO against the RAO solved at the frequency: {:.3e}",
             worst_fd[dof]
+        );
+    }
+}
+
+/// Forward speed (issue 19): regular head waves met by the Wigley at Fn 0.2, linear
+/// mode, radiation with its speed terms (the velocity memory of `B₀ + U(B₁ − B₁(∞))`,
+/// `B∞(U)`, and the U² part as a memory of the displacement): in the frame moving with
+/// the ship the motions settle at the encounter frequency to the RAO of a BEM solve at
+/// speed *at that wave frequency*, heave and pitch within 2 %.
+#[test]
+fn regular_head_waves_at_speed_settle_to_the_rao_at_speed() {
+    let f = wigley(&WigleyParams::default()).unwrap();
+    let u = 0.2 * (9.81f64 * 100.0).sqrt();
+    let s = &setup_at_speed(f, 1000, omegas(0.1, 2.5, 25), false, u);
+    assert!(s.hydro.speed.is_some());
+    // head seas ω 0.45 … 0.85 rad/s (λ/L 3 … 0.85): ω_e 0.58 … 1.31 rad/s, inside the
+    // grid of encounter frequencies and halfway between its points
+    let test_omegas = vec![0.45, 0.55, 0.65, 0.75, 0.85];
+    let direct = solve(
+        &s.bem,
+        &SolveOptions {
+            omegas: test_omegas.clone(),
+            ..s.options.clone()
+        },
+        Some(&s.dynamics),
+        &|_, _| {},
+    )
+    .unwrap();
+    let direct_rao = direct.results.rao.as_ref().unwrap();
+    let mut worst = [0.0f64; 6];
+    for (w, &omega) in test_omegas.iter().enumerate() {
+        let we = direct.results.encounter_omega[w][0];
+        assert!((we - (omega + omega * omega / 9.81 * u)).abs() < 1e-12);
+        let train = regular(2.0, 2.0 * PI / omega, PI, 0.0).unwrap();
+        let field = WaveField::new(train.components, Water::default()).seen_moving_at(u);
+        let p = fixed_horizontal(SimulationParams {
+            dt_s: 0.05,
+            duration_s: 160.0,
+            radiation: RadiationMethod::Convolution { memory_s: 60.0 },
+            froude_krylov: FroudeKrylov::Linear,
+            ..SimulationParams::default()
+        });
+        let ts = simulate(&s.ship, &s.hydro, &field, None, &p, &mut |_| {}).unwrap();
+        let m6 = s.ship.mass_matrix();
+        let interpolated = s.hydro.rao(&m6, omega, omega * omega / 9.81, PI).unwrap();
+        for dof in [2usize, 4] {
+            let reference = direct_rao.get(w, 0, dof);
+            let got = harmonic(&ts, |x| x.motion[dof], we, 60.0);
+            let err = (got - reference).norm() / reference.norm();
+            let err_fd = (interpolated[dof] - reference).norm() / reference.norm();
+            let err_td_fd = (got - interpolated[dof]).norm() / reference.norm();
+            eprintln!(
+                "U {u:.2} ω {omega:.3} ω_e {we:.3} dof {dof}: TD |x| {:.5e} arg {:+.4}, RAO at speed |x| {:.5e} arg {:+.4}; rel {err:.2e}; interpolated RAO {err_fd:.2e}, TD vs interpolated {err_td_fd:.2e}",
+                got.norm(),
+                got.arg(),
+                reference.norm(),
+                reference.arg(),
+            );
+            worst[dof] = worst[dof].max(err);
+        }
+    }
+    eprintln!(
+        "worst at speed: heave {:.3e}, pitch {:.3e}",
+        worst[2], worst[4]
+    );
+    for dof in [2usize, 4] {
+        assert!(
+            worst[dof] < 0.02,
+            "dof {dof}: time domain at speed against the RAO at speed: {:.3e}",
+            worst[dof]
         );
     }
 }

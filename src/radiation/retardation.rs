@@ -240,6 +240,9 @@ pub struct Retardation {
     /// Fitted tail exponent n, `None` when truncated.
     tail_exponent: Option<f64>,
     truncation_bound: f64,
+    /// The kernel is the cosine transform of `b` (a real part, e.g. damping); `false`:
+    /// the sine transform of an imaginary part ([`Retardation::from_imaginary_part`]).
+    cosine: bool,
 }
 
 impl Retardation {
@@ -249,6 +252,21 @@ impl Retardation {
         omega: &[f64],
         b: &[f64],
         b_inf: f64,
+        tail: Tail,
+    ) -> Result<Self, RadiationError> {
+        Self::with_value_at_zero(omega, b, b_inf, 0.0, tail)
+    }
+
+    /// The causal kernel `k(t) = (2/π)∫₀^∞ (f(ω) − f∞) cos ωt dω` of any real part `f`
+    /// of a causal transfer function given at `omega` (as [`Retardation::from_damping`]),
+    /// with `f(0) − f∞ = at_zero` at ω = 0 instead of 0 (damping vanishes at ω = 0; the
+    /// speed terms of a radiation force do not). Used for the forward-speed memories of
+    /// the time domain.
+    pub fn with_value_at_zero(
+        omega: &[f64],
+        b: &[f64],
+        b_inf: f64,
+        at_zero: f64,
         tail: Tail,
     ) -> Result<Self, RadiationError> {
         if omega.len() != b.len() || omega.len() < 2 {
@@ -272,7 +290,7 @@ impl Retardation {
         let mut w = Vec::with_capacity(omega.len() + 200);
         let mut v = Vec::with_capacity(omega.len() + 200);
         w.push(0.0);
-        v.push(0.0);
+        v.push(if at_zero.is_finite() { at_zero } else { 0.0 });
         w.extend_from_slice(omega);
         v.extend(b.iter().map(|x| x - b_inf));
         let last_w = *omega.last().unwrap();
@@ -317,12 +335,26 @@ impl Retardation {
             b: v,
             tail_exponent,
             truncation_bound: bound,
+            cosine: true,
         })
+    }
+
+    /// The causal kernel `k(t) = (2/π)∫₀^∞ Im F(ω) sin ωt dω` of a causal transfer
+    /// function `F(ω) = ∫₀^∞ k(t) e^{iωt} dt` from its imaginary part `im` at `omega`
+    /// (rad/s, > 0, increasing; 0 at ω = 0, where an imaginary part vanishes), cut at
+    /// the last frequency. For the speed terms of the radiation force, whose imaginary
+    /// parts fall as fast as the waves a hull makes while their real parts fall like an
+    /// added mass: the kernel from the fast-falling part, its real part then follows
+    /// (Kramers–Kronig) without the truncation of a slowly falling one.
+    pub fn from_imaginary_part(omega: &[f64], im: &[f64]) -> Result<Self, RadiationError> {
+        let mut r = Self::from_damping(omega, im, 0.0, Tail::Truncate)?;
+        r.cosine = false;
+        Ok(r)
     }
 
     /// K(t) at time `t_s` (s), in units of B per second (e.g. N/m).
     pub fn eval(&self, t_s: f64) -> f64 {
-        2.0 / PI * filon_linear(&self.omega, &self.b, t_s, true)
+        2.0 / PI * filon_linear(&self.omega, &self.b, t_s, self.cosine)
     }
 
     /// K at each of `times_s` (s).

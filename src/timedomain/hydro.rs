@@ -48,6 +48,78 @@ pub struct LinearHydro {
     /// [`crate::hydrostatics::BalanceResult::hydrostatic_stiffness`]; gravity's restoring
     /// moment included (the `ρgV(z_B − z_G)` terms).
     pub hydrostatic_stiffness: Matrix6<f64>,
+    /// Forward speed: the parts of the radiation force the speed adds, each with its own
+    /// memory (`None` at zero speed). `added_mass` and `damping` are then those at the
+    /// speed, at the encounter frequency `omega_rad_s`.
+    pub speed: Option<SpeedRadiation>,
+}
+
+/// The radiation at forward speed U, split as the time domain integrates it (issue 19;
+/// formats/hydro.md §1.1). With `A = A₀ + U A₁ + U² A₂` (and B alike) on the grid of
+/// encounter frequencies and the radiation force per unit displacement
+/// `H(ω) = ω²A + iωB`:
+///
+/// - U⁰: the zero-speed memory, K₀ from B₀ (cosine transform, with its tail).
+/// - U¹ acts on the velocity ν: `−U B₁(∞) ν − U ∫k₁(t−τ) ν(τ) dτ` with
+///   `k̂₁ = (B₁ − B₁(∞)) − iωA₁` the transform of a causal function of the zero-speed
+///   potentials; k₁ from its imaginary part `−ωA₁ = −ρ Im(C·I − X)`, which falls as fast as
+///   the waves the hull makes, where `B₁ − B₁(∞)` falls only like an added mass and would
+///   be cut at the last frequency.
+/// - U² acts on the displacement ξ: `Z(ω) = U² (ω² A₂ + iω B₂)` (its added mass grows as
+///   1/ω² at low frequency: no velocity kernel has it), force `Z∞ ξ + ∫z(t−τ) ξ(τ) dτ`
+///   with `Z∞ = U² lim ω²A₂` and z from the imaginary part `U² ω B₂`.
+///
+/// In regular waves the motions then settle to the RAO of the coefficients at speed
+/// (tests/timedomain_bem.rs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedRadiation {
+    /// U (m/s).
+    pub speed_m_s: f64,
+    /// A₀(ω) per frequency: the zero-speed added mass (for the damping tails).
+    pub added_mass_u0: Vec<Matrix6<f64>>,
+    /// B₀(ω) per frequency: the zero-speed damping, the U⁰ memory.
+    pub damping_u0: Vec<Matrix6<f64>>,
+    /// `−U ω A₁(ω)` per frequency: the imaginary part of the U¹ velocity memory's
+    /// transform (kg/s, …).
+    pub velocity_memory_im: Vec<Matrix6<f64>>,
+    /// `B∞(U) = U B₁(∞)`: the damping that stays at infinite frequency.
+    pub damping_inf: Matrix6<f64>,
+    /// `U² ω B₂(ω)` per frequency: the imaginary part of the displacement memory's
+    /// transform (N/m, N, N·m/rad).
+    pub displacement_memory_im: Vec<Matrix6<f64>>,
+    /// `Z∞ = U² lim ω²A₂`: the radiation force per unit displacement at infinite frequency.
+    pub displacement_inf: Matrix6<f64>,
+}
+
+impl SpeedRadiation {
+    /// The split of a database at speed (`results.speed_terms`); `None` at zero speed.
+    pub fn from_results(results: &crate::bem::results::HydroResults) -> Option<Self> {
+        let st = results
+            .speed_terms
+            .as_ref()
+            .filter(|_| results.speed_m_s > 0.0)?;
+        let u = results.speed_m_s;
+        let m6 = |m: &[[f64; 6]; 6]| Matrix6::from_fn(|i, j| m[i][j]);
+        Some(SpeedRadiation {
+            speed_m_s: u,
+            added_mass_u0: st.added_mass_u0.iter().map(m6).collect(),
+            damping_u0: st.damping_u0.iter().map(m6).collect(),
+            velocity_memory_im: st
+                .added_mass_u1
+                .iter()
+                .zip(&results.omega)
+                .map(|(a1, w)| m6(a1) * (-u * w))
+                .collect(),
+            damping_inf: m6(&st.damping_inf_u1) * u,
+            displacement_memory_im: st
+                .damping_u2
+                .iter()
+                .zip(&results.omega)
+                .map(|(b2, w)| m6(b2) * (u * u * w))
+                .collect(),
+            displacement_inf: m6(&st.force_inf_u2) * (u * u),
+        })
+    }
 }
 
 impl LinearHydro {
@@ -62,10 +134,24 @@ impl LinearHydro {
         results: &crate::bem::results::HydroResults,
         stiffness: &Matrix6<f64>,
     ) -> Result<Self, TimeDomainError> {
-        Self::from_rigid(
+        let mut hydro = Self::from_rigid(
             &crate::transfer::RigidCoefficients::from_results(results),
             stiffness,
-        )
+        )?;
+        hydro.speed = SpeedRadiation::from_results(results);
+        hydro.validate()?;
+        Ok(hydro)
+    }
+
+    /// The forward speed U (m/s), 0 without [`LinearHydro::speed`].
+    pub fn speed_m_s(&self) -> f64 {
+        self.speed.as_ref().map_or(0.0, |s| s.speed_m_s)
+    }
+
+    /// The encounter frequency (rad/s, signed) of a wave of frequency `omega`,
+    /// wavenumber `wavenumber` and heading `heading` (rad) at this hydro's speed.
+    pub fn encounter_omega(&self, omega: f64, wavenumber: f64, heading: f64) -> f64 {
+        crate::bem::solve::encounter_omega(omega, wavenumber, self.speed_m_s(), heading)
     }
 
     /// The coefficients of one integration surface, e.g. those of the FEM mesh
@@ -103,6 +189,7 @@ impl LinearHydro {
             wavenumber_rad_m: c.wavenumber.clone(),
             phase_reference_earth_m: [c.rotation_center[0], c.rotation_center[1]],
             hydrostatic_stiffness: *stiffness,
+            speed: None,
         };
         hydro.validate()?;
         Ok(hydro)
@@ -113,9 +200,14 @@ impl LinearHydro {
     /// diagonal coupling so that Ogilvie's added mass matches `added_mass`
     /// ([`crate::radiation::matched_tail_exponent`]); 2 for a mode without damping.
     pub fn tail_exponents(&self) -> [f64; 6] {
+        // at speed, the zero-speed parts: the speed terms have no such tail
+        let (am, bm) = match &self.speed {
+            Some(s) => (&s.added_mass_u0, &s.damping_u0),
+            None => (&self.added_mass, &self.damping),
+        };
         std::array::from_fn(|i| {
-            let b: Vec<f64> = self.damping.iter().map(|m| m[(i, i)]).collect();
-            let a: Vec<f64> = self.added_mass.iter().map(|m| m[(i, i)]).collect();
+            let b: Vec<f64> = bm.iter().map(|m| m[(i, i)]).collect();
+            let a: Vec<f64> = am.iter().map(|m| m[(i, i)]).collect();
             if b.iter().all(|&x| x == 0.0) {
                 2.0
             } else {
@@ -160,6 +252,22 @@ impl LinearHydro {
         }
         if self.phase_reference_earth_m.iter().any(|x| !x.is_finite()) {
             return Err(bad("a finite phase reference point"));
+        }
+        if let Some(s) = &self.speed {
+            if !(s.speed_m_s.is_finite() && s.speed_m_s > 0.0) {
+                return Err(bad("a positive forward speed"));
+            }
+            if [
+                &s.added_mass_u0,
+                &s.damping_u0,
+                &s.velocity_memory_im,
+                &s.displacement_memory_im,
+            ]
+            .iter()
+            .any(|v| v.len() != nw)
+            {
+                return Err(bad("one speed-term matrix per frequency"));
+            }
         }
         Ok(())
     }
@@ -210,7 +318,9 @@ impl LinearHydro {
     /// rad/m) to the wave of frequency `omega` (rad/s), wavenumber `wavenumber` (rad/m,
     /// `ω²/g` in deep water) and heading `heading` (rad) for the rigid-body mass matrix
     /// `mass` about the CG: `[−ω²(M + A(ω)) − iωB(ω) + C] ξ = X_FK + X_diff`, with the
-    /// coefficients interpolated as above. `None` when the matrix is singular.
+    /// coefficients interpolated as above. At speed ω is the encounter frequency `ω_e` in
+    /// the matrix (the coefficients at `|ω_e|`) and the excitation that of the absolute ω:
+    /// `Re(ξ e^{−iω_e t})` on the moving ship. `None` when the matrix is singular.
     pub fn rao(
         &self,
         mass: &Matrix6<f64>,
@@ -218,11 +328,12 @@ impl LinearHydro {
         wavenumber: f64,
         heading: f64,
     ) -> Option<[C64; 6]> {
-        let (a, b) = self.coefficients_at(omega);
+        let we = self.encounter_omega(omega, wavenumber, heading);
+        let (a, b) = self.coefficients_at(we.abs());
         let xd = self.excitation_at(&self.diffraction, omega, wavenumber, heading);
         let xf = self.excitation_at(&self.froude_krylov, omega, wavenumber, heading);
-        let h = (mass + a).map(|v| C64::new(-omega * omega * v, 0.0))
-            + b.map(|v| C64::new(0.0, -omega * v))
+        let h = (mass + a).map(|v| C64::new(-we * we * v, 0.0))
+            + b.map(|v| C64::new(0.0, -we * v))
             + self.hydrostatic_stiffness.map(|v| C64::new(v, 0.0));
         let x = Vector6::from_fn(|d, _| xd[d] + xf[d]);
         let s = h.lu().solve(&x)?;

@@ -53,6 +53,14 @@
 //!   phase of each wave component at the ship's position (the coefficients' phase is
 //!   referred to the earth origin); the same for the linear Froude–Krylov force.
 //! - **Radiation** (output): `−A∞ ν̇ − μ`.
+//! - **Forward speed** (a database at speed U, [`hydro::SpeedRadiation`]): the frame
+//!   moves with the ship's mean position along +x; the waves are seen from it
+//!   ([`crate::waves::WaveField::seen_moving_at`]: each component's phase turns at its
+//!   encounter frequency, amplitude, wavenumber and direction stay the earth's), so the
+//!   nonlinear Froude–Krylov and hydrostatic pressures and the excitation phases are
+//!   taken at the moving ship; μ gains the speed terms: `U B₁(∞) ν`, the U¹ memory of
+//!   ν and the U² memory of the displacement ξ = (p, Θ) with its limit `Z∞ ξ`, each
+//!   kernel from the imaginary part of its transform.
 //! - **Viscous roll damping** (optional): `−b₁ p − b₂ |p| p` about the body x axis.
 //! - **Surge, sway, yaw** ([`Constraint`]): free, a soft spring to the mean position, or
 //!   prescribed from their frequency-domain response by a Lagrange multiplier (the

@@ -278,6 +278,9 @@ pub struct Progress {
 
 struct Radiation {
     conv: Option<RadiationConvolution>,
+    /// At forward speed: the memory of the displacement (the U² part) and the
+    /// instantaneous speed terms `B∞(U)` (on ν) and `Z∞` (on ξ).
+    speed: Option<SpeedMemory>,
     /// (force mode i, motion mode j, model, first state)
     ss: Vec<(usize, usize, StateSpace, usize)>,
     ss_states: usize,
@@ -292,6 +295,19 @@ struct Excitation {
     diff: Vec<[C64; 6]>,
     fk: Vec<[C64; 6]>,
     rao: Vec<[C64; 6]>,
+}
+
+/// The speed terms of the radiation force in the time domain
+/// ([`crate::timedomain::hydro::SpeedRadiation`]).
+struct SpeedMemory {
+    damping_inf: Matrix6<f64>,
+    displacement_inf: Matrix6<f64>,
+    displacement: RadiationConvolution,
+}
+
+/// The displacement the speed terms act on: the CG's `(p, Θ)` (m, rad).
+fn displacement_of(y: &[f64]) -> [f64; 6] {
+    [y[0], y[1], y[2], y[3], y[4], y[5]]
 }
 
 impl Excitation {
@@ -384,6 +400,19 @@ impl Rhs<'_> {
         let mut mu = [0.0; 6];
         if let Some(c) = &self.rad.conv {
             c.force(stage, &nu, &mut mu);
+        }
+        if let Some(sp) = &self.rad.speed {
+            // −μ gains −B∞(U) ν + Z∞ ξ + ∫z ξ
+            let xi = displacement_of(y);
+            let mut mx = [0.0; 6];
+            sp.displacement.force(stage, &xi, &mut mx);
+            for i in 0..6 {
+                let mut acc = -mx[i];
+                for j in 0..6 {
+                    acc += sp.damping_inf[(i, j)] * nu[j] - sp.displacement_inf[(i, j)] * xi[j];
+                }
+                mu[i] += acc;
+            }
         }
         for (i, j, s, o) in &self.rad.ss {
             let z = &y[NS + o..NS + o + s.order()];
@@ -738,6 +767,18 @@ pub fn simulate(
             available_bytes: available,
         });
     }
+    let u = hydro.speed_m_s();
+    if field.frame_speed_m_s() != u {
+        return Err(TimeDomainError::BadParameter {
+            what: "wave field's frame speed (m/s): the waves must be seen from the ship's mean position moving at the database's speed (WaveField::seen_moving_at)",
+            value: field.frame_speed_m_s(),
+        });
+    }
+    if u > 0.0 && matches!(params.radiation, RadiationMethod::StateSpace(_)) {
+        return Err(TimeDomainError::BadHydro {
+            what: "the state-space radiation models are zero-speed only: use the convolution at forward speed",
+        });
+    }
     let water = field.water();
     let g = water.g_m_s2;
     let rho_g = water.rho_kg_m3 * g;
@@ -770,7 +811,8 @@ pub fn simulate(
     for (j, c) in field.components().iter().enumerate() {
         let k = field.wavenumbers()[j];
         exc.c.push(Complex::from_polar(c.amplitude_m, c.phase_rad));
-        exc.omega.push(c.omega);
+        // the phase turns at the encounter frequency in the ship's moving frame
+        exc.omega.push(field.phase_omegas()[j]);
         exc.kx.push(k * c.heading_rad.cos());
         exc.ky.push(k * c.heading_rad.sin());
         let at = |t: &[Vec<[C64; 6]>]| hydro.excitation_at(t, c.omega, k, c.heading_rad);
@@ -853,10 +895,17 @@ pub fn simulate(
     // radiation
     let mut rad = Radiation {
         conv: None,
+        speed: None,
         ss: Vec::new(),
         ss_states: 0,
     };
-    let zero = |i: usize, j: usize| hydro.damping.iter().all(|b| b[(i, j)] == 0.0);
+    // the damping of the velocity memory: at speed the zero-speed B₀ (the U¹ part's
+    // memory is added below from its imaginary part)
+    let memory_damping = hydro
+        .speed
+        .as_ref()
+        .map_or(&hydro.damping, |s| &s.damping_u0);
+    let zero = |i: usize, j: usize| memory_damping.iter().all(|b| b[(i, j)] == 0.0);
     let mut tail_exponents = None;
     let mut convolution_couplings = Vec::new();
     // the couplings whose memory is a convolution, and its length
@@ -908,7 +957,7 @@ pub fn simulate(
         tail_exponents = Some(tails);
         let mut kernels: Vec<Option<Retardation>> = vec![None; 36];
         for &(i, j) in &convolved {
-            let b: Vec<f64> = hydro.damping.iter().map(|m| m[(i, j)]).collect();
+            let b: Vec<f64> = memory_damping.iter().map(|m| m[(i, j)]).collect();
             kernels[i * 6 + j] = Some(Retardation::from_damping(
                 &hydro.omega_rad_s,
                 &b,
@@ -916,13 +965,54 @@ pub fn simulate(
                 Tail::fixed(tails[i]),
             )?);
         }
+        let mut speed_kernels: Vec<Option<Retardation>> = vec![None; 36];
+        if let Some(sp) = &hydro.speed {
+            for (k, kernel) in speed_kernels.iter_mut().enumerate() {
+                let v: Vec<f64> = sp
+                    .velocity_memory_im
+                    .iter()
+                    .map(|m| m[(k / 6, k % 6)])
+                    .collect();
+                if v.iter().any(|&x| x != 0.0) {
+                    *kernel = Some(Retardation::from_imaginary_part(&hydro.omega_rad_s, &v)?);
+                }
+            }
+        }
+        let eval = |list: &[Option<Retardation>], k: usize, t: f64| {
+            list[k].as_ref().map_or(0.0, |r| r.eval(t))
+        };
         rad.conv = Some(RadiationConvolution::new(
             6,
             dt,
             memory_s,
             &nu_of(&y),
-            |i, j, t| kernels[i * 6 + j].as_ref().map_or(0.0, |k| k.eval(t)),
+            |i, j, t| eval(&kernels, i * 6 + j, t) + eval(&speed_kernels, i * 6 + j, t),
         )?);
+    }
+    if let Some(sp) = &hydro.speed {
+        // the U² part's memory of the displacement, from its imaginary part
+        let mut kernels: Vec<Option<Retardation>> = vec![None; 36];
+        for (k, kernel) in kernels.iter_mut().enumerate() {
+            let v: Vec<f64> = sp
+                .displacement_memory_im
+                .iter()
+                .map(|m| m[(k / 6, k % 6)])
+                .collect();
+            if v.iter().any(|&x| x != 0.0) {
+                *kernel = Some(Retardation::from_imaginary_part(&hydro.omega_rad_s, &v)?);
+            }
+        }
+        rad.speed = Some(SpeedMemory {
+            damping_inf: sp.damping_inf,
+            displacement_inf: sp.displacement_inf,
+            displacement: RadiationConvolution::new(
+                6,
+                dt,
+                memory_s,
+                &displacement_of(&y),
+                |i, j, t| kernels[i * 6 + j].as_ref().map_or(0.0, |k| k.eval(t)),
+            )?,
+        });
     }
     y.resize(NS + rad.ss_states, 0.0);
 
@@ -978,6 +1068,9 @@ pub fn simulate(
         }
         if let Some(c) = &mut rhs.rad.conv {
             c.push(&nu_of(&y));
+        }
+        if let Some(sp) = &mut rhs.rad.speed {
+            sp.displacement.push(&displacement_of(&y));
         }
         if (step + 1) % every == 0 {
             progress(&Progress {

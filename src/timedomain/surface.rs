@@ -473,14 +473,14 @@ impl PressureIntegrator {
         if let Some(i) = self.cache.iter().position(|s| s.t_s == t_s) {
             return i;
         }
-        let comps = self.field.components();
         let k = self.field.wavenumbers();
+        let phase_omega = self.field.phase_omegas();
         let nc = k.len();
         let r = self.field.ramp_factor(t_s);
         let phasor: Vec<Complex<f64>> = (0..nc)
             .map(|j| {
                 let e = k[j] * z_ref;
-                Complex::from_polar(r * e.exp(), k[j] * xi_ref - comps[j].omega * t_s)
+                Complex::from_polar(r * e.exp(), k[j] * xi_ref - phase_omega[j] * t_s)
             })
             .collect();
         let n1 = order + 1;

@@ -71,6 +71,11 @@ pub struct WaveField {
     /// (k cos β, k sin β) (rad/m)
     kx: Vec<f64>,
     ky: Vec<f64>,
+    /// The frequency of each component's phase in time (rad/s): ω_j in the earth frame,
+    /// the encounter frequency `ω_j − k_j U cos β_j` in a frame moving at U along +x.
+    phase_omega: Vec<f64>,
+    /// The speed (m/s) along +x of the frame the field is seen from; 0 for the earth.
+    frame_speed: f64,
     water: Water,
     ramp: Option<Ramp>,
 }
@@ -92,14 +97,44 @@ impl WaveField {
             .zip(&k)
             .map(|(c, k)| k * c.heading_rad.sin())
             .collect();
+        let phase_omega = components.iter().map(|c| c.omega).collect();
         Self {
             components,
             k,
             kx,
             ky,
+            phase_omega,
+            frame_speed: 0.0,
             water,
             ramp: None,
         }
+    }
+
+    /// The same waves seen from a frame moving at `speed_m_s` along +x whose origin is
+    /// the earth's at t = 0 (the ship's mean position at forward speed): a point `x` of
+    /// that frame is the earth point `x + U t`, so each component's phase turns at its
+    /// encounter frequency `ω_j − k_j U cos β_j` while its amplitude, wavenumber and
+    /// direction stay those of the earth (the Doppler shift, and nothing else).
+    pub fn seen_moving_at(mut self, speed_m_s: f64) -> Self {
+        self.frame_speed = speed_m_s;
+        self.phase_omega = self
+            .components
+            .iter()
+            .zip(&self.kx)
+            .map(|(c, kx)| c.omega - kx * speed_m_s)
+            .collect();
+        self
+    }
+
+    /// The speed (m/s) of the frame the field is seen from ([`WaveField::seen_moving_at`]).
+    pub fn frame_speed_m_s(&self) -> f64 {
+        self.frame_speed
+    }
+
+    /// The frequency (rad/s) at which each component's phase turns in this frame: ω_j,
+    /// or the encounter frequency in a moving frame.
+    pub fn phase_omegas(&self) -> &[f64] {
+        &self.phase_omega
     }
 
     /// The same field started with `ramp`.
@@ -130,7 +165,7 @@ impl WaveField {
 
     fn phase(&self, j: usize, x: f64, y: f64, t: f64) -> f64 {
         let c = &self.components[j];
-        self.kx[j] * x + self.ky[j] * y - c.omega * t + c.phase_rad
+        self.kx[j] * x + self.ky[j] * y - self.phase_omega[j] * t + c.phase_rad
     }
 
     /// Σ a_j e^{k_j min(z,0)} cos θ_j · r(t) (m): the pressure head of the linear wave.
@@ -275,10 +310,10 @@ impl WaveStepper {
             }
         }
         let (r_re, r_im) = field
-            .components
+            .phase_omega
             .iter()
-            .map(|c| {
-                let (s, co) = (-c.omega * dt_s).sin_cos();
+            .map(|w| {
+                let (s, co) = (-w * dt_s).sin_cos();
                 (co, s)
             })
             .unzip();
@@ -325,9 +360,9 @@ impl WaveStepper {
     fn resync(&mut self) {
         let t = self.time_s();
         for j in 0..self.n_comp {
-            let c = &self.field.components[j];
-            let ph =
-                -c.omega * t + self.field.kx[j] * self.shift.0 + self.field.ky[j] * self.shift.1;
+            let ph = -self.field.phase_omega[j] * t
+                + self.field.kx[j] * self.shift.0
+                + self.field.ky[j] * self.shift.1;
             let (s, co) = ph.sin_cos();
             self.t_re[j] = co;
             self.t_im[j] = s;

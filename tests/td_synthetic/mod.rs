@@ -158,6 +158,7 @@ impl Box6 {
             wavenumber_rad_m: grid().iter().map(|w| w * w / self.g).collect(),
             phase_reference_earth_m: [cg_earth.x, cg_earth.y],
             hydrostatic_stiffness: *c,
+            speed: None,
         }
     }
 
