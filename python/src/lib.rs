@@ -198,6 +198,18 @@ fn mat6(py: Python<'_>, m: &[[f64; 6]; 6]) -> PyResult<Py<PyAny>> {
     arr2(py, 6, 6, m.iter().flatten().copied().collect())
 }
 
+/// `[w][b]` 6×6 matrices as an array `[nw, nb, 6, 6]`.
+fn mat6_table(py: Python<'_>, m: &[Vec<[[f64; 6]; 6]>]) -> PyResult<Py<PyAny>> {
+    let nb = m.first().map_or(0, |r| r.len());
+    if m.iter().any(|r| r.len() != nb) {
+        return Err(PyValueError::new_err("ragged matrix table"));
+    }
+    let data: Vec<f64> = m.iter().flatten().flatten().flatten().copied().collect();
+    let a = numpy::ndarray::Array4::from_shape_vec((m.len(), nb, 6, 6), data)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(a.into_pyarray(py).into_any().unbind())
+}
+
 /// `[w][b][6]` complex amplitudes as a complex array of that shape.
 fn complex3(py: Python<'_>, c: &ComplexArray) -> PyResult<Py<PyAny>> {
     let nw = c.re.len();
@@ -1283,6 +1295,42 @@ impl PyHydro {
     #[getter]
     fn added_mass_inf(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         mat6(py, &self.results.added_mass_inf)
+    }
+
+    /// Forward speed U (m/s) of the ship along +x (0 for a zero-speed database). At
+    /// speed `added_mass` and `damping` are at the encounter frequency `omega`.
+    #[getter]
+    fn speed_m_s(&self) -> f64 {
+        self.results.speed_m_s
+    }
+
+    /// Encounter frequency of each pair, `omega - k U cos(beta)` (rad/s, signed; array
+    /// `[nw, nb]`); `omega` repeated at zero speed.
+    #[getter]
+    fn encounter_omega(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let r = &self.results;
+        let nb = r.heading_deg.len();
+        let data: Vec<f64> = r.encounter_omega.iter().flatten().copied().collect();
+        arr2(py, r.encounter_omega.len(), nb, data)
+    }
+
+    /// Added mass at each pair's encounter frequency (array `[nw, nb, 6, 6]`).
+    #[getter]
+    fn added_mass_encounter(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        mat6_table(py, &self.results.added_mass_encounter)
+    }
+
+    /// Damping at each pair's encounter frequency (array `[nw, nb, 6, 6]`).
+    #[getter]
+    fn damping_encounter(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        mat6_table(py, &self.results.damping_encounter)
+    }
+
+    /// The damping that stays at infinite frequency at speed, `B(inf)` (array `[6, 6]`;
+    /// zeros at zero speed).
+    #[getter]
+    fn damping_inf(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        mat6(py, &self.results.damping_inf)
     }
 
     /// Total excitation, Froude–Krylov plus diffraction, per unit wave amplitude

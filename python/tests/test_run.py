@@ -51,6 +51,14 @@ def test_hydro_database_matches_hydro_json(barge_run, tmp_path):
     h = barge_run.hydro
     data = json.loads(barge_run.file("hydro.json"))
     assert h.index_order == data["index_order"] == "force,motion"
+    # zero speed: every pair meets the hull at its own frequency
+    assert h.speed_m_s == data["speed_m_s"] == 0.0
+    np.testing.assert_array_equal(h.encounter_omega, np.array(data["encounter_omega"]))
+    assert h.encounter_omega.shape == (len(data["omega"]), len(data["heading_deg"]))
+    np.testing.assert_array_equal(h.encounter_omega[:, 0], h.omega)
+    assert h.added_mass_encounter.shape == (len(data["omega"]), len(data["heading_deg"]), 6, 6)
+    np.testing.assert_array_equal(h.added_mass_encounter[:, 0], h.added_mass)
+    np.testing.assert_array_equal(h.damping_inf, np.zeros((6, 6)))
     np.testing.assert_array_equal(h.omega, data["omega"])
     np.testing.assert_array_equal(h.heading_deg, data["heading_deg"])
     assert h.added_mass.shape == (len(data["omega"]), 6, 6)
