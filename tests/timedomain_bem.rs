@@ -351,6 +351,51 @@ fn regular_head_waves_at_speed_settle_to_the_rao_at_speed() {
     }
 }
 
+/// Forward speed, nonlinear mode: the Froude–Krylov and hydrostatic pressures on the
+/// FEM outer shell, taken from the waves seen from the moving ship (their phases turn at
+/// the encounter frequency, also in the Taylor grid of the heads), give in a low head
+/// wave the motions of the linear mode (the database's Froude–Krylov force), heave and
+/// pitch within 3 % at the encounter frequency, as at zero speed (FEM shell against hydro
+/// mesh). Had the pressures turned at the wave's own frequency, the nonlinear motions
+/// would not be at ω_e at all.
+#[test]
+fn nonlinear_mode_at_speed_meets_the_waves_at_the_encounter_frequency() {
+    let f = wigley(&WigleyParams::default()).unwrap();
+    let u = 0.2 * (9.81f64 * 100.0).sqrt();
+    let s = &setup_at_speed(f, 1000, omegas(0.1, 2.5, 25), false, u);
+    let surface = IntegrationSurface::from_hull(&s.hull, &s.balanced.position, &s.mass.cg_model);
+    let omega = 0.65;
+    let we = omega + omega * omega / 9.81 * u;
+    let train = regular(0.2, 2.0 * PI / omega, PI, 0.0).unwrap();
+    let field = WaveField::new(train.components, Water::default())
+        .with_ramp(seaload::waves::Ramp { duration_s: 20.0 })
+        .seen_moving_at(u);
+    let mut amplitudes = Vec::new();
+    for fk in [FroudeKrylov::Linear, FroudeKrylov::Nonlinear] {
+        let p = fixed_horizontal(SimulationParams {
+            dt_s: 0.05,
+            duration_s: 140.0,
+            froude_krylov: fk,
+            radiation: RadiationMethod::Convolution { memory_s: 60.0 },
+            ..SimulationParams::default()
+        });
+        let ts = simulate(&s.ship, &s.hydro, &field, Some(&surface), &p, &mut |_| {}).unwrap();
+        let heave = harmonic(&ts, |x| x.motion[2], we, 60.0);
+        let pitch = harmonic(&ts, |x| x.motion[4], we, 60.0);
+        eprintln!(
+            "{fk:?} at U {u:.2}: heave {:.4e} m, pitch {:.4e} rad at omega_e {we:.3}",
+            heave.norm(),
+            pitch.norm()
+        );
+        amplitudes.push((heave, pitch));
+    }
+    let (l, n) = (amplitudes[0], amplitudes[1]);
+    let eh = (n.0 - l.0).norm() / l.0.norm();
+    let ep = (n.1 - l.1).norm() / l.1.norm();
+    eprintln!("nonlinear against linear at speed: heave {eh:.2e}, pitch {ep:.2e}");
+    assert!(eh < 0.03 && ep < 0.03, "heave {eh}, pitch {ep}");
+}
+
 /// The RAO with the excitation interpolated as seaload did before issue 24 item 17:
 /// real and imaginary parts linear in ω, the phase at the earth origin (one heading).
 fn rao_interpolated_as_before(h: &LinearHydro, m6: &Matrix6<f64>, omega: f64) -> [Complex<f64>; 6] {

@@ -37,6 +37,18 @@ struct Case {
 }
 
 fn setup(fx: &Fixture, quad_order: usize, panels: usize, omegas: &[f64], headings: &[f64]) -> Case {
+    setup_at_speed(fx, quad_order, panels, omegas, headings, 0.0)
+}
+
+/// [`setup`] with the BEM solved at forward speed `speed_m_s` (m/s).
+fn setup_at_speed(
+    fx: &Fixture,
+    quad_order: usize,
+    panels: usize,
+    omegas: &[f64],
+    headings: &[f64],
+    speed_m_s: f64,
+) -> Case {
     let hull = extract_hull(
         &fx.model,
         &HullOptions {
@@ -79,6 +91,7 @@ fn setup(fx: &Fixture, quad_order: usize, panels: usize, omegas: &[f64], heading
             omegas: omegas.to_vec(),
             headings_deg: headings.to_vec(),
             threads: 2,
+            speed_m_s,
             ..SolveOptions::default()
         },
         None,
@@ -424,6 +437,69 @@ fn assert_nodal_sums(c: &Case, t: &Transfer) {
 /// moment about a CG above the waterline is a difference of large side and bottom
 /// contributions; 5.6 % measured for the roll diffraction moment in 135° seas). Nodal
 /// sums to 1e-10.
+/// Forward speed (issue 19): the nodal coefficients keep the pressure's `U ∂φ/∂x` (the
+/// x-derivative of the potentials at the Gauss points moved into the fluid), with every
+/// pair's diffraction at its own encounter frequency. Their sums are the FEM-integrated
+/// coefficients to 1e-10, and those equal the hydro mesh's at speed (A, B at the grid's
+/// encounter frequencies, excitation at 180° and 135°) as closely as at zero speed on the
+/// same 2400 panels.
+#[test]
+fn barge_struct_matches_hydro_at_speed() {
+    let families = ["A", "B", "Ainf", "Fdiff", "Ffk", "Fexc"];
+    let fine = setup_at_speed(&barge(), 2, 2400, &[0.5, 0.9], &[180.0, 135.0], 4.85);
+    assert!(fine.solution.results.speed_m_s > 0.0);
+    let t = run_transfer(&fine);
+    assert_nodal_sums(&fine, &t);
+    let rows = t.comparison();
+    print_rows("barge at 4.85 m/s, 2400 panels", &rows);
+    for family in families {
+        for roll in [false, true] {
+            let keep: Vec<ComparisonRow> = rows
+                .iter()
+                .filter(|r| r.name.starts_with(family) && (r.name.contains('4') == roll))
+                .filter(|r| r.name[family.len()..].starts_with(|c: char| c.is_ascii_digit()))
+                .cloned()
+                .collect();
+            let w = worst(&keep, family);
+            eprintln!("{family:5} (roll {roll}): worst {w:.2e} at speed");
+            let tolerance = match (family, roll) {
+                (_, true) => 0.06,
+                ("Ainf", _) => 0.03,
+                _ => 0.02,
+            };
+            assert!(w < tolerance, "{family} (roll {roll}) at speed: {w}");
+        }
+    }
+    // the heave–pitch couplings, where the speed terms are (A35 ≠ A53 at speed)
+    let (st, hy) = (&t.struct_coefficients, &t.hydro_coefficients);
+    for w in 0..hy.omega.len() {
+        for (name, s_m, h_m) in [
+            ("A", &st.added_mass[w], &hy.added_mass[w]),
+            ("B", &st.damping[w], &hy.damping[w]),
+        ] {
+            let scale = (h_m[2][2] * h_m[4][4]).abs().sqrt();
+            let asym = (h_m[2][4] - h_m[4][2]).abs() / scale;
+            for (i, j) in [(2, 4), (4, 2)] {
+                // of the coupling itself, or of the diagonal terms' scale where it is smaller
+                let e = (s_m[i][j] - h_m[i][j]).abs() / h_m[i][j].abs().max(scale);
+                eprintln!(
+                    "ω {}: {name}{}{} struct {:.4e} hydro {:.4e}: {e:.2e}; hydro's asymmetry {asym:.2e} of √({name}33 {name}55)",
+                    hy.omega[w],
+                    i + 1,
+                    j + 1,
+                    s_m[i][j],
+                    h_m[i][j]
+                );
+                assert!(e < 0.02, "{name}{}{} at speed: {e}", i + 1, j + 1);
+            }
+            assert!(
+                asym > 0.05,
+                "{name}35 and {name}53 should differ at speed: {asym}"
+            );
+        }
+    }
+}
+
 #[test]
 fn barge_struct_matches_hydro_and_nodal_sums() {
     let families = ["A", "B", "Ainf", "Fdiff", "Ffk", "Fexc"];

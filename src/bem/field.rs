@@ -153,6 +153,13 @@ pub struct PointPotentials {
     pub diffraction: Vec<Vec<C64>>,
     /// Radiation potential at ω = ∞ per unit velocity `[mode]` (real, m²/s per m/s).
     pub radiation_inf: [f64; 6],
+    /// At forward speed ([`SourceStrengths::speed_m_s`] > 0; empty otherwise): `∂/∂x` of
+    /// the radiation potentials `[w][mode]` (m/s per m/s), for the pressure's `U ∂φ/∂x`.
+    pub radiation_dx: Vec<[C64; 6]>,
+    /// At forward speed: `∂/∂x` of the diffraction potentials `[w][heading]` (1/s per m).
+    pub diffraction_dx: Vec<Vec<C64>>,
+    /// At forward speed: `∂/∂x` of the ω = ∞ radiation potentials `[mode]`.
+    pub radiation_inf_dx: [f64; 6],
 }
 
 impl SourceStrengths {
@@ -168,71 +175,145 @@ impl SourceStrengths {
     /// [`crate::transfer`]). Serial: callers parallelise over points.
     pub fn point_potentials(&self, x: Point3<f64>) -> PointPotentials {
         let n = self.panels.len();
+        let speed = self.speed_m_s > 0.0;
         let mut direct = Vec::with_capacity(n);
         let mut image = Vec::with_capacity(n);
+        // at speed, ∂/∂x of the Rankine integrals and of the near panels' log brackets
+        let mut direct_dx = Vec::with_capacity(if speed { n } else { 0 });
+        let mut image_dx = Vec::with_capacity(if speed { n } else { 0 });
         // the free-surface logarithm `c ln(k d)` with `c = −2k`: its integral over a near
         // panel minus its one-point value is `c (∫ ln d dS − A ln d_c)` (the `ln k` parts
         // cancel, the quadrature's weights summing to the area), so the bracket is
-        // computed once for all frequencies: (panel, bracket) for the near panels
-        let mut near_log: Vec<(usize, f64)> = Vec::new();
+        // computed once for all frequencies: (panel, bracket, its x-derivative) for the
+        // near panels
+        let mut near_log: Vec<(usize, f64, f64)> = Vec::new();
         for (b, p) in self.panels.iter().enumerate() {
-            direct.push(rankine_panel(p, x).potential);
-            image.push(rankine_panel_image(p, x).potential);
+            let d = rankine_panel(p, x);
+            let i = rankine_panel_image(p, x);
+            direct.push(d.potential);
+            image.push(i.potential);
+            if speed {
+                direct_dx.push(d.gradient.x);
+                image_dx.push(i.gradient.x);
+            }
             if self.surface_log {
                 let img = Point3::new(p.centroid.x, p.centroid.y, -p.centroid.z);
                 let lim = 7.0 * p.radius;
                 if (x - img).norm_squared() < lim * lim {
-                    let (v, _) = surface_log_integral(p, x, 1.0, 1.0);
-                    near_log.push((b, v - surface_log_at(x, p.centroid, 1.0, 1.0).0 * p.area));
+                    let (v, gv) = surface_log_integral(p, x, 1.0, 1.0);
+                    let (v1, g1) = surface_log_at(x, p.centroid, 1.0, 1.0);
+                    near_log.push((b, v - v1 * p.area, gv.x - g1.x * p.area));
                 }
             }
         }
         let c = -1.0 / (4.0 * PI);
         let mut radiation_inf = [0.0; 6];
-        for (m, v) in radiation_inf.iter_mut().enumerate() {
+        let mut radiation_inf_dx = [0.0; 6];
+        for m in 0..6 {
             let s = &self.radiation_inf[m];
-            *v = c
+            radiation_inf[m] = c
                 * (0..n.min(s.len()))
                     .map(|b| (direct[b] - image[b]) * s[b])
                     .sum::<f64>();
+            if speed {
+                radiation_inf_dx[m] = c
+                    * (0..n.min(s.len()))
+                        .map(|b| (direct_dx[b] - image_dx[b]) * s[b])
+                        .sum::<f64>();
+            }
         }
         let nw = self.omega.len();
-        let mut row = vec![C64::new(0.0, 0.0); n];
-        let mut radiation = Vec::with_capacity(nw);
-        let mut diffraction = Vec::with_capacity(nw);
-        for iw in 0..nw {
-            let k = self.wavenumber[iw];
+        // the influence row (and its x-derivative) of the Green function of wavenumber k
+        let rows = |k: f64, row: &mut Vec<C64>, row_dx: &mut Vec<C64>| {
             let green = DeepWater {
                 k,
                 surface_log: self.surface_log,
             };
             for (b, p) in self.panels.iter().enumerate() {
                 let mut s = C64::new(direct[b] + image[b], 0.0);
+                let mut sx = C64::new(0.0, 0.0);
+                if speed {
+                    sx = C64::new(direct_dx[b] + image_dx[b], 0.0);
+                }
                 if k > 0.0 {
-                    let rh = (x.x - p.centroid.x).hypot(x.y - p.centroid.y);
-                    s += wave_deep(rh, x.z + p.centroid.z, k).g * p.area;
+                    let dx = x.x - p.centroid.x;
+                    let rh = dx.hypot(x.y - p.centroid.y);
+                    let w = wave_deep(rh, x.z + p.centroid.z, k);
+                    s += w.g * p.area;
+                    if speed && rh > 0.0 {
+                        sx += w.dg_dr * (dx / rh) * p.area;
+                    }
                 }
                 row[b] = s * c;
+                if speed {
+                    row_dx[b] = sx * c;
+                }
             }
             if k > 0.0
                 && let Some((cl, _)) = green.surface_log()
             {
-                for &(b, bracket) in &near_log {
+                for &(b, bracket, bracket_dx) in &near_log {
                     row[b] += C64::new(c * cl * bracket, 0.0);
+                    if speed {
+                        row_dx[b] += C64::new(c * cl * bracket_dx, 0.0);
+                    }
                 }
             }
+        };
+        let mut row = vec![C64::new(0.0, 0.0); n];
+        let mut row_dx = vec![C64::new(0.0, 0.0); if speed { n } else { 0 }];
+        let mut pair_row = vec![C64::new(0.0, 0.0); if speed { n } else { 0 }];
+        let mut pair_row_dx = vec![C64::new(0.0, 0.0); if speed { n } else { 0 }];
+        let mut radiation = Vec::with_capacity(nw);
+        let mut diffraction = Vec::with_capacity(nw);
+        let mut radiation_dx = Vec::with_capacity(if speed { nw } else { 0 });
+        let mut diffraction_dx = Vec::with_capacity(if speed { nw } else { 0 });
+        for iw in 0..nw {
+            let k = self.wavenumber[iw];
+            rows(k, &mut row, &mut row_dx);
             radiation.push(std::array::from_fn(|m| dot(&row, &self.radiation[iw][m])));
-            diffraction.push(
-                self.diffraction[iw]
-                    .iter()
-                    .map(|src| dot(&row, src))
-                    .collect(),
-            );
+            if !speed {
+                diffraction.push(
+                    self.diffraction[iw]
+                        .iter()
+                        .map(|src| dot(&row, src))
+                        .collect(),
+                );
+                continue;
+            }
+            radiation_dx.push(std::array::from_fn(|m| {
+                dot(&row_dx, &self.radiation[iw][m])
+            }));
+            // each pair's sources belong to the Green function of its |ω_e|; the
+            // conjugate problem's (ω_e < 0) give the conjugate of the physical potential
+            let mut d = Vec::with_capacity(self.diffraction[iw].len());
+            let mut dd = Vec::with_capacity(self.diffraction[iw].len());
+            for (ib, src) in self.diffraction[iw].iter().enumerate() {
+                let kp = self.diffraction_wavenumber[iw][ib];
+                let (r, rx) = if kp == k {
+                    (&row, &row_dx)
+                } else {
+                    rows(kp, &mut pair_row, &mut pair_row_dx);
+                    (&pair_row, &pair_row_dx)
+                };
+                let (mut v, mut vx) = (dot(r, src), dot(rx, src));
+                if self.encounter_omega[iw][ib] < 0.0 {
+                    v = v.conj();
+                    vx = vx.conj();
+                }
+                d.push(v);
+                dd.push(vx);
+            }
+            diffraction.push(d);
+            diffraction_dx.push(dd);
         }
         PointPotentials {
             radiation,
             diffraction,
             radiation_inf,
+            radiation_dx,
+            diffraction_dx,
+            radiation_inf_dx,
         }
     }
 }

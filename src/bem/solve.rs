@@ -448,6 +448,10 @@ pub struct SourceStrengths {
     /// The wavenumber (1/m) of the Green function of each diffraction source set `[w][b]`
     /// (= `wavenumber[w]` at zero speed).
     pub diffraction_wavenumber: Vec<Vec<f64>>,
+    /// The encounter frequency (rad/s, signed) of each pair `[w][b]` (`omega[w]` at zero
+    /// speed); where it is negative the diffraction sources are those of the conjugate
+    /// problem.
+    pub encounter_omega: Vec<Vec<f64>>,
 }
 
 /// Everything a solve returns.
@@ -1106,6 +1110,7 @@ fn solve_all(
         depth,
         speed_m_s: u,
         diffraction_wavenumber,
+        encounter_omega: results.encounter_omega.clone(),
     };
     Ok((results, sources, stats))
 }

@@ -275,11 +275,45 @@ impl Transfer {
 }
 
 /// Results of one batch of faces: per face, its nodes and their contributions.
+/// The radiation force (per component of a vector `c`) per unit motion of mode `j` at
+/// the encounter frequency `omega` (rad/s) and speed `u` (m/s), from the same component
+/// of the unit-velocity potentials' integrals `i_of(k)` and of their x-derivatives'
+/// `x_of(k)`: `F = −ρ[ω² I_j + iωU((C·I)_j − X_j) + U² (C·X)_j]`, C the map of the speed
+/// terms (pitch → heave, yaw → −sway; [`crate::bem::solve`]).
+fn speed_force(
+    rho: f64,
+    omega: f64,
+    u: f64,
+    j: usize,
+    i_of: &dyn Fn(usize) -> [C64; 3],
+    x_of: &dyn Fn(usize) -> [C64; 3],
+) -> [C64; 3] {
+    let (ij, xj) = (i_of(j), x_of(j));
+    let (ci, cx) = match j {
+        4 => (i_of(2), x_of(2)),
+        5 => (i_of(1).map(|v| -v), x_of(1).map(|v| -v)),
+        _ => ([C64::new(0.0, 0.0); 3], [C64::new(0.0, 0.0); 3]),
+    };
+    std::array::from_fn(|c| {
+        -rho * (omega * omega * ij[c] + C64::new(0.0, omega * u) * (ci[c] - xj[c]) + u * u * cx[c])
+    })
+}
+
+/// A scalar as the first component of a [`speed_force`] vector.
+fn lift(v: C64) -> [C64; 3] {
+    [v, C64::new(0.0, 0.0), C64::new(0.0, 0.0)]
+}
+
 struct FaceOut {
     nodes: Vec<Id>,
     positions_model: Vec<Point3<f64>>,
     /// `[w][node][mode]` the vector `∫ φ_i N_a n dS` (model frame).
     rad: Vec<[C64; 3]>,
+    /// At forward speed, `[w][node][mode]` the vector `∫ ∂φ_i/∂x N_a n dS` (empty at zero
+    /// speed).
+    rad_dx: Vec<[C64; 3]>,
+    /// At forward speed, `[w][i][j]` `∫ ∂φ_i/∂x N_j dS`.
+    rigid_rad_dx: Vec<[[C64; 6]; 6]>,
     /// `[w][b][node]` diffraction force.
     diff: Vec<[C64; 3]>,
     /// `[w][b][node]` Froude–Krylov force.
@@ -422,6 +456,7 @@ fn run(
         froude_krylov: vec![vec![vec![[czero; 3]; nn]; nb]; nw],
     };
     let mut rigid_rad = vec![[[czero; 6]; 6]; nw];
+    let mut rigid_rad_dx = vec![[[czero; 6]; 6]; nw];
     let mut rigid_diff = vec![[czero; 6]; nw * nb];
     let mut rigid_fk = vec![[czero; 6]; nw * nb];
     let mut rigid_inf = [[0.0; 6]; 6];
@@ -431,6 +466,9 @@ fn run(
         .map(|b| (b.to_radians().cos(), b.to_radians().sin()))
         .collect();
 
+    // forward speed (formats/hydro.md §1.1): the pressure gains U ∂φ/∂x
+    let u = src.speed_m_s;
+    let speed = u > 0.0;
     let batch = options.faces_per_batch.max(1);
     let total = faces.len();
     let mut done = 0;
@@ -447,6 +485,8 @@ fn run(
                     nodes: face.nodes.clone(),
                     positions_model: face.points_model.clone(),
                     rad: vec![[czero; 3]; nw * na * 6],
+                    rad_dx: vec![[czero; 3]; if speed { nw * na * 6 } else { 0 }],
+                    rigid_rad_dx: vec![[[czero; 6]; 6]; if speed { nw } else { 0 }],
                     diff: vec![[czero; 3]; nw * nb * na],
                     fk: vec![[czero; 3]; nw * nb * na],
                     inf: vec![[0.0; 3]; na * 6],
@@ -493,10 +533,29 @@ fn run(
                             for j in 0..6 {
                                 o.rigid_rad[iw][i][j] += phi * (modes[j] * w);
                             }
+                            if speed {
+                                let dphi = pot.radiation_dx[iw][i];
+                                for a in 0..na {
+                                    let e = &mut o.rad_dx[(iw * na + a) * 6 + i];
+                                    for c in 0..3 {
+                                        e[c] += dphi * wn[a][c];
+                                    }
+                                }
+                                for j in 0..6 {
+                                    o.rigid_rad_dx[iw][i][j] += dphi * (modes[j] * w);
+                                }
+                            }
                         }
                         let f = C64::new(0.0, omega * rho);
                         for (ib, &(cb, sb)) in headings.iter().enumerate() {
-                            let pd = f * pot.diffraction[iw][ib];
+                            // at speed p_d = ρ(iω_e φ_d + U ∂φ_d/∂x), ω_e the pair's
+                            let pd = if speed {
+                                C64::new(0.0, src.encounter_omega[iw][ib] * rho)
+                                    * pot.diffraction[iw][ib]
+                                    + rho * u * pot.diffraction_dx[iw][ib]
+                            } else {
+                                f * pot.diffraction[iw][ib]
+                            };
                             let p0 = C64::from_polar(
                                 rho * g * (k * x.z).exp(),
                                 k * (x.x * cb + x.y * sb),
@@ -531,11 +590,27 @@ fn run(
                 }
                 for iw in 0..nw {
                     let omega = r.omega[iw];
-                    for i in 0..6 {
-                        let v = o.rad[(iw * na + a) * 6 + i];
-                        for c in 0..3 {
-                            nodal.added_mass[iw][s][i][c] += -rho * v[c].re;
-                            nodal.damping[iw][s][i][c] += -omega * rho * v[c].im;
+                    if speed {
+                        // per unit motion of mode j at speed: F = −ρ[ω² I + iωU(C·I − X) +
+                        // U² C·X] with I, X this node's vectors of the unit-velocity
+                        // potentials and of their x-derivatives (A = Re F/ω², B = Im F/ω)
+                        let at = |list: &[[C64; 3]], j: usize| list[(iw * na + a) * 6 + j];
+                        for j in 0..6 {
+                            let f = speed_force(rho, omega, u, j, &|k| at(&o.rad, k), &|k| {
+                                at(&o.rad_dx, k)
+                            });
+                            for c in 0..3 {
+                                nodal.added_mass[iw][s][j][c] += f[c].re / (omega * omega);
+                                nodal.damping[iw][s][j][c] += f[c].im / omega;
+                            }
+                        }
+                    } else {
+                        for i in 0..6 {
+                            let v = o.rad[(iw * na + a) * 6 + i];
+                            for c in 0..3 {
+                                nodal.added_mass[iw][s][i][c] += -rho * v[c].re;
+                                nodal.damping[iw][s][i][c] += -omega * rho * v[c].im;
+                            }
                         }
                     }
                     for ib in 0..nb {
@@ -556,6 +631,9 @@ fn run(
                 for i in 0..6 {
                     for j in 0..6 {
                         rigid_rad[iw][i][j] += o.rigid_rad[iw][i][j];
+                        if speed {
+                            rigid_rad_dx[iw][i][j] += o.rigid_rad_dx[iw][i][j];
+                        }
                     }
                 }
             }
@@ -578,11 +656,20 @@ fn run(
     let mut added_mass = vec![[[0.0; 6]; 6]; nw];
     let mut damping = vec![[[0.0; 6]; 6]; nw];
     for iw in 0..nw {
+        let omega = r.omega[iw];
         for i in 0..6 {
             for j in 0..6 {
-                // rigid_rad is [radiating][influenced]; the coefficients [force][motion]
-                added_mass[iw][i][j] = -rho * rigid_rad[iw][j][i].re;
-                damping[iw][i][j] = -r.omega[iw] * rho * rigid_rad[iw][j][i].im;
+                if speed {
+                    let f = speed_force(rho, omega, u, j, &|k| lift(rigid_rad[iw][k][i]), &|k| {
+                        lift(rigid_rad_dx[iw][k][i])
+                    });
+                    added_mass[iw][i][j] = f[0].re / (omega * omega);
+                    damping[iw][i][j] = f[0].im / omega;
+                } else {
+                    // rigid_rad is [radiating][influenced]; the coefficients [force][motion]
+                    added_mass[iw][i][j] = -rho * rigid_rad[iw][j][i].re;
+                    damping[iw][i][j] = -omega * rho * rigid_rad[iw][j][i].im;
+                }
             }
         }
     }

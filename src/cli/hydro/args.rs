@@ -312,7 +312,7 @@ pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         }
         if args.transfer {
             return refuse(
-                "the pressure transfer to the FEM mesh is zero-speed only in this version (its U ∂φ/∂x term is not in yet): leave out --transfer at speed",
+                "the nodal coefficients file (transfer.bin) has no forward speed yet (the transfer at speed exists in the library, its file and the load cases at speed do not): leave out --transfer at speed",
             );
         }
     }
