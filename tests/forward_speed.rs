@@ -487,3 +487,40 @@ fn speed_parts_serve_other_speeds() {
         }
     }
 }
+
+/// A database at speed whose speed terms do not match its frequencies is refused by name
+/// when read, never a panic later.
+#[test]
+fn a_database_with_ragged_speed_terms_is_refused() {
+    let r = solve_committed(
+        "barge.gdf",
+        [30.0, 0.0, -0.5],
+        3.0,
+        &[0.5, 0.9],
+        &[180.0],
+        true,
+    );
+    let mut v = serde_json::to_value(&r).unwrap();
+    v["speed_terms"]["damping_u1"].as_array_mut().unwrap().pop();
+    let map = v.as_object_mut().unwrap();
+    map.insert("format".into(), "seaload-hydro".into());
+    map.insert("version".into(), 2.into());
+    map.insert("index_order".into(), "force,motion".into());
+    let e = seaload::bem::database::from_str(&v.to_string(), "ragged.json")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("ragged.json") && e.contains("speed_terms.damping_u1"),
+        "{e}"
+    );
+    let mut bad = serde_json::to_value(&r).unwrap();
+    bad["speed_m_s"] = serde_json::json!(-1.0);
+    let map = bad.as_object_mut().unwrap();
+    map.insert("format".into(), "seaload-hydro".into());
+    map.insert("version".into(), 2.into());
+    map.insert("index_order".into(), "force,motion".into());
+    let e = seaload::bem::database::from_str(&bad.to_string(), "neg.json")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("speed_m_s"), "{e}");
+}

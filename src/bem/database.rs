@@ -278,6 +278,22 @@ fn check_sizes(r: &HydroResults) -> Result<(), String> {
             ));
         }
     }
+    if let Some(st) = &r.speed_terms {
+        for (key, n) in [
+            ("speed_terms.added_mass_u0", st.added_mass_u0.len()),
+            ("speed_terms.damping_u0", st.damping_u0.len()),
+            ("speed_terms.added_mass_u1", st.added_mass_u1.len()),
+            ("speed_terms.damping_u1", st.damping_u1.len()),
+            ("speed_terms.added_mass_u2", st.added_mass_u2.len()),
+            ("speed_terms.damping_u2", st.damping_u2.len()),
+        ] {
+            if n != nw {
+                return Err(format!(
+                    "\"{key}\" has {n} frequencies but \"omega\" has {nw}"
+                ));
+            }
+        }
+    }
     if !(r.speed_m_s.is_finite() && r.speed_m_s >= 0.0) {
         return Err(format!(
             "\"speed_m_s\" is {}: a speed >= 0 is expected",
