@@ -799,3 +799,98 @@ fn cli_hydro_transfer() {
     assert_eq!(out.status.code(), Some(2));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The nodal radiation at speed split by powers of U (what the load cases at speed will
+/// give their memories): its parts recombine to the nodal totals, and summed over the
+/// nodes (`(name, error)` for every part, as a matrix norm with rotations over L = 60 m)
+/// they are the hydro mesh's split (the database's speed terms) to the discretisation.
+fn speed_split_errors(case: &Case, t: &Transfer) -> Vec<(String, f64)> {
+    let n = &t.nodal;
+    let sp = n.speed.as_ref().expect("nodal speed terms at speed");
+    let u = sp.speed_m_s;
+    let hst = case.solution.results.speed_terms.as_ref().unwrap();
+    let r = case.position.rotation();
+    let r = r.matrix();
+    let summed = |table: &[Vec<seaload::transfer::ModeForces>], iw: usize| -> [[f64; 6]; 6] {
+        let cols: [[f64; 6]; 6] =
+            std::array::from_fn(|j| to_earth6(r, n.resultant_model(|k| table[iw][k][j])));
+        std::array::from_fn(|i| std::array::from_fn(|j| cols[j][i]))
+    };
+    let norm_error = |a: &[[f64; 6]; 6], b: &[[f64; 6]; 6]| -> f64 {
+        let scaled = |m: &[[f64; 6]; 6], i: usize, j: usize| {
+            m[i][j] / 60f64.powi(i32::from(i >= 3) + i32::from(j >= 3))
+        };
+        let size = (0..36)
+            .map(|k| scaled(b, k / 6, k % 6).abs())
+            .fold(0.0, f64::max);
+        (0..36)
+            .map(|k| (scaled(a, k / 6, k % 6) - scaled(b, k / 6, k % 6)).abs())
+            .fold(0.0, f64::max)
+            / size
+    };
+    let mut out = Vec::new();
+    for iw in 0..n.omega_rad_s.len() {
+        for k in 0..n.len() {
+            for j in 0..6 {
+                for c in 0..3 {
+                    let total = sp.added_mass_u0[iw][k][j][c]
+                        + u * sp.added_mass_u1[iw][k][j][c]
+                        + u * u * sp.added_mass_u2[iw][k][j][c];
+                    let got = n.added_mass[iw][k][j][c];
+                    assert!((total - got).abs() <= 1e-9 * got.abs().max(1.0));
+                    let total = sp.damping_u0[iw][k][j][c]
+                        + u * sp.damping_u1[iw][k][j][c]
+                        + u * u * sp.damping_u2[iw][k][j][c];
+                    let got = n.damping[iw][k][j][c];
+                    assert!((total - got).abs() <= 1e-9 * got.abs().max(1.0));
+                }
+            }
+        }
+        for (name, nodal_part, hydro_part) in [
+            ("A0", &sp.added_mass_u0, &hst.added_mass_u0),
+            ("B0", &sp.damping_u0, &hst.damping_u0),
+            ("A1", &sp.added_mass_u1, &hst.added_mass_u1),
+            ("B1", &sp.damping_u1, &hst.damping_u1),
+            ("A2", &sp.added_mass_u2, &hst.added_mass_u2),
+            ("B2", &sp.damping_u2, &hst.damping_u2),
+        ] {
+            let e = norm_error(&summed(nodal_part, iw), &hydro_part[iw]);
+            out.push((format!("{name} at ω {}", n.omega_rad_s[iw]), e));
+        }
+    }
+    let inf = |table: &[seaload::transfer::ModeForces]| summed(&[table.to_vec()], 0);
+    out.push((
+        "B1(∞)".into(),
+        norm_error(&inf(&sp.damping_inf_u1), &hst.damping_inf_u1),
+    ));
+    out.push((
+        "lim ω²A2".into(),
+        norm_error(&inf(&sp.force_inf_u2), &hst.force_inf_u2),
+    ));
+    out
+}
+
+/// The nodal split by powers of U on the barge at 4.85 m/s: the zero-speed parts and the
+/// U¹ added mass within 2 % of the hydro mesh's on 2400 panels. The parts made from the
+/// x-derivative of the potentials (C·X: B₁, A₂, B₂ and the ∞ limits) differ more on 2400
+/// panels (measured 1.5 %–33 %: the FEM takes ∂φ/∂x at its Gauss points moved into the
+/// fluid, the hydro mesh on its panels with the jump) and converge: on 5000 panels each of
+/// them at least 1.5× closer (measured 1.6×–2.5×) or within 2 %.
+#[test]
+fn nodal_speed_split_converges_to_the_hydro_meshs() {
+    let omegas = [0.5, 0.9];
+    let errors = |panels: usize| {
+        let c = setup_at_speed(&barge(), 2, panels, &omegas, &[180.0], 4.85);
+        let t = run_transfer(&c);
+        speed_split_errors(&c, &t)
+    };
+    let (coarse, fine) = (errors(2400), errors(5000));
+    for ((name, e1), (_, e2)) in coarse.iter().zip(&fine) {
+        eprintln!("{name}: {e1:.2e} on 2400 panels, {e2:.2e} on 5000");
+        if name.starts_with("A0") || name.starts_with("B0") || name.starts_with("A1") {
+            assert!(*e1 < 0.02, "{name}: {e1}");
+        } else {
+            assert!(*e2 < 0.02 || *e2 < e1 / 1.5, "{name}: {e1} -> {e2}");
+        }
+    }
+}

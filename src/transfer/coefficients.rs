@@ -288,15 +288,30 @@ fn speed_force(
     i_of: &dyn Fn(usize) -> [C64; 3],
     x_of: &dyn Fn(usize) -> [C64; 3],
 ) -> [C64; 3] {
+    let [f0, f1, f2] = speed_force_parts(rho, omega, j, i_of, x_of);
+    std::array::from_fn(|c| f0[c] + u * f1[c] + u * u * f2[c])
+}
+
+/// [`speed_force`] split by powers of U: the U⁰ part, the U¹ part per m/s and the U² part
+/// per (m/s)².
+fn speed_force_parts(
+    rho: f64,
+    omega: f64,
+    j: usize,
+    i_of: &dyn Fn(usize) -> [C64; 3],
+    x_of: &dyn Fn(usize) -> [C64; 3],
+) -> [[C64; 3]; 3] {
     let (ij, xj) = (i_of(j), x_of(j));
     let (ci, cx) = match j {
         4 => (i_of(2), x_of(2)),
         5 => (i_of(1).map(|v| -v), x_of(1).map(|v| -v)),
         _ => ([C64::new(0.0, 0.0); 3], [C64::new(0.0, 0.0); 3]),
     };
-    std::array::from_fn(|c| {
-        -rho * (omega * omega * ij[c] + C64::new(0.0, omega * u) * (ci[c] - xj[c]) + u * u * cx[c])
-    })
+    [
+        std::array::from_fn(|c| -rho * omega * omega * ij[c]),
+        std::array::from_fn(|c| -rho * C64::new(0.0, omega) * (ci[c] - xj[c])),
+        std::array::from_fn(|c| -rho * cx[c]),
+    ]
 }
 
 /// A scalar as the first component of a [`speed_force`] vector.
@@ -320,6 +335,8 @@ struct FaceOut {
     fk: Vec<[C64; 3]>,
     /// `[node][mode]` `∫ φ_i^∞ N_a n dS`.
     inf: Vec<[f64; 3]>,
+    /// At forward speed, `[node][mode]` `∫ ∂φ_i^∞/∂x N_a n dS` (empty at zero speed).
+    inf_dx: Vec<[f64; 3]>,
     /// `[w][i][j]` `∫ φ_i N_j dS` with the earth generalised normal.
     rigid_rad: Vec<[[C64; 6]; 6]>,
     /// `[w][b][j]` rigid-body diffraction and Froude–Krylov forces.
@@ -454,7 +471,19 @@ fn run(
         damping: vec![vec![zero3; nn]; nw],
         diffraction: vec![vec![vec![[czero; 3]; nn]; nb]; nw],
         froude_krylov: vec![vec![vec![[czero; 3]; nn]; nb]; nw],
+        speed: None,
     };
+    let mut speed_terms = (src.speed_m_s > 0.0).then(|| crate::transfer::NodalSpeedTerms {
+        speed_m_s: src.speed_m_s,
+        added_mass_u0: vec![vec![zero3; nn]; nw],
+        damping_u0: vec![vec![zero3; nn]; nw],
+        added_mass_u1: vec![vec![zero3; nn]; nw],
+        damping_u1: vec![vec![zero3; nn]; nw],
+        added_mass_u2: vec![vec![zero3; nn]; nw],
+        damping_u2: vec![vec![zero3; nn]; nw],
+        damping_inf_u1: vec![zero3; nn],
+        force_inf_u2: vec![zero3; nn],
+    });
     let mut rigid_rad = vec![[[czero; 6]; 6]; nw];
     let mut rigid_rad_dx = vec![[[czero; 6]; 6]; nw];
     let mut rigid_diff = vec![[czero; 6]; nw * nb];
@@ -490,6 +519,7 @@ fn run(
                     diff: vec![[czero; 3]; nw * nb * na],
                     fk: vec![[czero; 3]; nw * nb * na],
                     inf: vec![[0.0; 3]; na * 6],
+                    inf_dx: vec![[0.0; 3]; if speed { na * 6 } else { 0 }],
                     rigid_rad: vec![[[czero; 6]; 6]; nw],
                     rigid_diff: vec![[czero; 6]; nw * nb],
                     rigid_fk: vec![[czero; 6]; nw * nb],
@@ -517,6 +547,16 @@ fn run(
                         }
                         for j in 0..6 {
                             o.rigid_inf[i][j] += phi * modes[j] * w;
+                        }
+                        if speed {
+                            let dphi = pot.radiation_inf_dx[i];
+                            for a in 0..na {
+                                let v = wn[a] * dphi;
+                                let e = &mut o.inf_dx[a * 6 + i];
+                                e[0] += v.x;
+                                e[1] += v.y;
+                                e[2] += v.z;
+                            }
                         }
                     }
                     for iw in 0..nw {
@@ -588,6 +628,21 @@ fn run(
                         nodal.added_mass_inf[s][i][c] += -rho * o.inf[a * 6 + i][c];
                     }
                 }
+                if let Some(st) = speed_terms.as_mut() {
+                    // the ω = ∞ limits of the U¹ and U² parts (I∞, X∞ real)
+                    let real =
+                        |list: &[[f64; 3]], k: usize| list[a * 6 + k].map(|v| C64::new(v, 0.0));
+                    for j in 0..6 {
+                        let [_, f1, f2] =
+                            speed_force_parts(rho, 1.0, j, &|k| real(&o.inf, k), &|k| {
+                                real(&o.inf_dx, k)
+                            });
+                        for c in 0..3 {
+                            st.damping_inf_u1[s][j][c] += f1[c].im;
+                            st.force_inf_u2[s][j][c] += f2[c].re;
+                        }
+                    }
+                }
                 for iw in 0..nw {
                     let omega = r.omega[iw];
                     if speed {
@@ -595,13 +650,23 @@ fn run(
                         // U² C·X] with I, X this node's vectors of the unit-velocity
                         // potentials and of their x-derivatives (A = Re F/ω², B = Im F/ω)
                         let at = |list: &[[C64; 3]], j: usize| list[(iw * na + a) * 6 + j];
+                        let st = speed_terms.as_mut().expect("speed terms at speed");
                         for j in 0..6 {
-                            let f = speed_force(rho, omega, u, j, &|k| at(&o.rad, k), &|k| {
-                                at(&o.rad_dx, k)
-                            });
+                            let [f0, f1, f2] =
+                                speed_force_parts(rho, omega, j, &|k| at(&o.rad, k), &|k| {
+                                    at(&o.rad_dx, k)
+                                });
                             for c in 0..3 {
-                                nodal.added_mass[iw][s][j][c] += f[c].re / (omega * omega);
-                                nodal.damping[iw][s][j][c] += f[c].im / omega;
+                                let f = f0[c] + u * f1[c] + u * u * f2[c];
+                                nodal.added_mass[iw][s][j][c] += f.re / (omega * omega);
+                                nodal.damping[iw][s][j][c] += f.im / omega;
+                                let w2 = omega * omega;
+                                st.added_mass_u0[iw][s][j][c] += f0[c].re / w2;
+                                st.damping_u0[iw][s][j][c] += f0[c].im / omega;
+                                st.added_mass_u1[iw][s][j][c] += f1[c].re / w2;
+                                st.damping_u1[iw][s][j][c] += f1[c].im / omega;
+                                st.added_mass_u2[iw][s][j][c] += f2[c].re / w2;
+                                st.damping_u2[iw][s][j][c] += f2[c].im / omega;
                             }
                         }
                     } else {
@@ -700,6 +765,7 @@ fn run(
         diffraction,
         froude_krylov,
     };
+    nodal.speed = speed_terms;
     Ok(Transfer {
         nodal,
         struct_coefficients,

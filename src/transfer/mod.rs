@@ -105,6 +105,36 @@ pub struct NodalCoefficients {
     /// Nodal Froude–Krylov force per unit wave amplitude (linear incident pressure on
     /// the mean wetted surface): `[freq][heading][node][xyz]` (N/m).
     pub froude_krylov: Vec<Vec<Vec<[C64; 3]>>>,
+    /// At forward speed: the nodal radiation split by powers of the speed, as the
+    /// database's [`crate::bem::results::SpeedTerms`] (not in the file yet; `None` at zero
+    /// speed and when read from a file).
+    pub speed: Option<NodalSpeedTerms>,
+}
+
+/// The nodal radiation coefficients at forward speed split by powers of U: per node the
+/// counterpart of [`crate::bem::results::SpeedTerms`] (`[freq][node][mode][xyz]`, the
+/// grid's encounter frequencies; `added_mass = u0 + U u1 + U² u2`, damping alike), so
+/// that the load cases at speed can give each part the time domain's memory of it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NodalSpeedTerms {
+    /// U (m/s).
+    pub speed_m_s: f64,
+    /// Zero-speed added mass.
+    pub added_mass_u0: Vec<Vec<ModeForces>>,
+    /// Zero-speed damping.
+    pub damping_u0: Vec<Vec<ModeForces>>,
+    /// U¹ added mass per m/s.
+    pub added_mass_u1: Vec<Vec<ModeForces>>,
+    /// U¹ damping per m/s.
+    pub damping_u1: Vec<Vec<ModeForces>>,
+    /// U² added mass per (m/s)².
+    pub added_mass_u2: Vec<Vec<ModeForces>>,
+    /// U² damping per (m/s)².
+    pub damping_u2: Vec<Vec<ModeForces>>,
+    /// B₁(∞) per m/s, `[node][mode][xyz]`.
+    pub damping_inf_u1: Vec<ModeForces>,
+    /// `lim ω²A₂` per (m/s)², `[node][mode][xyz]`.
+    pub force_inf_u2: Vec<ModeForces>,
 }
 
 impl NodalCoefficients {

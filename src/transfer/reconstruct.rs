@@ -534,6 +534,7 @@ mod tests {
             damping,
             diffraction: exc(1000.0),
             froude_krylov: exc(-300.0),
+            speed: None,
         }
     }
 
@@ -685,6 +686,7 @@ mod tests {
             damping,
             diffraction: vec![vec![vec![[C64::new(0.0, 0.0); 3]; 2]; 1]; omega.len()],
             froude_krylov: vec![vec![vec![[C64::new(0.0, 0.0); 3]; 2]; 1]; omega.len()],
+            speed: None,
         };
         let dt = 0.05;
         let n = 600;

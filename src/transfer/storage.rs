@@ -327,6 +327,8 @@ pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
         damping,
         diffraction,
         froude_krylov,
+        // the file has no forward speed (formats/transfer.md §4)
+        speed: None,
     })
 }
 

@@ -231,5 +231,6 @@ pub fn spread_coefficients(run: &Run) -> NodalCoefficients {
         damping: res.damping.iter().map(matrix).collect(),
         diffraction: exc(&res.diffraction),
         froude_krylov: exc(&res.froude_krylov),
+        speed: None,
     }
 }
