@@ -3,16 +3,16 @@
 //! (tests/oracle/forward_speed/, made by tests/oracle/make_forward_speed_oracle.py), the
 //! zero-speed solve unchanged at U = 0, and the encounter frequency's bookkeeping.
 
+mod support;
+
 use std::path::PathBuf;
 
 use nalgebra::Point3;
-use seaload::bem::mesh::{BemMesh, Symmetry as BemSymmetry};
+use seaload::bem::mesh::BemMesh;
 use seaload::bem::results::HydroResults;
 use seaload::bem::solve::{SolveOptions, solve};
 use seaload::fixture::{BargeParams, Fixture, WigleyParams, barge, wigley};
-use seaload::hydromesh::{
-    HydroMesh, MeshFormat, MeshOptions, PanelSize, build_mesh, read_mesh, write_mesh,
-};
+use seaload::hydromesh::{MeshFormat, MeshOptions, PanelSize, build_mesh, read_mesh, write_mesh};
 use seaload::hydrostatics::{FloatingPosition, Surface, TriSurface};
 
 fn oracle_dir() -> PathBuf {
@@ -38,28 +38,6 @@ fn mesh_cases() -> Vec<(&'static str, Fixture, usize)> {
     ]
 }
 
-/// The hull panels as seaload's BEM solves them (warped quadrilaterals flattened as
-/// `BemMesh::from_hydro_mesh` does), so that Capytaine reading the file solves the same
-/// planar panels.
-fn flat(m: &HydroMesh) -> HydroMesh {
-    let bem = BemMesh::from_hydro_mesh(m, false, true, &Point3::origin()).unwrap();
-    let mut out = HydroMesh {
-        vertices_earth: Vec::new(),
-        panels: Vec::new(),
-        lid_panels: Vec::new(),
-        dry_panels: Vec::new(),
-        symmetric_y: bem.symmetry == BemSymmetry::PortStarboard,
-    };
-    for p in &bem.hull {
-        let v = &p.vertices()[..p.vertex_count()];
-        let first = out.vertices_earth.len() as u32;
-        out.vertices_earth.extend_from_slice(v);
-        let id = |k: usize| first + k.min(v.len() - 1) as u32;
-        out.panels.push([id(0), id(1), id(2), id(3)]);
-    }
-    out
-}
-
 /// Writes the committed meshes (run by hand, then the oracle script with Capytaine).
 #[test]
 #[ignore = "writes the committed forward-speed meshes: run by hand, then the oracle script"]
@@ -77,7 +55,7 @@ fn export_forward_speed_meshes() {
             &opts,
         )
         .unwrap();
-        let m = flat(&r.mesh);
+        let m = support::mesh::flat_hull(&r.mesh);
         let mut buf = Vec::new();
         write_mesh(
             &m,

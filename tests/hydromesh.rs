@@ -2,6 +2,8 @@
 //! the waterline on z = 0 under heel and trim, the symmetry decision, no self-crossing,
 //! outward normals, file round trips, and Capytaine's volumes of committed meshes.
 
+mod support;
+
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
@@ -1611,32 +1613,8 @@ fn several_piece_cases() -> Vec<(&'static str, TriSurface, FloatingPosition, Mes
 fn export_several_piece_meshes() {
     for (file, tri, pose, opts) in several_piece_cases() {
         let r = build_mesh(&tri, &pose, &opts).unwrap();
-        write_to(&flat(&r.mesh), &oracle_dir().join(file));
+        write_to(&support::mesh::flat_hull(&r.mesh), &oracle_dir().join(file));
     }
-}
-
-/// The hull panels as seaload's BEM solves them: each warped quadrilateral flattened as
-/// `BemMesh::from_hydro_mesh` does, so that a code reading the file solves the same
-/// planar panels.
-fn flat(m: &HydroMesh) -> HydroMesh {
-    use seaload::bem::mesh::{BemMesh, Symmetry as BemSymmetry};
-    let bem = BemMesh::from_hydro_mesh(m, false, true, &Point3::origin()).unwrap();
-    let mut out = HydroMesh {
-        vertices_earth: Vec::new(),
-        panels: Vec::new(),
-        lid_panels: Vec::new(),
-        dry_panels: Vec::new(),
-        symmetric_y: bem.symmetry == BemSymmetry::PortStarboard,
-    };
-    assert_eq!(out.symmetric_y, m.symmetric_y);
-    for p in &bem.hull {
-        let v = &p.vertices()[..p.vertex_count()];
-        let first = out.vertices_earth.len() as u32;
-        out.vertices_earth.extend_from_slice(v);
-        let id = |k: usize| first + k.min(v.len() - 1) as u32;
-        out.panels.push([id(0), id(1), id(2), id(3)]);
-    }
-    out
 }
 
 /// seaload's BEM on the committed several-piece meshes (FEM-shell strips at the bulb's
@@ -1662,7 +1640,7 @@ fn several_piece_meshes_solve_as_capytaine() {
         let built = build_mesh(&tri, &pose, &opts).unwrap();
         let committed = read_mesh(&oracle_dir().join(file)).unwrap();
         assert_eq!(
-            panel_coords(&flat(&built.mesh)),
+            panel_coords(&support::mesh::flat_hull(&built.mesh)),
             panel_coords(&committed),
             "{file}: not what the mesher makes"
         );

@@ -1,4 +1,4 @@
-//! Model edits shared by the solver tests.
+//! Model and mesh edits shared by the tests.
 
 use seaload::model::Model;
 
@@ -31,5 +31,29 @@ pub fn triangulated(model: &Model) -> Model {
     }
     out.elements = elements;
     out.build_indices();
+    out
+}
+
+/// The hull panels of a hydro mesh as seaload's BEM solves them: each warped
+/// quadrilateral flattened as `BemMesh::from_hydro_mesh` does, so that another code
+/// reading the file (Capytaine, for the oracle meshes) solves the same planar panels.
+pub fn flat_hull(m: &seaload::hydromesh::HydroMesh) -> seaload::hydromesh::HydroMesh {
+    use seaload::bem::mesh::{BemMesh, Symmetry as BemSymmetry};
+    let bem = BemMesh::from_hydro_mesh(m, false, true, &nalgebra::Point3::origin()).unwrap();
+    let mut out = seaload::hydromesh::HydroMesh {
+        vertices_earth: Vec::new(),
+        panels: Vec::new(),
+        lid_panels: Vec::new(),
+        dry_panels: Vec::new(),
+        symmetric_y: bem.symmetry == BemSymmetry::PortStarboard,
+    };
+    assert_eq!(out.symmetric_y, m.symmetric_y);
+    for p in &bem.hull {
+        let v = &p.vertices()[..p.vertex_count()];
+        let first = out.vertices_earth.len() as u32;
+        out.vertices_earth.extend_from_slice(v);
+        let id = |k: usize| first + k.min(v.len() - 1) as u32;
+        out.panels.push([id(0), id(1), id(2), id(3)]);
+    }
     out
 }
