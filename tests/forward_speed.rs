@@ -13,21 +13,10 @@ use seaload::bem::results::HydroResults;
 use seaload::bem::solve::{SolveOptions, solve};
 use seaload::fixture::{BargeParams, Fixture, WigleyParams, barge, wigley};
 use seaload::hydromesh::{MeshFormat, MeshOptions, PanelSize, build_mesh, read_mesh, write_mesh};
-use seaload::hydrostatics::{FloatingPosition, Surface, TriSurface};
+use seaload::hydrostatics::FloatingPosition;
 
 fn oracle_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/oracle/forward_speed")
-}
-
-fn surface(f: &Fixture) -> TriSurface {
-    let pids: Vec<u32> = f
-        .design
-        .outer_shell_pids
-        .iter()
-        .chain(&f.design.weather_deck_pids)
-        .copied()
-        .collect();
-    TriSurface::new(&Surface::from_shell_pids(&f.model, &pids).unwrap()).unwrap()
 }
 
 /// The committed meshes: (file, fixture, about this many panels on the whole body).
@@ -50,7 +39,7 @@ fn export_forward_speed_meshes() {
             ..MeshOptions::default()
         };
         let r = build_mesh(
-            &surface(&f),
+            &support::mesh::fixture_surface(&f),
             &FloatingPosition::level(f.design.draft_m),
             &opts,
         )
@@ -501,4 +490,33 @@ fn a_database_with_ragged_speed_terms_is_refused() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("speed_m_s"), "{e}");
+}
+
+/// Following seas at ω = g/(2U), where `τ = U ω_e / g` is 1/4, are warned about by name
+/// (`near_quarter_tau`), and not a head-sea pair at the same frequency.
+#[test]
+fn a_pair_near_a_quarter_tau_is_warned_about() {
+    let m = read_mesh(&oracle_dir().join("barge.gdf")).unwrap();
+    let c = Point3::new(30.0, 0.0, -0.5);
+    let mesh = BemMesh::from_hydro_mesh(&m, false, true, &c).unwrap();
+    let u = 5.0;
+    let options = |headings: Vec<f64>| SolveOptions {
+        rotation_center: c,
+        omegas: vec![9.81 / (2.0 * u), 0.5],
+        headings_deg: headings,
+        speed_m_s: u,
+        ..SolveOptions::default()
+    };
+    let warned = seaload::bem::checks::check(&mesh, &options(vec![0.0, 180.0]), 0);
+    let w = warned
+        .iter()
+        .find(|w| w.kind() == "near_quarter_tau")
+        .expect("the following-sea pair at tau = 1/4");
+    let text = w.to_string();
+    assert!(
+        text.contains("1 wave pairs") && text.contains("heading 0 deg"),
+        "{text}"
+    );
+    let head = seaload::bem::checks::check(&mesh, &options(vec![180.0]), 0);
+    assert!(head.iter().all(|w| w.kind() != "near_quarter_tau"));
 }

@@ -27,7 +27,7 @@ fn pids(f: &Fixture) -> Vec<u32> {
 }
 
 fn surface(f: &Fixture) -> TriSurface {
-    TriSurface::new(&Surface::from_shell_pids(&f.model, &pids(f)).unwrap()).unwrap()
+    support::mesh::fixture_surface(f)
 }
 
 /// About `n` panels, whatever the volume error (the convergence studies here measure it).

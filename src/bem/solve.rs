@@ -153,32 +153,51 @@ const SAME_FREQUENCY: f64 = 1e-12;
 /// normal) and `n_y` for yaw (sway's).
 const SPEED_MODES: [(usize, usize, f64); 2] = [(4, 2, 1.0), (5, 1, -1.0)];
 
+/// The radiation force of unit motion of mode `j` at `omega` (rad/s) on one force
+/// component, split by powers of the speed, `[F₀, F₁ per m/s, F₂ per (m/s)²]`, from that
+/// component of the integrals of the unit-velocity potentials `i_of(k)` (`∫ψ⁰_k n dS`, or a
+/// node's share of it) and of their x-derivatives `x_of(k)`, with the pressure
+/// `p = ρ(iω_e ψ + U ∂ψ/∂x)`: `F = −ρ[ω² I_j + iωU ((C·I)_j − X_j) + U² (C·X)_j]`,
+/// `(C·I)_j = Σ_k C_jk I_k` ([`SPEED_MODES`]). The one formula of the BEM's coefficients
+/// and of the transfer's nodal ones.
+pub(crate) fn speed_force_parts(
+    rho: f64,
+    omega: f64,
+    j: usize,
+    i_of: impl Fn(usize) -> C64,
+    x_of: impl Fn(usize) -> C64,
+) -> [C64; 3] {
+    let (mut ci, mut cx) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+    for &(_, k, c) in SPEED_MODES.iter().filter(|m| m.0 == j) {
+        ci += c * i_of(k);
+        cx += c * x_of(k);
+    }
+    [
+        -rho * omega * omega * i_of(j),
+        -rho * C64::new(0.0, omega) * (ci - x_of(j)),
+        -rho * cx,
+    ]
+}
+
 /// The radiation force `F[i][j]` on mode `i` per unit motion of mode `j` at `omega`
-/// (rad/s) split by powers of the speed, `F = F₀ + U F₁ + U² F₂`, from the integrals
-/// `I[j][i] = ∫ψ⁰_j n_i dS` and `X[j][i] = ∫∂ψ⁰_j/∂x n_i dS` (radiating, influenced) and
-/// the pressure `p = ρ(iω_e ψ + U ∂ψ/∂x)`:
-/// `F = −ρ[ω² I + iωU (C·I − X) + U² C·X]`, `(C·I)[j][i] = Σ_k C_jk I[k][i]`.
+/// (rad/s) split by powers of the speed ([`speed_force_parts`]), from the integrals
+/// `I[j][i] = ∫ψ⁰_j n_i dS` and `X[j][i] = ∫∂ψ⁰_j/∂x n_i dS` (radiating, influenced).
 fn radiation_force_parts(
     rho: f64,
     omega: f64,
     i_int: &[[C64; 6]; 6],
     x_int: &[[C64; 6]; 6],
 ) -> [[[C64; 6]; 6]; 3] {
-    let mut ci = [[C64::new(0.0, 0.0); 6]; 6];
-    let mut cx = ci;
-    for &(j, k, c) in &SPEED_MODES {
-        for i in 0..6 {
-            ci[j][i] += c * i_int[k][i];
-            cx[j][i] += c * x_int[k][i];
+    let mut out = [[[C64::new(0.0, 0.0); 6]; 6]; 3];
+    for i in 0..6 {
+        for j in 0..6 {
+            let f = speed_force_parts(rho, omega, j, |k| i_int[k][i], |k| x_int[k][i]);
+            for (part, v) in out.iter_mut().zip(f) {
+                part[i][j] = v;
+            }
         }
     }
-    [
-        std::array::from_fn(|i| std::array::from_fn(|j| -rho * omega * omega * i_int[j][i])),
-        std::array::from_fn(|i| {
-            std::array::from_fn(|j| -rho * C64::new(0.0, omega) * (ci[j][i] - x_int[j][i]))
-        }),
-        std::array::from_fn(|i| std::array::from_fn(|j| -rho * cx[j][i])),
-    ]
+    out
 }
 
 /// [`radiation_force_parts`] summed at speed `u` (m/s).

@@ -254,21 +254,6 @@ impl Retardation {
         b_inf: f64,
         tail: Tail,
     ) -> Result<Self, RadiationError> {
-        Self::with_value_at_zero(omega, b, b_inf, 0.0, tail)
-    }
-
-    /// The causal kernel `k(t) = (2/π)∫₀^∞ (f(ω) − f∞) cos ωt dω` of any real part `f`
-    /// of a causal transfer function given at `omega` (as [`Retardation::from_damping`]),
-    /// with `f(0) − f∞ = at_zero` at ω = 0 instead of 0 (damping vanishes at ω = 0; the
-    /// speed terms of a radiation force do not). Used for the forward-speed memories of
-    /// the time domain.
-    pub fn with_value_at_zero(
-        omega: &[f64],
-        b: &[f64],
-        b_inf: f64,
-        at_zero: f64,
-        tail: Tail,
-    ) -> Result<Self, RadiationError> {
         if omega.len() != b.len() || omega.len() < 2 {
             return Err(RadiationError::BadData {
                 what: "frequency and damping arrays (same length ≥ 2)",
@@ -290,7 +275,7 @@ impl Retardation {
         let mut w = Vec::with_capacity(omega.len() + 200);
         let mut v = Vec::with_capacity(omega.len() + 200);
         w.push(0.0);
-        v.push(if at_zero.is_finite() { at_zero } else { 0.0 });
+        v.push(0.0);
         w.extend_from_slice(omega);
         v.extend(b.iter().map(|x| x - b_inf));
         let last_w = *omega.last().unwrap();
@@ -401,6 +386,27 @@ pub fn damping_from_retardation(times_s: &[f64], k: &[f64], omega: &[f64]) -> Ve
 pub(crate) mod tests {
     use super::*;
     use nalgebra::Complex;
+
+    /// The sine transform of an imaginary part rebuilds a causal kernel: `k(t) = e^{−t}`
+    /// has `F(ω) = ∫₀^∞ e^{−t} e^{iωt} dt = 1/(1 − iω)`, `Im F = ω/(1 + ω²)`, which falls
+    /// only as 1/ω: cut at ω = 400 the kernel is within 1e-2 of e^{−t} for t ≥ 0.2 s.
+    #[test]
+    fn kernel_from_an_imaginary_part() {
+        let omega: Vec<f64> = (1..=8000).map(|i| i as f64 * 0.05).collect();
+        let im: Vec<f64> = omega.iter().map(|w| w / (1.0 + w * w)).collect();
+        let k = Retardation::from_imaginary_part(&omega, &im).unwrap();
+        for t in [0.2f64, 0.5, 1.0, 2.0, 4.0] {
+            let want = (-t).exp();
+            assert!(
+                (k.eval(t) - want).abs() < 1e-2,
+                "t {t}: {} vs {want}",
+                k.eval(t)
+            );
+        }
+        // the cosine transform of the same numbers is another function altogether
+        let c = Retardation::from_damping(&omega, &im, 0.0, Tail::Truncate).unwrap();
+        assert!((c.eval(1.0) - (-1.0f64).exp()).abs() > 0.1);
+    }
 
     /// A sum of modes `r s / (s² + 2ζω s + ω²)`: stable, relative degree 1, zero at s = 0,
     /// and passive (Re K(jω) ≥ 0).

@@ -22,7 +22,7 @@ use serde::Serialize;
 use crate::bem::kernel::C64;
 use crate::bem::mesh::BemMesh;
 use crate::bem::results::{ComplexArray, HydroResults};
-use crate::bem::solve::Solution;
+use crate::bem::solve::{Solution, speed_force_parts};
 use crate::hull::Hull;
 use crate::hydrostatics::FloatingPosition;
 use crate::model::Id;
@@ -275,50 +275,6 @@ impl Transfer {
 }
 
 /// Results of one batch of faces: per face, its nodes and their contributions.
-/// The radiation force (per component of a vector `c`) per unit motion of mode `j` at
-/// the encounter frequency `omega` (rad/s) and speed `u` (m/s), from the same component
-/// of the unit-velocity potentials' integrals `i_of(k)` and of their x-derivatives'
-/// `x_of(k)`: `F = −ρ[ω² I_j + iωU((C·I)_j − X_j) + U² (C·X)_j]`, C the map of the speed
-/// terms (pitch → heave, yaw → −sway; [`crate::bem::solve`]).
-fn speed_force(
-    rho: f64,
-    omega: f64,
-    u: f64,
-    j: usize,
-    i_of: &dyn Fn(usize) -> [C64; 3],
-    x_of: &dyn Fn(usize) -> [C64; 3],
-) -> [C64; 3] {
-    let [f0, f1, f2] = speed_force_parts(rho, omega, j, i_of, x_of);
-    std::array::from_fn(|c| f0[c] + u * f1[c] + u * u * f2[c])
-}
-
-/// [`speed_force`] split by powers of U: the U⁰ part, the U¹ part per m/s and the U² part
-/// per (m/s)².
-fn speed_force_parts(
-    rho: f64,
-    omega: f64,
-    j: usize,
-    i_of: &dyn Fn(usize) -> [C64; 3],
-    x_of: &dyn Fn(usize) -> [C64; 3],
-) -> [[C64; 3]; 3] {
-    let (ij, xj) = (i_of(j), x_of(j));
-    let (ci, cx) = match j {
-        4 => (i_of(2), x_of(2)),
-        5 => (i_of(1).map(|v| -v), x_of(1).map(|v| -v)),
-        _ => ([C64::new(0.0, 0.0); 3], [C64::new(0.0, 0.0); 3]),
-    };
-    [
-        std::array::from_fn(|c| -rho * omega * omega * ij[c]),
-        std::array::from_fn(|c| -rho * C64::new(0.0, omega) * (ci[c] - xj[c])),
-        std::array::from_fn(|c| -rho * cx[c]),
-    ]
-}
-
-/// A scalar as the first component of a [`speed_force`] vector.
-fn lift(v: C64) -> [C64; 3] {
-    [v, C64::new(0.0, 0.0), C64::new(0.0, 0.0)]
-}
-
 struct FaceOut {
     nodes: Vec<Id>,
     positions_model: Vec<Point3<f64>>,
@@ -631,15 +587,18 @@ fn run(
                 if let Some(st) = speed_terms.as_mut() {
                     // the ω = ∞ limits of the U¹ and U² parts (I∞, X∞ real)
                     let real =
-                        |list: &[[f64; 3]], k: usize| list[a * 6 + k].map(|v| C64::new(v, 0.0));
+                        |list: &[[f64; 3]], k: usize, c: usize| C64::new(list[a * 6 + k][c], 0.0);
                     for j in 0..6 {
-                        let [_, f1, f2] =
-                            speed_force_parts(rho, 1.0, j, &|k| real(&o.inf, k), &|k| {
-                                real(&o.inf_dx, k)
-                            });
                         for c in 0..3 {
-                            st.damping_inf_u1[s][j][c] += f1[c].im;
-                            st.force_inf_u2[s][j][c] += f2[c].re;
+                            let [_, f1, f2] = speed_force_parts(
+                                rho,
+                                1.0,
+                                j,
+                                |k| real(&o.inf, k, c),
+                                |k| real(&o.inf_dx, k, c),
+                            );
+                            st.damping_inf_u1[s][j][c] += f1.im;
+                            st.force_inf_u2[s][j][c] += f2.re;
                         }
                     }
                 }
@@ -651,22 +610,25 @@ fn run(
                         // potentials and of their x-derivatives (A = Re F/ω², B = Im F/ω)
                         let at = |list: &[[C64; 3]], j: usize| list[(iw * na + a) * 6 + j];
                         let st = speed_terms.as_mut().expect("speed terms at speed");
+                        let w2 = omega * omega;
                         for j in 0..6 {
-                            let [f0, f1, f2] =
-                                speed_force_parts(rho, omega, j, &|k| at(&o.rad, k), &|k| {
-                                    at(&o.rad_dx, k)
-                                });
                             for c in 0..3 {
-                                let f = f0[c] + u * f1[c] + u * u * f2[c];
-                                nodal.added_mass[iw][s][j][c] += f.re / (omega * omega);
+                                let [f0, f1, f2] = speed_force_parts(
+                                    rho,
+                                    omega,
+                                    j,
+                                    |k| at(&o.rad, k)[c],
+                                    |k| at(&o.rad_dx, k)[c],
+                                );
+                                let f = f0 + u * f1 + u * u * f2;
+                                nodal.added_mass[iw][s][j][c] += f.re / w2;
                                 nodal.damping[iw][s][j][c] += f.im / omega;
-                                let w2 = omega * omega;
-                                st.added_mass_u0[iw][s][j][c] += f0[c].re / w2;
-                                st.damping_u0[iw][s][j][c] += f0[c].im / omega;
-                                st.added_mass_u1[iw][s][j][c] += f1[c].re / w2;
-                                st.damping_u1[iw][s][j][c] += f1[c].im / omega;
-                                st.added_mass_u2[iw][s][j][c] += f2[c].re / w2;
-                                st.damping_u2[iw][s][j][c] += f2[c].im / omega;
+                                st.added_mass_u0[iw][s][j][c] += f0.re / w2;
+                                st.damping_u0[iw][s][j][c] += f0.im / omega;
+                                st.added_mass_u1[iw][s][j][c] += f1.re / w2;
+                                st.damping_u1[iw][s][j][c] += f1.im / omega;
+                                st.added_mass_u2[iw][s][j][c] += f2.re / w2;
+                                st.damping_u2[iw][s][j][c] += f2.im / omega;
                             }
                         }
                     } else {
@@ -725,11 +687,16 @@ fn run(
         for i in 0..6 {
             for j in 0..6 {
                 if speed {
-                    let f = speed_force(rho, omega, u, j, &|k| lift(rigid_rad[iw][k][i]), &|k| {
-                        lift(rigid_rad_dx[iw][k][i])
-                    });
-                    added_mass[iw][i][j] = f[0].re / (omega * omega);
-                    damping[iw][i][j] = f[0].im / omega;
+                    let [f0, f1, f2] = speed_force_parts(
+                        rho,
+                        omega,
+                        j,
+                        |k| rigid_rad[iw][k][i],
+                        |k| rigid_rad_dx[iw][k][i],
+                    );
+                    let f = f0 + u * f1 + u * u * f2;
+                    added_mass[iw][i][j] = f.re / (omega * omega);
+                    damping[iw][i][j] = f.im / omega;
                 } else {
                     // rigid_rad is [radiating][influenced]; the coefficients [force][motion]
                     added_mass[iw][i][j] = -rho * rigid_rad[iw][j][i].re;

@@ -57,3 +57,17 @@ pub fn flat_hull(m: &seaload::hydromesh::HydroMesh) -> seaload::hydromesh::Hydro
     }
     out
 }
+
+/// The closed hull surface of a fixture (its outer shell and weather deck), triangulated:
+/// what the mesher cuts into sections.
+pub fn fixture_surface(f: &seaload::fixture::Fixture) -> seaload::hydrostatics::TriSurface {
+    let pids: Vec<u32> = f
+        .design
+        .outer_shell_pids
+        .iter()
+        .chain(&f.design.weather_deck_pids)
+        .copied()
+        .collect();
+    let surface = seaload::hydrostatics::Surface::from_shell_pids(&f.model, &pids).unwrap();
+    seaload::hydrostatics::TriSurface::new(&surface).unwrap()
+}
