@@ -25,19 +25,19 @@ mod support;
 use seaload::loads::events::{EventOptions, EventSpec, select_events};
 use seaload::loads::hydro_case::{EventContext, event_load_case};
 use seaload::loads::*;
-use support::hydro_run::{Run, head_sea_run};
+use support::hydro_run::{Run, head_sea_run_at, spread_coefficients};
 use support::mesh::triangulated;
 use support::solvers::{Solver, ccx_node_forces, mystran_spc_forces, run_dir, solver_or_skip};
 
 /// The five cases of the deck (module docs) and the id of the unbalanced one.
-fn cases(run: &Run) -> Vec<LoadCase> {
+fn cases(run: &Run, nodal: Option<&seaload::transfer::NodalCoefficients>) -> Vec<LoadCase> {
     let ctx = EventContext {
         model: &run.model,
         mass: &run.mass,
         hull: &run.hull,
         pose: &run.pose,
         field: &run.field,
-        nodal: None,
+        nodal,
         radiation_window_s: 60.0,
         froude_krylov: seaload::timedomain::FroudeKrylov::Nonlinear,
     };
@@ -143,14 +143,26 @@ fn compare(name: &str, solver: &str, predicted: &[CheckedCase], got: &[Reactions
 }
 
 fn run_both(name: &str, tol_mystran: f64, tol_ccx: f64) {
+    run_both_at(name, tol_mystran, tol_ccx, 0.0);
+}
+
+/// [`run_both`] at the forward speed `speed_m_s` (m/s), with the nodal coefficients
+/// (spread from the database, its speed terms included) in the cases at speed.
+fn run_both_at(name: &str, tol_mystran: f64, tol_ccx: f64, speed_m_s: f64) {
     // look for the solvers first: without them (outside CI) there is nothing to run
     let mystran = solver_or_skip(Solver::Mystran, "event_solvers");
     let ccx = solver_or_skip(Solver::Ccx, "event_solvers");
     if mystran.is_none() && ccx.is_none() {
         return;
     }
-    let run = head_sea_run(name, 60.0, 300);
-    let cases = cases(&run);
+    let run = head_sea_run_at(name, 60.0, 300, speed_m_s);
+    let coefficients = (speed_m_s > 0.0).then(|| spread_coefficients(&run));
+    let cases = cases(&run, coefficients.as_ref());
+    let name = &if speed_m_s > 0.0 {
+        format!("{name}_at_speed")
+    } else {
+        name.to_string()
+    };
     let model = &run.model;
     let support = choose_support(model).unwrap();
     eprintln!("{name}: support {}", support.describe());
@@ -161,7 +173,7 @@ fn run_both(name: &str, tol_mystran: f64, tol_ccx: f64) {
         .collect();
     if let Some(exe) = mystran {
         let dir = run_dir(&format!("event_mystran_{name}"));
-        let curved = name != "barge";
+        let curved = !name.starts_with("barge");
         let mut f = std::fs::File::create(dir.join(format!("{name}.bdf"))).unwrap();
         let written = if curved {
             triangulated(model)
@@ -225,6 +237,13 @@ fn run_both(name: &str, tol_mystran: f64, tol_ccx: f64) {
 #[test]
 fn barge_event_cases_balance_in_mystran_and_calculix() {
     run_both("barge", 1e-6, 1e-6);
+}
+
+/// At 5 m/s (issue 19): the cases with the nodal diffraction at the encounter phases and
+/// the radiation with the speed terms' memories balance in the solvers as at zero speed.
+#[test]
+fn barge_event_cases_at_speed_balance_in_mystran_and_calculix() {
+    run_both_at("barge", 1e-6, 1e-6, 5.0);
 }
 
 #[test]

@@ -229,20 +229,22 @@ fn nodal_coefficients_reproduce_the_simulation_forces() {
                 // the nodes' positions: the moment differs at second order (pitch angle
                 // × force × lever arm)
                 "diffraction" => assert!(df < 1e-6 && dm < 0.1, "{df} {dm}"),
-                "hydrodynamic" => assert!(df < 1e-2 && dm < 0.05, "{df} {dm}"),
+                // 2e-5 to 8e-5 (force) and 3e-4 to 3.4e-3 (moment): it was 3e-3 to 5e-3
+                // in force while the simulation and the nodal memory chose their damping
+                // tails by different rules
+                "hydrodynamic" => assert!(df < 1e-3 && dm < 1e-2, "{df} {dm}"),
                 _ => {}
             }
         }
         let a = diag.acceleration;
         let b = diag.simulation_acceleration;
         eprintln!("  acceleration solved {a:.4?}\n  simulation         {b:.4?}");
-        // heave and pitch acceleration: every force of the simulation is in the case; the
-        // radiation component (memory by convolution over the simulation's 30 s memory,
-        // plus A∞ times the solved acceleration) still differs from the simulation's by
-        // 1–12 % (printed above), which moves the heave acceleration by up to ~20 %
+        // heave and pitch acceleration: every force of the simulation is in the case,
+        // the radiation memory by the same kernels over the simulation's 30 s memory
+        // (measured within 0.2 %; it was up to 20 % while the damping tails differed)
         for d in [2, 4] {
             assert!(
-                (a[d] - b[d]).abs() < 0.25 * b[d].abs(),
+                (a[d] - b[d]).abs() < 0.01 * b[d].abs(),
                 "dof {d}: {} vs {}",
                 a[d],
                 b[d]
@@ -308,5 +310,76 @@ fn a_linear_run_gives_linear_load_cases() {
         // at a pitch of 0.07 rad, far outside linear theory
         let bound = if heave.abs() < 1.5 { 1e-3 } else { 3e-2 };
         assert!(dz < bound, "hydrostatic {dz}");
+    }
+}
+
+/// At forward speed (5 m/s, head seas; the BEM at speed, the waves seen from the moving
+/// ship, issue 19) the event cases balance as at zero speed, and the nodal coefficients'
+/// sums give the simulation's forces: the diffraction with its phases turning at the
+/// encounter frequencies, the radiation with the speed terms' memories of the velocity
+/// and of the displacement. Without those memories the radiation is 0.19 to 1.2 of its
+/// force off.
+#[test]
+fn event_cases_at_speed_balance_and_reproduce_the_simulation_forces() {
+    let run = support::hydro_run::head_sea_run_at("barge", 80.0, 300, 5.0);
+    let coef = spread_coefficients(&run);
+    assert!(coef.speed.is_some());
+    let ctx = context(&run, Some(&coef));
+    // the same coefficients with the speed parts of the memory zeroed
+    let zero_speed_memory = {
+        let st = coef.speed.as_ref().unwrap();
+        let zero = |x: &Vec<Vec<seaload::transfer::ModeForces>>| {
+            vec![vec![[[0.0; 3]; 6]; x[0].len()]; x.len()]
+        };
+        NodalCoefficients {
+            speed: Some(seaload::transfer::NodalSpeedTerms {
+                added_mass_u1: zero(&st.added_mass_u1),
+                damping_u1: zero(&st.damping_u1),
+                added_mass_u2: zero(&st.added_mass_u2),
+                damping_u2: zero(&st.damping_u2),
+                damping_inf_u1: vec![[[0.0; 3]; 6]; st.damping_inf_u1.len()],
+                force_inf_u2: vec![[[0.0; 3]; 6]; st.force_inf_u2.len()],
+                ..st.clone()
+            }),
+            ..coef.clone()
+        }
+    };
+    for index in [450, 650, 800] {
+        let (case, diag) = event_load_case(&ctx, &run.series, index, 1, "speed").unwrap();
+        let (fr, mr, _) = ratio(&case, &run);
+        assert!(fr < 1e-9 && mr < 1e-9, "balance {fr} {mr}");
+        let row = |d: &seaload::loads::hydro_case::EventDiagnostics, name: &str| {
+            *d.components.iter().find(|c| c.name == name).unwrap()
+        };
+        let (df, dm) = row(&diag, "diffraction").relative();
+        let (rf, rm) = row(&diag, "radiation").relative();
+        let (hf, hm) = diag.hydrodynamic_agreement().unwrap();
+        let (_, without) = event_load_case(
+            &EventContext {
+                nodal: Some(&zero_speed_memory),
+                ..ctx
+            },
+            &run.series,
+            index,
+            1,
+            "no speed terms",
+        )
+        .unwrap();
+        let (wf, wm) = row(&without, "radiation").relative();
+        eprintln!(
+            "t = {:.1} s: diffraction {df:.2e}/{dm:.2e}, radiation {rf:.2e}/{rm:.2e} \
+             (without the speed terms {wf:.2e}/{wm:.2e}), hydrodynamic {hf:.2e}/{hm:.2e}",
+            diag.time_s
+        );
+        // the diffraction's moment differs at second order, as at zero speed (forces
+        // at the nodes turning with the ship against the simulation's wrench); measured
+        // 2e-3 to 0.10 here
+        assert!(df < 1e-6 && dm < 0.15, "diffraction {df} {dm}");
+        // measured: radiation 1.6e-3 to 7.8e-3 of its force, 1e-2 without the speed
+        // terms' memories 0.19 to 1.2; the hydrodynamic total 8e-5 to 8e-4 (force) and
+        // 6e-4 to 2e-3 (moment)
+        assert!(rf < 2e-2, "radiation {rf}");
+        assert!(wf > 10.0 * rf, "the speed terms matter: {wf} vs {rf}");
+        assert!(hf < 2e-3 && hm < 5e-3, "hydrodynamic {hf} {hm}");
     }
 }

@@ -657,9 +657,9 @@ fn ogilvie_added_mass_from_the_bem_damping_matches_the_bem_added_mass() {
         let b: Vec<f64> = h.damping.iter().map(|m| m[(dof, dof)]).collect();
         // the simulation's own retardation functions: the damping tail whose exponent
         // the added mass chooses (`LinearHydro::tail_exponents`)
-        let n = h.tail_exponents()[dof];
+        let n = h.tail_exponents()[dof].expect("a tail for this hull's heave and pitch");
         eprintln!("dof {dof}: tail exponent {n}");
-        let k = Retardation::from_damping(&h.omega_rad_s, &b, 0.0, Tail::fixed(n))
+        let k = Retardation::from_damping(&h.omega_rad_s, &b, 0.0, Tail::anchored(n))
             .unwrap()
             .sample(&times);
         let a =

@@ -34,6 +34,13 @@
 //!   force `−a_n(∞) ν̇` ([`crate::transfer::reconstruct`]). The coefficients act in the
 //!   earth frame as in the simulation: a coefficient force `f` (balanced model frame) is
 //!   `R₀ f` in the earth frame and `Qᵀ R₀ f` in the instantaneous model frame.
+//! - **At forward speed** (coefficients with [`NodalCoefficients::speed`], the field
+//!   [`WaveField::seen_moving_at`] the same speed, else an error): the diffraction's phases
+//!   turn at the encounter frequencies, and the radiation adds the speed terms of
+//!   [`crate::transfer::reconstruct::nodal_speed_radiation`] on the velocity history and
+//!   on the CG's displacement history `(p, Θ)` over the same window, the zero-speed
+//!   memory then being that of the zero-speed damping: the simulation's
+//!   [`crate::timedomain::SpeedRadiation`] node by node.
 //! - **Acceleration**: `(M + A∞) [a_G; α] = [ΣF + m g; ΣM_G − ω × I ω]` in model axes about
 //!   the CG, M from the same [`MassModel`] as the d'Alembert loads and A∞ the
 //!   infinite-frequency added mass of the nodal coefficients (zero without them), so that
@@ -369,15 +376,24 @@ pub fn event_load_case(
             )));
         }
         let field = ctx.field;
+        let speed = c.speed.as_ref().map_or(0.0, |st| st.speed_m_s);
+        if field.frame_speed_m_s() != speed {
+            return Err(LoadsError::Coefficients(format!(
+                "the coefficients are for a forward speed of {speed} m/s but the waves are seen from a frame moving at {} m/s",
+                field.frame_speed_m_s()
+            )));
+        }
         let terms: Vec<WaveTerm> = field
             .components()
             .iter()
             .zip(field.wavenumbers())
-            .map(|(w, &k)| WaveTerm {
+            .zip(field.phase_omegas())
+            .map(|((w, &k), &phase_omega)| WaveTerm {
                 omega_rad_s: w.omega,
                 heading_rad: w.heading_rad,
                 wavenumber_rad_m: k,
                 amplitude_m: nalgebra::Complex::from_polar(w.amplitude_m, w.phase_rad),
+                phase_omega_rad_s: phase_omega,
             })
             .collect();
         let f = reconstruct::nodal_excitation(
@@ -431,8 +447,23 @@ pub fn event_load_case(
                 ]
             })
             .collect();
-        let tails = series.stats.tail_exponents.unwrap_or([2.0; 6]);
-        let f = reconstruct::nodal_radiation_convolution(c, &hist, dt, &tails).map_err(coef_err)?;
+        let tails = series.stats.tail_exponents.unwrap_or([Some(2.0); 6]);
+        let mut f =
+            reconstruct::nodal_radiation_convolution(c, &hist, dt, &tails).map_err(coef_err)?;
+        if c.speed.is_some() {
+            // at speed: the speed terms on the velocity and on the CG's displacement
+            let displacement: Vec<[f64; 6]> = series.samples[index + 1 - n..=index]
+                .iter()
+                .map(|x| x.motion)
+                .collect();
+            let g = reconstruct::nodal_speed_radiation(c, &hist, &displacement, dt)
+                .map_err(coef_err)?;
+            for (o, x) in f.iter_mut().zip(&g) {
+                for d in 0..3 {
+                    o[d] += x[d];
+                }
+            }
+        }
         memory = coefficient_loads(c, &f, &coef_to_model);
         // A∞: f_n (current model) = −Qᵀ R₀ A_n blkdiag(Q, Q) a_model
         let mut q6 = Matrix6::zeros();

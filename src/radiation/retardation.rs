@@ -100,6 +100,14 @@ pub enum Tail {
         /// Extension factor F of the frequency range.
         extension: f64,
     },
+    /// `c ω⁻ⁿ` with the exponent n (> 1) given, anchored on the last value whatever its
+    /// sign (a coupling's damping may be negative), up to `extension` × Ω (> 1).
+    Anchored {
+        /// The exponent n.
+        exponent: f64,
+        /// Extension factor F of the frequency range.
+        extension: f64,
+    },
     /// No continuation: B = 0 beyond Ω.
     Truncate,
 }
@@ -112,6 +120,18 @@ impl Tail {
         Tail::PowerLaw {
             exponent: Some(exponent),
             points: 3,
+            extension: 1000.0,
+        }
+    }
+}
+
+impl Tail {
+    /// [`Tail::Anchored`] with the exponent n up to 1000 Ω: the tail of every coupling of
+    /// a mode in the simulation's retardation functions and in the load cases' nodal
+    /// memory, n from [`matched_tail_exponent`] of the mode's diagonal.
+    pub fn anchored(exponent: f64) -> Self {
+        Tail::Anchored {
+            exponent,
             extension: 1000.0,
         }
     }
@@ -230,6 +250,23 @@ pub(crate) fn filon_hats_cos(x: &[f64], lambda: f64, out: &mut [f64]) {
     }
 }
 
+/// `out[i] = ∫ φ_i(x) sin(λx) dx` for the hat functions of [`filon_hats_cos`]: the
+/// kernels of [`Retardation::from_imaginary_part`] are `(2/π) Σ_i im_i out[i]`. Equal to
+/// [`filon_linear`] (sine) of `y = e_i` to rounding.
+pub(crate) fn filon_hats_sin(x: &[f64], lambda: f64, out: &mut [f64]) {
+    out.iter_mut().for_each(|o| *o = 0.0);
+    for i in 0..x.len().saturating_sub(1) {
+        let h = x[i + 1] - x[i];
+        let c = 0.5 * h;
+        let (sm, cm) = ((0.5 * (x[i] + x[i + 1])) * lambda).sin_cos();
+        let (sc, g) = sinc_g3(c * lambda);
+        let even = 0.5 * h * sm * sc;
+        let odd = cm * 2.0 * c * c * c * lambda * g / h;
+        out[i] += even - odd;
+        out[i + 1] += even + odd;
+    }
+}
+
 /// A retardation function K(t) of one coupling, from its damping.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Retardation {
@@ -282,6 +319,25 @@ impl Retardation {
         let last_b = *v.last().unwrap();
         let mut tail_exponent = None;
         let mut bound = 2.0 / PI * last_w * last_b.abs();
+        if let Tail::Anchored {
+            exponent: n,
+            extension,
+        } = tail
+            && n.is_finite()
+            && n > 1.0
+            && extension > 1.0
+        {
+            let c = last_b * last_w.powf(n);
+            let w_end = extension * last_w;
+            let mut x = last_w;
+            while x < w_end {
+                x = (x * 1.02).min(w_end);
+                w.push(x);
+                v.push(c * x.powf(-n));
+            }
+            tail_exponent = Some(n);
+            bound = 2.0 / PI * c.abs() * w_end.powf(1.0 - n) / (n - 1.0);
+        }
         if let Tail::PowerLaw {
             exponent,
             points,
@@ -449,16 +505,22 @@ pub(crate) mod tests {
         // the hat functions of the nodes
         let xs = [0.0, 0.4, 1.1, 2.0, 3.5];
         for lambda in [0.0, 1e-7, 0.8, 3.0, 40.0] {
-            let mut hats = [0.0; 5];
-            filon_hats_cos(&xs, lambda, &mut hats);
-            for (i, h) in hats.iter().enumerate() {
-                let mut e = [0.0; 5];
-                e[i] = 1.0;
-                let one = filon_linear(&xs, &e, lambda, true);
-                assert!(
-                    (h - one).abs() <= 1e-13 * (1.0 + one.abs()),
-                    "{i} {lambda}: {h} {one}"
-                );
+            for cosine in [true, false] {
+                let mut hats = [0.0; 5];
+                if cosine {
+                    filon_hats_cos(&xs, lambda, &mut hats);
+                } else {
+                    filon_hats_sin(&xs, lambda, &mut hats);
+                }
+                for (i, h) in hats.iter().enumerate() {
+                    let mut e = [0.0; 5];
+                    e[i] = 1.0;
+                    let one = filon_linear(&xs, &e, lambda, cosine);
+                    assert!(
+                        (h - one).abs() <= 1e-13 * (1.0 + one.abs()),
+                        "{i} {lambda} {cosine}: {h} {one}"
+                    );
+                }
             }
         }
         // several ordinates at once: the same integrals

@@ -94,11 +94,20 @@ pub struct SpeedRadiation {
 impl SpeedRadiation {
     /// The split of a database at speed (`results.speed_terms`); `None` at zero speed.
     pub fn from_results(results: &crate::bem::results::HydroResults) -> Option<Self> {
-        let st = results
-            .speed_terms
-            .as_ref()
-            .filter(|_| results.speed_m_s > 0.0)?;
-        let u = results.speed_m_s;
+        Self::from_terms(
+            results.speed_m_s,
+            &results.omega,
+            results.speed_terms.as_ref()?,
+        )
+    }
+
+    /// The split at speed `u` (m/s) of the speed terms `st` on the frequencies `omega`
+    /// (rad/s; a database's or the FEM mesh's, [`crate::transfer::RigidCoefficients`]);
+    /// `None` when `u` is not positive.
+    pub fn from_terms(u: f64, omega: &[f64], st: &crate::bem::results::SpeedTerms) -> Option<Self> {
+        if u.is_nan() || u <= 0.0 {
+            return None;
+        }
         let m6 = |m: &[[f64; 6]; 6]| Matrix6::from_fn(|i, j| m[i][j]);
         Some(SpeedRadiation {
             speed_m_s: u,
@@ -107,14 +116,14 @@ impl SpeedRadiation {
             velocity_memory_im: st
                 .added_mass_u1
                 .iter()
-                .zip(&results.omega)
+                .zip(omega)
                 .map(|(a1, w)| m6(a1) * (-u * w))
                 .collect(),
             damping_inf: m6(&st.damping_inf_u1) * u,
             displacement_memory_im: st
                 .damping_u2
                 .iter()
-                .zip(&results.omega)
+                .zip(omega)
                 .map(|(b2, w)| m6(b2) * (u * u * w))
                 .collect(),
             displacement_inf: m6(&st.force_inf_u2) * (u * u),
@@ -134,13 +143,10 @@ impl LinearHydro {
         results: &crate::bem::results::HydroResults,
         stiffness: &Matrix6<f64>,
     ) -> Result<Self, TimeDomainError> {
-        let mut hydro = Self::from_rigid(
+        Self::from_rigid(
             &crate::transfer::RigidCoefficients::from_results(results),
             stiffness,
-        )?;
-        hydro.speed = SpeedRadiation::from_results(results);
-        hydro.validate()?;
-        Ok(hydro)
+        )
     }
 
     /// The forward speed U (m/s), 0 without [`LinearHydro::speed`].
@@ -175,6 +181,10 @@ impl LinearHydro {
                 })
                 .collect()
         };
+        let speed = c
+            .speed_terms
+            .as_ref()
+            .and_then(|st| SpeedRadiation::from_terms(c.speed_m_s, &c.omega, st));
         let hydro = LinearHydro {
             omega_rad_s: c.omega.clone(),
             heading_rad: order
@@ -189,17 +199,21 @@ impl LinearHydro {
             wavenumber_rad_m: c.wavenumber.clone(),
             phase_reference_earth_m: [c.rotation_center[0], c.rotation_center[1]],
             hydrostatic_stiffness: *stiffness,
-            speed: None,
+            speed,
         };
         hydro.validate()?;
         Ok(hydro)
     }
 
     /// Per mode (surge … yaw) the exponent n of the damping tail `B ~ ω⁻ⁿ` beyond the
-    /// last frequency that the retardation functions of that mode use: chosen on the
-    /// diagonal coupling so that Ogilvie's added mass matches `added_mass`
+    /// last frequency that the retardation functions of every coupling `B_ij` of motion
+    /// mode j use ([`crate::radiation::Tail::anchored`]): chosen on the diagonal coupling
+    /// so that Ogilvie's added mass matches `added_mass`
     /// ([`crate::radiation::matched_tail_exponent`]); 2 for a mode without damping.
-    pub fn tail_exponents(&self) -> [f64; 6] {
+    /// `None` (no tail: the kernels cut at the last frequency) when the diagonal's last
+    /// three damping values are not all positive, e.g. an irregular frequency's spike at
+    /// the end of the table, which a tail would carry to infinity.
+    pub fn tail_exponents(&self) -> [Option<f64>; 6] {
         // at speed, the zero-speed parts: the speed terms have no such tail
         let (am, bm) = match &self.speed {
             Some(s) => (&s.added_mass_u0, &s.damping_u0),
@@ -209,14 +223,16 @@ impl LinearHydro {
             let b: Vec<f64> = bm.iter().map(|m| m[(i, i)]).collect();
             let a: Vec<f64> = am.iter().map(|m| m[(i, i)]).collect();
             if b.iter().all(|&x| x == 0.0) {
-                2.0
+                Some(2.0)
+            } else if b.len() < 3 || b[b.len() - 3..].iter().any(|&x| x.is_nan() || x <= 0.0) {
+                None
             } else {
-                crate::radiation::matched_tail_exponent(
+                Some(crate::radiation::matched_tail_exponent(
                     &self.omega_rad_s,
                     &b,
                     &a,
                     self.added_mass_inf[(i, i)],
-                )
+                ))
             }
         })
     }

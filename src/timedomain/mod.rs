@@ -78,7 +78,7 @@ pub mod output;
 pub mod sim;
 pub mod surface;
 
-pub use hydro::LinearHydro;
+pub use hydro::{LinearHydro, SpeedRadiation};
 pub use output::{ForceSample, RunStats, Sample, TimeSeries};
 pub use sim::{
     Constraint, FroudeKrylov, Progress, RadiationMethod, RunEstimate, Ship, SimulationParams,

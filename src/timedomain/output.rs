@@ -85,14 +85,18 @@ pub struct RunStats {
     pub equilibrium_offset: [f64; 3],
     /// With convolution radiation: the exponent n of the damping tail `B ~ ω⁻ⁿ` beyond
     /// the last frequency per mode (surge … yaw; [`super::LinearHydro::tail_exponents`]),
-    /// used for every coupling of that mode, so that the nodal memory forces of
+    /// used for every coupling `B_ij` of motion mode j (`None`: no tail), so that the
+    /// nodal memory forces of
     /// [`crate::transfer::reconstruct::nodal_radiation_convolution`] can use the same.
-    pub tail_exponents: Option<[f64; 6]>,
+    pub tail_exponents: Option<[Option<f64>; 6]>,
     /// With state-space radiation: the couplings (row, column) whose fit missed the
     /// targets of [`crate::radiation::statespace::FitParams`] up to its highest order
     /// and kept the convolution of their retardation function (memory = the fit's
     /// impulse horizon). Empty otherwise.
     pub convolution_couplings: Vec<(usize, usize)>,
+    /// The forward speed U (m/s) of the frame the motions are in (the ship's mean
+    /// position, x₀ + U t; [`crate::waves::WaveField::seen_moving_at`]); 0 at zero speed.
+    pub frame_speed_m_s: f64,
 }
 
 /// A simulation's time series: one [`Sample`] per step, from t = 0.
@@ -113,7 +117,8 @@ impl TimeSeries {
     /// Writes the CSV of DESIGN §4: `t`, `surge … yaw`, `v_surge …`, `a_surge …`,
     /// `f_<component>_<dof>` for diffraction, froude_krylov, hydrostatic, radiation,
     /// gravity, total, then the further columns `f_viscous_*`, `f_constraint_*`,
-    /// `w_x_body … `, `dw_x_body …`, `wetted_points`, `eta_cg`.
+    /// `w_x_body … `, `dw_x_body …`, `wetted_points`, `eta_cg`, and `speed_m_s`, the
+    /// forward speed of the frame the motions are in ([`RunStats::frame_speed_m_s`]).
     pub fn write_csv(&self, out: &mut impl Write) -> io::Result<()> {
         let mut head = vec!["t".to_string()];
         for p in ["", "v_", "a_"] {
@@ -127,6 +132,7 @@ impl TimeSeries {
         }
         head.push("wetted_points".into());
         head.push("eta_cg".into());
+        head.push("speed_m_s".into());
         writeln!(out, "{}", head.join(","))?;
         for s in &self.samples {
             let mut row: Vec<String> = vec![format!("{}", s.t_s)];
@@ -141,6 +147,7 @@ impl TimeSeries {
             }
             row.push(s.wetted_points.to_string());
             row.push(format!("{:.9e}", s.eta_cg_m));
+            row.push(format!("{}", self.stats.frame_speed_m_s));
             writeln!(out, "{}", row.join(","))?;
         }
         Ok(())

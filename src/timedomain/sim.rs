@@ -952,7 +952,12 @@ pub fn simulate(
     };
     let convolution = matches!(params.radiation, RadiationMethod::Convolution { .. });
     if convolution || !convolved.is_empty() {
-        // every coupling of mode i with the damping tail mode i's added mass asks for
+        // every coupling B_ij with the damping tail of its motion mode j (anchored on
+        // its last value, or none): the rule the nodal memory of the load cases can
+        // follow too (a nodal force belongs to no force mode), so that summed over the
+        // nodes it is this memory. Before, each coupling kept its own tail only when
+        // its last three values were positive, which the nodal memory could not know:
+        // the coarse barge's heave memory was 37 % off the nodal one's
         let tails = hydro.tail_exponents();
         tail_exponents = Some(tails);
         let mut kernels: Vec<Option<Retardation>> = vec![None; 36];
@@ -962,7 +967,7 @@ pub fn simulate(
                 &hydro.omega_rad_s,
                 &b,
                 0.0,
-                Tail::fixed(tails[i]),
+                tails[j].map_or(Tail::Truncate, Tail::anchored),
             )?);
         }
         let mut speed_kernels: Vec<Option<Retardation>> = vec![None; 36];
@@ -1095,6 +1100,7 @@ pub fn simulate(
             points: rhs.pressure.as_ref().map_or(0, |p| p.surface().len()),
             equilibrium_offset: offset,
             tail_exponents,
+            frame_speed_m_s: field.frame_speed_m_s(),
             convolution_couplings,
         },
     })

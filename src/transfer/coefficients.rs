@@ -106,6 +106,12 @@ pub struct RigidCoefficients {
     pub diffraction: ComplexArray,
     /// Froude–Krylov force per unit wave amplitude `[w][b][j]`.
     pub froude_krylov: ComplexArray,
+    /// Forward speed U (m/s); 0 at zero speed.
+    pub speed_m_s: f64,
+    /// At speed, the U⁰, U¹, U² parts of the radiation coefficients on the grid
+    /// ([`HydroResults::speed_terms`]'s layout and units): what the time domain builds its
+    /// speed memories from ([`crate::timedomain::SpeedRadiation`]). `None` at zero speed.
+    pub speed_terms: Option<crate::bem::results::SpeedTerms>,
 }
 
 impl RigidCoefficients {
@@ -121,6 +127,8 @@ impl RigidCoefficients {
             added_mass_inf: r.added_mass_inf,
             diffraction: r.diffraction.clone(),
             froude_krylov: r.froude_krylov.clone(),
+            speed_m_s: r.speed_m_s,
+            speed_terms: r.speed_terms.clone(),
         }
     }
 
@@ -721,7 +729,7 @@ fn run(
             }
         }
     }
-    let struct_coefficients = RigidCoefficients {
+    let mut struct_coefficients = RigidCoefficients {
         rotation_center: r.rotation_center,
         omega: r.omega.clone(),
         wavenumber: r.wavenumber.clone(),
@@ -731,8 +739,13 @@ fn run(
         added_mass_inf,
         diffraction,
         froude_krylov,
+        speed_m_s: u,
+        speed_terms: None,
     };
     nodal.speed = speed_terms;
+    // the speed parts of the FEM mesh's coefficients: the nodal ones summed, as
+    // NodalCoefficients::integrated does from a stored file
+    struct_coefficients.speed_terms = nodal.integrated(position).speed_terms;
     Ok(Transfer {
         nodal,
         struct_coefficients,

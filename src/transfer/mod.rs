@@ -207,6 +207,25 @@ impl NodalCoefficients {
                 }
             }
         }
+        let speed_terms = self.speed.as_ref().map(|st| {
+            let per_frequency = |x: &Vec<Vec<ModeForces>>| -> Vec<[[f64; 6]; 6]> {
+                x.iter()
+                    .map(|per_node| matrix(&|i| real(self.resultant_model(|a| per_node[a][i]))))
+                    .collect()
+            };
+            crate::bem::results::SpeedTerms {
+                added_mass_u0: per_frequency(&st.added_mass_u0),
+                damping_u0: per_frequency(&st.damping_u0),
+                added_mass_u1: per_frequency(&st.added_mass_u1),
+                damping_u1: per_frequency(&st.damping_u1),
+                added_mass_u2: per_frequency(&st.added_mass_u2),
+                damping_u2: per_frequency(&st.damping_u2),
+                damping_inf_u1: matrix(&|i| {
+                    real(self.resultant_model(|a| st.damping_inf_u1[a][i]))
+                }),
+                force_inf_u2: matrix(&|i| real(self.resultant_model(|a| st.force_inf_u2[a][i]))),
+            }
+        });
         let c = position.to_earth(&nalgebra::Point3::from(self.reference_model));
         RigidCoefficients {
             rotation_center: [c.x, c.y, c.z],
@@ -218,6 +237,8 @@ impl NodalCoefficients {
             added_mass_inf,
             diffraction,
             froude_krylov,
+            speed_m_s: self.speed.as_ref().map_or(0.0, |st| st.speed_m_s),
+            speed_terms,
         }
     }
 

@@ -42,8 +42,8 @@
 //!   written as `Σ_m b_nj(ω_m) g_m(τ)` with the kernels `g_m` of unit hats (the last one
 //!   with the tail), and the convolutions `C_jm = ∫ g_m(τ) ν_j(t − τ) dτ` are made once
 //!   per instant: summed over the nodes this is the simulation's own memory force for
-//!   the summed damping (wherever the simulation's tail applies: it drops it for a
-//!   coupling whose last three damping values are not all positive).
+//!   the summed damping. A mode whose tail is `None` (its diagonal damping not positive
+//!   at the last three frequencies) has none, in both.
 //! - **Infinite-frequency added mass**: `f_n = −Σ_j a_nj(∞) ν̇_j`.
 
 use super::{C64, NodalCoefficients};
@@ -59,6 +59,11 @@ pub struct WaveTerm {
     pub wavenumber_rad_m: f64,
     /// Complex amplitude `a e^{iφ}` (m), the phase at the earth origin at t = 0.
     pub amplitude_m: C64,
+    /// The frequency (rad/s) the wave's phase turns at in the coefficients' frame: ω at
+    /// zero speed, the encounter frequency `ω − kU cos β` in the frame moving with the
+    /// ship at speed U ([`crate::waves::WaveField::phase_omegas`]). The tables are
+    /// looked up at the absolute ω.
+    pub phase_omega_rad_s: f64,
 }
 
 /// Which excitation table of the coefficients.
@@ -144,6 +149,29 @@ pub fn validate(c: &NodalCoefficients) -> Result<(), ReconstructError> {
             }
         }
     }
+    if let Some(st) = &c.speed {
+        for (what, t) in [
+            ("speed terms: added_mass_u0", &st.added_mass_u0),
+            ("speed terms: damping_u0", &st.damping_u0),
+            ("speed terms: added_mass_u1", &st.added_mass_u1),
+            ("speed terms: damping_u1", &st.damping_u1),
+            ("speed terms: added_mass_u2", &st.added_mass_u2),
+            ("speed terms: damping_u2", &st.damping_u2),
+        ] {
+            shape(what, t.len(), nw)?;
+            for per_w in t {
+                shape(what, per_w.len(), nn)?;
+            }
+        }
+        shape("speed terms: damping_inf_u1", st.damping_inf_u1.len(), nn)?;
+        shape("speed terms: force_inf_u2", st.force_inf_u2.len(), nn)?;
+        if !(st.speed_m_s.is_finite() && st.speed_m_s >= 0.0) {
+            return Err(ReconstructError::BadValue {
+                what: "forward speed (m/s)",
+                value: st.speed_m_s,
+            });
+        }
+    }
     for w in c.omega_rad_s.windows(2) {
         if w[1].is_nan() || w[1] <= w[0] {
             return Err(ReconstructError::BadValue {
@@ -221,7 +249,7 @@ pub fn nodal_excitation(
         let phase = t.wavenumber_rad_m
             * (displacement_earth_m[0] * t.heading_rad.cos()
                 + displacement_earth_m[1] * t.heading_rad.sin())
-            - t.omega_rad_s * t_s;
+            - t.phase_omega_rad_s * t_s;
         let ph = t.amplitude_m * C64::from_polar(ramp, phase);
         // the four table entries around the wave and their weights
         let corners = grid
@@ -355,7 +383,7 @@ pub fn nodal_radiation_convolution(
     c: &NodalCoefficients,
     velocity_history: &[[f64; 6]],
     dt_s: f64,
-    tail_exponents: &[f64; 6],
+    tail_exponents: &[Option<f64>; 6],
 ) -> Result<Vec<[f64; 3]>, ReconstructError> {
     validate(c)?;
     if !(dt_s.is_finite() && dt_s > 0.0) {
@@ -377,8 +405,8 @@ pub fn nodal_radiation_convolution(
     if nw == 0 || nh < 2 {
         return Ok(out);
     }
-    for (j, &n) in tail_exponents.iter().enumerate() {
-        if !(n.is_finite() && n > 1.0) {
+    for (j, n) in tail_exponents.iter().enumerate() {
+        if n.is_some_and(|n| !(n.is_finite() && n > 1.0)) {
             return Err(ReconstructError::BadValue {
                 what: "tail exponent (mode index)",
                 value: j as f64,
@@ -399,7 +427,10 @@ pub fn nodal_radiation_convolution(
     }
     let tail_b: Vec<Vec<f64>> = tail_exponents
         .iter()
-        .map(|&n| tail_w.iter().map(|&w| (last / w).powf(n)).collect())
+        .map(|n| match n {
+            Some(n) => tail_w.iter().map(|&w| (last / w).powf(*n)).collect(),
+            None => vec![0.0; tail_w.len()],
+        })
         .collect();
     // C[m][j] = ∫ g_mj(τ) ν_j(t − τ) dτ, trapezoid over the samples, τ_k = k Δt
     let two_pi = 2.0 / std::f64::consts::PI;
@@ -429,15 +460,125 @@ pub fn nodal_radiation_convolution(
             }
         }
     }
+    // at speed the memory of the velocity is the zero-speed damping's (the speed parts
+    // are nodal_speed_radiation's)
+    let damping = c.speed.as_ref().map_or(&c.damping, |st| &st.damping_u0);
     for (n, o) in out.iter_mut().enumerate() {
         for (m, cm) in conv.iter().enumerate() {
-            let b = &c.damping[m][n];
+            let b = &damping[m][n];
             for j in 0..6 {
                 if cm[j] == 0.0 {
                     continue;
                 }
                 for d in 0..3 {
                     o[d] -= b[j][d] * cm[j];
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The nodal radiation force that forward speed adds (zero without
+/// [`NodalCoefficients::speed`]) at the last sample of `velocity_history` (m/s, rad/s) and
+/// `displacement_history` (the CG's displacement and rotation `(p, Θ)`, m and rad), both
+/// earth axes about the reference point, spaced `dt_s` s: per node the time domain's
+/// speed terms ([`crate::timedomain::SpeedRadiation`]) of its own coefficients,
+///
+/// `f_n = −U B₁ₙ(∞) ν − U ∫k₁ₙ(τ) ν(t − τ) dτ + U² Z₂ₙ(∞) ξ + ∫zₙ(τ) ξ(t − τ) dτ`,
+///
+/// with `k₁ₙ` the sine transform of `−ω A₁ₙ(ω)`, `zₙ` that of `U² ω B₂ₙ(ω)` (both
+/// piecewise linear from 0 at ω = 0 through the table and cut at the last frequency,
+/// as [`crate::radiation::Retardation::from_imaginary_part`]), `Z₂ₙ(∞)` the nodal
+/// `force_inf_u2`, and the trapezoidal rule over the samples. The kernels are linear in
+/// the tables, so they are written over sine hats and the convolutions made once per
+/// instant, as [`nodal_radiation_convolution`]: summed over the nodes this is the
+/// simulation's speed force of the summed coefficients.
+pub fn nodal_speed_radiation(
+    c: &NodalCoefficients,
+    velocity_history: &[[f64; 6]],
+    displacement_history: &[[f64; 6]],
+    dt_s: f64,
+) -> Result<Vec<[f64; 3]>, ReconstructError> {
+    validate(c)?;
+    let nn = c.nodes.len();
+    let mut out = vec![[0.0; 3]; nn];
+    let Some(st) = &c.speed else {
+        return Ok(out);
+    };
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return Err(ReconstructError::BadValue {
+            what: "time step (s)",
+            value: dt_s,
+        });
+    }
+    shape(
+        "displacement history (samples)",
+        displacement_history.len(),
+        velocity_history.len(),
+    )?;
+    if let Some(v) = velocity_history
+        .iter()
+        .chain(displacement_history)
+        .flatten()
+        .find(|v| !v.is_finite())
+    {
+        return Err(ReconstructError::BadValue {
+            what: "velocity or displacement history (m/s, rad/s, m, rad)",
+            value: *v,
+        });
+    }
+    let (u, nw, nh) = (st.speed_m_s, c.omega_rad_s.len(), velocity_history.len());
+    if nh == 0 || u == 0.0 {
+        return Ok(out);
+    }
+    let (nu, xi) = (&velocity_history[nh - 1], &displacement_history[nh - 1]);
+    // the instantaneous parts
+    for (n, o) in out.iter_mut().enumerate() {
+        for j in 0..6 {
+            for d in 0..3 {
+                o[d] += -u * st.damping_inf_u1[n][j][d] * nu[j]
+                    + u * u * st.force_inf_u2[n][j][d] * xi[j];
+            }
+        }
+    }
+    if nw == 0 || nh < 2 {
+        return Ok(out);
+    }
+    // Cv[m][j] = (2/π) ∫ s_m(τ) ν_j(t − τ) dτ and Cx alike for ξ, s_m the sine hat at
+    // grid index m + 1 (grid[0] = 0 carries no value)
+    let mut grid = Vec::with_capacity(nw + 1);
+    grid.push(0.0);
+    grid.extend_from_slice(&c.omega_rad_s);
+    let two_pi = 2.0 / std::f64::consts::PI;
+    let mut cv = vec![[0.0f64; 6]; nw];
+    let mut cx = vec![[0.0f64; 6]; nw];
+    let mut hats = vec![0.0f64; grid.len()];
+    for k in 0..nh {
+        let tau = k as f64 * dt_s;
+        let weight = two_pi * if k == 0 || k == nh - 1 { 0.5 } else { 1.0 } * dt_s;
+        let (v, x) = (
+            &velocity_history[nh - 1 - k],
+            &displacement_history[nh - 1 - k],
+        );
+        crate::radiation::retardation::filon_hats_sin(&grid, tau, &mut hats);
+        for m in 0..nw {
+            let g = hats[m + 1] * weight;
+            for j in 0..6 {
+                cv[m][j] += g * v[j];
+                cx[m][j] += g * x[j];
+            }
+        }
+    }
+    for (n, o) in out.iter_mut().enumerate() {
+        for m in 0..nw {
+            let w = c.omega_rad_s[m];
+            let (a1, b2) = (&st.added_mass_u1[m][n], &st.damping_u2[m][n]);
+            for j in 0..6 {
+                // −U ∫k₁ν with k₁ from −ωA₁; +∫zξ with z from U²ωB₂
+                let (fv, fx) = (u * w * cv[m][j], u * u * w * cx[m][j]);
+                for d in 0..3 {
+                    o[d] += a1[j][d] * fv + b2[j][d] * fx;
                 }
             }
         }
@@ -547,6 +688,7 @@ mod tests {
             heading_rad: 90f64.to_radians(),
             wavenumber_rad_m: 0.8 * 0.8 / 9.81,
             amplitude_m: a,
+            phase_omega_rad_s: 0.8,
         };
         let t = 3.0;
         let f = nodal_excitation(&c, Excitation::Diffraction, &[term], t, 1.0, [0.0, 0.0]).unwrap();
@@ -582,6 +724,7 @@ mod tests {
             heading_rad: heading,
             wavenumber_rad_m: k,
             amplitude_m: a,
+            phase_omega_rad_s: omega,
         };
         let t = 0.0;
         let rigid = hydro.excitation_at(&hydro.diffraction, omega, k, heading);
@@ -667,7 +810,10 @@ mod tests {
             for node in 0..2 {
                 let mut f = [[0.0; 3]; 6];
                 f[2][2] = bz(w, node);
-                f[4][2] = 0.3 * bz(w, node);
+                // a negative coupling keeps its tail, anchored on its last value
+                f[4][2] = -0.3 * bz(w, node);
+                // a mode without a tail
+                f[0][2] = 0.5 * bz(w, node);
                 per.push(f);
             }
             damping.push(per);
@@ -696,31 +842,150 @@ mod tests {
                 let mut v = [0.0; 6];
                 v[2] = (0.7 * t).sin() + 0.3 * (1.9 * t).cos();
                 v[4] = 0.01 * (0.5 * t).cos();
+                v[0] = 0.2 * (0.3 * t).sin();
                 v
             })
             .collect();
         // a different tail per mode, as the simulation may choose
-        let tails = [2.0, 2.0, 3.5, 2.0, 6.25, 2.0];
+        let tails = [None, Some(2.0), Some(3.5), Some(2.0), Some(6.25), Some(2.0)];
         let f = nodal_radiation_convolution(&c, &hist, dt, &tails).unwrap();
         let total: f64 = f.iter().map(|x| x[2]).sum();
-        // rigid: B_z,heave = Σ_n b, B_z,pitch = 0.3 Σ_n b
-        let rigid = |scale: f64, n: f64| {
+        // rigid: B_z,heave = Σ_n b, B_z,pitch = −0.3 Σ_n b, B_z,surge = 0.5 Σ_n b
+        let rigid = |scale: f64, n: Option<f64>| {
             let b: Vec<f64> = omega
                 .iter()
                 .map(|&w| scale * (bz(w, 0) + bz(w, 1)))
                 .collect();
-            Retardation::from_damping(&omega, &b, 0.0, Tail::fixed(n)).unwrap()
+            let tail = n.map_or(Tail::Truncate, Tail::anchored);
+            Retardation::from_damping(&omega, &b, 0.0, tail).unwrap()
         };
-        let (kh, kp) = (rigid(1.0, tails[2]), rigid(0.3, tails[4]));
+        let (kh, kp, ks) = (
+            rigid(1.0, tails[2]),
+            rigid(-0.3, tails[4]),
+            rigid(0.5, tails[0]),
+        );
         let mut expect = 0.0;
         for k in 0..n {
             let w = if k == 0 || k == n - 1 { 0.5 } else { 1.0 } * dt;
             let tau = k as f64 * dt;
             let v = &hist[n - 1 - k];
-            expect -= w * (kh.eval(tau) * v[2] + kp.eval(tau) * v[4]);
+            expect -= w * (kh.eval(tau) * v[2] + kp.eval(tau) * v[4] + ks.eval(tau) * v[0]);
         }
         let rel = (total - expect).abs() / expect.abs();
         assert!(rel < 1e-10, "{total} vs {expect}: {rel:e}");
+    }
+
+    /// Summed over the nodes, the speed force is the simulation's for the summed speed
+    /// terms: `−U B₁(∞) ν + U² Z₂(∞) ξ` and the memories of kernels made by
+    /// [`crate::radiation::Retardation::from_imaginary_part`] from `−UωA₁` and `U²ωB₂`,
+    /// convolved by the trapezoidal rule: an independent evaluation of the same integrals.
+    #[test]
+    fn speed_force_summed_over_nodes_is_the_rigid_one() {
+        use crate::radiation::Retardation;
+        use crate::transfer::NodalSpeedTerms;
+        let omega: Vec<f64> = (1..=10).map(|i| 0.2 * i as f64).collect();
+        let u = 4.0;
+        // two nodes; heave (mode 2) and pitch (mode 4) motions giving z forces
+        let a1 = |w: f64, node: usize| (1.0 + node as f64) * 3e3 * (-0.5 * w).exp() / w;
+        let b2 = |w: f64, node: usize| (2.0 - node as f64) * 40.0 * w * (-w).exp();
+        let per = |f: &dyn Fn(f64, usize) -> f64| -> Vec<Vec<ModeForces>> {
+            omega
+                .iter()
+                .map(|&w| {
+                    (0..2)
+                        .map(|node| {
+                            let mut m = [[0.0; 3]; 6];
+                            m[4][2] = f(w, node);
+                            m[2][2] = -0.2 * f(w, node);
+                            m
+                        })
+                        .collect()
+                })
+                .collect()
+        };
+        let zero = vec![vec![[[0.0; 3]; 6]; 2]; omega.len()];
+        let inf = |s: f64| -> Vec<ModeForces> {
+            (0..2)
+                .map(|node| {
+                    let mut m = [[0.0; 3]; 6];
+                    m[4][2] = s * (1.0 + node as f64);
+                    m
+                })
+                .collect()
+        };
+        let c = NodalCoefficients {
+            nodes: vec![1, 2],
+            positions_model: vec![[0.0; 3], [10.0, 0.0, 0.0]],
+            omega_rad_s: omega.clone(),
+            wavenumber_rad_m: Vec::new(),
+            heading_deg: vec![180.0],
+            reference_model: [0.0; 3],
+            phase_reference_earth_m: [0.0; 2],
+            added_mass_inf: vec![[[0.0; 3]; 6]; 2],
+            added_mass: zero.clone(),
+            damping: zero.clone(),
+            diffraction: Vec::new(),
+            froude_krylov: Vec::new(),
+            speed: Some(NodalSpeedTerms {
+                speed_m_s: u,
+                added_mass_u0: zero.clone(),
+                damping_u0: zero.clone(),
+                added_mass_u1: per(&a1),
+                damping_u1: zero.clone(),
+                added_mass_u2: zero.clone(),
+                damping_u2: per(&b2),
+                damping_inf_u1: inf(700.0),
+                force_inf_u2: inf(-90.0),
+            }),
+        };
+        let (dt, n) = (0.05, 500);
+        let signal = |k: usize, a: f64, b: f64| {
+            let t = k as f64 * dt;
+            a * (0.8 * t).sin() + b * (1.7 * t + 0.4).cos()
+        };
+        let mut vel = vec![[0.0; 6]; n];
+        let mut disp = vec![[0.0; 6]; n];
+        for k in 0..n {
+            vel[k][2] = signal(k, 0.5, 0.2);
+            vel[k][4] = signal(k, 0.02, -0.01);
+            disp[k][2] = signal(k, -0.3, 0.1);
+            disp[k][4] = signal(k, 0.01, 0.004);
+        }
+        let f = nodal_speed_radiation(&c, &vel, &disp, dt).unwrap();
+        let total: f64 = f.iter().map(|x| x[2]).sum();
+        // rigid: z force per unit pitch (mode 4) and heave (−0.2 of it)
+        let mut expect = 0.0;
+        for (mode, scale) in [(4usize, 1.0), (2, -0.2)] {
+            let vim: Vec<f64> = omega
+                .iter()
+                .map(|&w| -u * w * scale * (a1(w, 0) + a1(w, 1)))
+                .collect();
+            let zim: Vec<f64> = omega
+                .iter()
+                .map(|&w| u * u * w * scale * (b2(w, 0) + b2(w, 1)))
+                .collect();
+            let kv = Retardation::from_imaginary_part(&omega, &vim).unwrap();
+            let kz = Retardation::from_imaginary_part(&omega, &zim).unwrap();
+            for k in 0..n {
+                let w = if k == 0 || k == n - 1 { 0.5 } else { 1.0 } * dt;
+                let tau = k as f64 * dt;
+                expect += w
+                    * (-kv.eval(tau) * vel[n - 1 - k][mode] + kz.eval(tau) * disp[n - 1 - k][mode]);
+            }
+        }
+        // the limits: pitch only, 700 and −90 at node 0, twice that at node 1
+        expect += -u * 2100.0 * vel[n - 1][4] + u * u * (-270.0) * disp[n - 1][4];
+        let rel = (total - expect).abs() / expect.abs();
+        assert!(rel < 1e-10, "{total} vs {expect}: {rel:e}");
+        // without speed terms, nothing
+        let none = NodalCoefficients {
+            speed: None,
+            ..c.clone()
+        };
+        let f = nodal_speed_radiation(&none, &vel, &disp, dt).unwrap();
+        assert!(f.iter().flatten().all(|&x| x == 0.0));
+        // a displacement history of another length is an error
+        assert!(nodal_speed_radiation(&c, &vel, &disp[1..], dt).is_err());
     }
 
     #[test]

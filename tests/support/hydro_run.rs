@@ -18,7 +18,7 @@ use seaload::model::mass::{MassModel, mass_model};
 use seaload::timedomain::{
     IntegrationSurface, LinearHydro, RadiationMethod, Ship, SimulationParams, TimeSeries, simulate,
 };
-use seaload::transfer::{C64, ModeForces, NodalCoefficients};
+use seaload::transfer::{C64, ModeForces, NodalCoefficients, NodalSpeedTerms};
 use seaload::waves::{DiscretisationParams, Ramp, Spectrum, Water, WaveField, irregular};
 
 /// Everything a test needs from one run.
@@ -39,6 +39,15 @@ pub struct Run {
 /// 40 components, a 10 s ramp; `duration_s` at Δt = 0.1 s; BEM on about `panels`
 /// panels at 12 frequencies from 0.2 to 2 rad/s.
 pub fn head_sea_run(name: &str, duration_s: f64, panels: usize) -> Run {
+    head_sea_run_at(name, duration_s, panels, 0.0)
+}
+
+/// [`head_sea_run`] at the forward speed `speed_m_s` (m/s): the BEM at speed, the waves
+/// seen from the moving ship. At speed surge, sway and yaw are prescribed (the
+/// frequency-domain response), as `seaload run` does by default: free, the barge has
+/// nothing to keep its speed and these seas slow it by 4 m/s within 45 s, far from the
+/// constant speed its coefficients are for.
+pub fn head_sea_run_at(name: &str, duration_s: f64, panels: usize, speed_m_s: f64) -> Run {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("fixtures/{name}.bdf"));
     let model = read_bdf(&path, &ReadOptions::default()).unwrap();
     let hull = extract_hull(
@@ -78,6 +87,7 @@ pub fn head_sea_run(name: &str, duration_s: f64, panels: usize) -> Run {
             rotation_center: cg_earth,
             omegas,
             headings_deg: vec![180.0],
+            speed_m_s,
             ..SolveOptions::default()
         },
         None,
@@ -96,8 +106,9 @@ pub fn head_sea_run(name: &str, duration_s: f64, panels: usize) -> Run {
         },
     )
     .unwrap();
-    let field =
-        WaveField::new(train.components, Water::default()).with_ramp(Ramp { duration_s: 10.0 });
+    let field = WaveField::new(train.components, Water::default())
+        .with_ramp(Ramp { duration_s: 10.0 })
+        .seen_moving_at(speed_m_s);
     let ship = Ship::from_mass(&props, &pose);
     let surface = IntegrationSurface::from_hull(&hull, &pose, &props.cg_model);
     let dt = 0.1;
@@ -105,6 +116,11 @@ pub fn head_sea_run(name: &str, duration_s: f64, panels: usize) -> Run {
         dt_s: dt,
         duration_s,
         radiation: RadiationMethod::Convolution { memory_s: 30.0 },
+        horizontal: if speed_m_s > 0.0 {
+            [seaload::timedomain::Constraint::Prescribed; 3]
+        } else {
+            [seaload::timedomain::Constraint::Free; 3]
+        },
         ..SimulationParams::default()
     };
     let series = simulate(&ship, &hydro, &field, Some(&surface), &params, &mut |_| {}).unwrap();
@@ -231,6 +247,19 @@ pub fn spread_coefficients(run: &Run) -> NodalCoefficients {
         damping: res.damping.iter().map(matrix).collect(),
         diffraction: exc(&res.diffraction),
         froude_krylov: exc(&res.froude_krylov),
-        speed: None,
+        speed: res.speed_terms.as_ref().map(|st| {
+            let per = |x: &Vec<[[f64; 6]; 6]>| x.iter().map(matrix).collect();
+            NodalSpeedTerms {
+                speed_m_s: res.speed_m_s,
+                added_mass_u0: per(&st.added_mass_u0),
+                damping_u0: per(&st.damping_u0),
+                added_mass_u1: per(&st.added_mass_u1),
+                damping_u1: per(&st.damping_u1),
+                added_mass_u2: per(&st.added_mass_u2),
+                damping_u2: per(&st.damping_u2),
+                damping_inf_u1: matrix(&st.damping_inf_u1),
+                force_inf_u2: matrix(&st.force_inf_u2),
+            }
+        }),
     }
 }
