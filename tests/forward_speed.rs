@@ -372,7 +372,6 @@ fn hydro_at_speed_from_the_command_line() {
         (vec!["--speed", "-1"], "--speed"),
         (vec!["--speed", "2", "--omega", "0"], "zero-speed only"),
         (vec!["--speed-kn", "5", "--wamit", "/tmp/x"], "WAMIT"),
-        (vec!["--speed", "2", "--transfer"], "transfer"),
     ] {
         let mut all = vec!["hydro", "fixtures/barge.bdf", "--panels", "300"];
         if !args.contains(&"--omega") {
@@ -404,6 +403,59 @@ fn hydro_at_speed_from_the_command_line() {
         err.contains("rides with the wave") && err.contains("heading 0"),
         "{err}"
     );
+}
+
+/// `seaload hydro --speed --transfer`: the coefficients file is version 3 with the speed
+/// and the nodal split by powers of U, whose nodal sums are the database's speed terms
+/// (the FEM mesh's integration of the hydro mesh's potentials; 300 panels).
+#[test]
+fn hydro_transfer_at_speed_writes_the_speed_terms() {
+    let dir = std::env::temp_dir().join(format!("seaload-speed-transfer-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let db = dir.join("barge.json");
+    let out = seaload_cli(&[
+        "--no-progress",
+        "hydro",
+        "fixtures/barge.bdf",
+        "--omega",
+        "0.5,0.8",
+        "--panels",
+        "300",
+        "--speed",
+        "3",
+        "--transfer",
+        "-o",
+        db.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let results = seaload::bem::database::read(&db).unwrap();
+    let bytes = std::fs::read(dir.join("barge.transfer.bin")).unwrap();
+    assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), 3);
+    let nodal = seaload::transfer::storage::read(&mut bytes.as_slice()).unwrap();
+    let st = nodal.speed.as_ref().expect("speed terms in the file");
+    assert_eq!(st.speed_m_s, 3.0);
+    let db_terms = results.speed_terms.as_ref().unwrap();
+    // measured within 0.5 %. The level barge: model axes are earth axes; the heave force of pitch's U¹ added
+    // mass and of heave's U⁰ damping, summed over the nodes
+    for w in 0..2 {
+        let a1: f64 = (0..nodal.len()).map(|k| st.added_mass_u1[w][k][4][2]).sum();
+        let b0: f64 = (0..nodal.len()).map(|k| st.damping_u0[w][k][2][2]).sum();
+        let (h_a1, h_b0) = (
+            db_terms.added_mass_u1[w][2][4],
+            db_terms.damping_u0[w][2][2],
+        );
+        eprintln!(
+            "ω {}: A1 35 {a1:.4e} vs {h_a1:.4e}, B0 33 {b0:.4e} vs {h_b0:.4e}",
+            results.omega[w]
+        );
+        assert!((a1 - h_a1).abs() < 0.02 * h_a1.abs(), "{a1} vs {h_a1}");
+        assert!((b0 - h_b0).abs() < 0.02 * h_b0.abs(), "{b0} vs {h_b0}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The database's U⁰, U¹, U² parts serve any speed without a new solve: recombined at

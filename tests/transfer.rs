@@ -719,6 +719,47 @@ fn coefficients_file_round_trip() {
     assert!(storage::read(&mut &buf[..30]).is_err());
 }
 
+/// At speed the file is version 3 and carries the speed and the nodal split by powers of
+/// U (bit for bit in f64); the FEM mesh's coefficients rebuilt from a read file keep
+/// their speed terms; a version-2 header that claims a speed is refused.
+#[test]
+fn coefficients_file_round_trip_at_speed() {
+    let c = setup_at_speed(&barge(), 1, 300, &[0.7, 0.9], &[180.0], 4.85);
+    let t = run_transfer(&c);
+    let n = &t.nodal;
+    assert!(n.speed.is_some());
+    assert_eq!(storage::version_of(n), 3);
+    let mut buf = Vec::new();
+    storage::write(n, Precision::F64, &mut buf).unwrap();
+    assert_eq!(u32::from_le_bytes(buf[8..12].try_into().unwrap()), 3);
+    assert_eq!(buf.len() as u64, storage::file_size(n, Precision::F64));
+    let back = storage::read(&mut buf.as_slice()).unwrap();
+    assert_eq!(&back, n);
+    let rigid = back.integrated(&c.position);
+    assert_eq!(rigid.speed_m_s, 4.85);
+    assert_eq!(rigid.speed_terms, t.struct_coefficients.speed_terms);
+    assert!(rigid.speed_terms.is_some());
+    // the same file marked version 2 claims a speed version 2 cannot have
+    let mut v2 = buf.clone();
+    v2[8..12].copy_from_slice(&2u32.to_le_bytes());
+    assert!(matches!(
+        storage::read(&mut v2.as_slice()),
+        Err(StorageError::Header(_))
+    ));
+    // cut inside the speed arrays
+    let short = &buf[..buf.len() - 8];
+    assert!(matches!(
+        storage::read(&mut &short[..]),
+        Err(StorageError::Truncated { .. })
+    ));
+    // at zero speed the file stays version 2
+    let zero = setup(&barge(), 1, 300, &[0.7], &[180.0]);
+    let t0 = run_transfer(&zero);
+    let mut buf0 = Vec::new();
+    storage::write(&t0.nodal, Precision::F32, &mut buf0).unwrap();
+    assert_eq!(u32::from_le_bytes(buf0[8..12].try_into().unwrap()), 2);
+}
+
 // ---------------------------------------------------------------------------------------
 // the command line
 

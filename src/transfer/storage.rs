@@ -16,10 +16,17 @@ use crate::transfer::NodalCoefficients;
 
 /// The file's first eight bytes.
 pub const MAGIC: &[u8; 8] = b"SLTRANSF";
-/// The format version this code writes. It reads this one and version 1 (whose header
-/// has neither the wavenumbers nor the phase reference: read as empty and zero, i.e.
-/// the excitation interpolated without a phase reference).
-pub const VERSION: u32 = 2;
+/// The newest format version this code writes: 3, the coefficients at forward speed with
+/// their split by powers of U ([`crate::transfer::NodalSpeedTerms`]). Coefficients at
+/// zero speed are written as version 2, byte for byte as before. It reads versions 1
+/// to 3 (version 1's header has neither the wavenumbers nor the phase reference: read as
+/// empty and zero, i.e. the excitation interpolated without a phase reference).
+pub const VERSION: u32 = 3;
+
+/// The version of the file [`write()`] makes of `c`: 3 at speed, 2 otherwise.
+pub fn version_of(c: &NodalCoefficients) -> u32 {
+    if c.speed.is_some() { 3 } else { 2 }
+}
 
 /// Precision of the stored coefficients.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -63,6 +70,10 @@ pub struct Header {
     pub precision: Precision,
     /// Frame of the force vectors: `"model"`.
     pub frame: String,
+    /// Forward speed U (m/s) of the coefficients (version 3; absent: zero speed). With a
+    /// speed the arrays of its split by powers of U follow the excitation's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_m_s: Option<f64>,
 }
 
 /// What can go wrong reading or writing the file.
@@ -75,7 +86,7 @@ pub enum StorageError {
     #[error("not a seaload transfer file (bad magic bytes)")]
     BadMagic,
     /// Another version of the format.
-    #[error("transfer file version {found}, this seaload reads versions 1 and {VERSION}")]
+    #[error("transfer file version {found}, this seaload reads versions 1 to {VERSION}")]
     Version {
         /// The version in the file.
         found: u32,
@@ -103,7 +114,13 @@ fn data_bytes(c: &NodalCoefficients, precision: Precision) -> u64 {
     let n = c.nodes.len() as u64;
     let nw = c.omega_rad_s.len() as u64;
     let nb = c.heading_deg.len() as u64;
-    28 * n + precision.bytes() * n * (18 * (1 + 2 * nw) + 12 * nw * nb)
+    // at speed: two ω = ∞ arrays and six per frequency, 18 numbers a node each
+    let speed = if c.speed.is_some() {
+        18 * (2 + 6 * nw)
+    } else {
+        0
+    };
+    28 * n + precision.bytes() * n * (18 * (1 + 2 * nw) + 12 * nw * nb + speed)
 }
 
 fn header_bytes(c: &NodalCoefficients, precision: Precision) -> Vec<u8> {
@@ -117,6 +134,7 @@ fn header_bytes(c: &NodalCoefficients, precision: Precision) -> Vec<u8> {
         phase_reference_earth_m: c.phase_reference_earth_m,
         precision,
         frame: "model".into(),
+        speed_m_s: c.speed.as_ref().map(|st| st.speed_m_s),
     };
     serde_json::to_vec(&h).unwrap_or_default()
 }
@@ -154,7 +172,35 @@ fn check(c: &NodalCoefficients) -> Result<(), StorageError> {
             return bad(what);
         }
     }
+    if let Some(st) = &c.speed {
+        if !(st.speed_m_s.is_finite() && st.speed_m_s > 0.0) {
+            return Err(StorageError::Inconsistent(format!(
+                "forward speed {} m/s (positive with speed terms)",
+                st.speed_m_s
+            )));
+        }
+        if st.damping_inf_u1.len() != n || st.force_inf_u2.len() != n {
+            return bad("the speed terms' limits");
+        }
+        for a in speed_tables(st) {
+            if a.len() != nw || a.iter().any(|v| v.len() != n) {
+                return bad("a speed term");
+            }
+        }
+    }
     Ok(())
+}
+
+/// The per-frequency speed arrays in the file's order.
+fn speed_tables(st: &crate::transfer::NodalSpeedTerms) -> [&Vec<Vec<[[f64; 3]; 6]>>; 6] {
+    [
+        &st.added_mass_u0,
+        &st.damping_u0,
+        &st.added_mass_u1,
+        &st.damping_u1,
+        &st.added_mass_u2,
+        &st.damping_u2,
+    ]
 }
 
 /// Write `c` (formats/transfer.md).
@@ -166,7 +212,7 @@ pub fn write(
     check(c)?;
     let header = header_bytes(c, precision);
     out.write_all(MAGIC)?;
-    out.write_all(&VERSION.to_le_bytes())?;
+    out.write_all(&version_of(c).to_le_bytes())?;
     out.write_all(&(precision.bytes() as u32).to_le_bytes())?;
     out.write_all(&(header.len() as u64).to_le_bytes())?;
     out.write_all(&header)?;
@@ -212,6 +258,22 @@ pub fn write(
             }
         }
     }
+    if let Some(st) = &c.speed {
+        for m in st.damping_inf_u1.iter().chain(&st.force_inf_u2) {
+            for v in m.iter().flatten() {
+                real(out, *v)?;
+            }
+        }
+        for a in speed_tables(st) {
+            for w in a {
+                for m in w {
+                    for v in m.iter().flatten() {
+                        real(out, *v)?;
+                    }
+                }
+            }
+        }
+    }
     Ok(())
 }
 
@@ -223,7 +285,7 @@ fn read_header(input: &mut impl Read) -> Result<Header, StorageError> {
         return Err(StorageError::BadMagic);
     }
     let version = u32::from_le_bytes(take::<4>(input, "version")?);
-    if version != VERSION && version != 1 {
+    if !(1..=VERSION).contains(&version) {
         return Err(StorageError::Version { found: version });
     }
     let bytes = u32::from_le_bytes(take::<4>(input, "precision")?);
@@ -248,6 +310,18 @@ fn read_header(input: &mut impl Read) -> Result<Header, StorageError> {
         )));
     }
     let _pad = take::<4>(input, "padding")?;
+    if version < 3 && h.speed_m_s.is_some() {
+        return Err(StorageError::Header(format!(
+            "a forward speed in a version {version} file (version 3 has one)"
+        )));
+    }
+    if let Some(u) = h.speed_m_s
+        && !(u.is_finite() && u > 0.0)
+    {
+        return Err(StorageError::Header(format!(
+            "forward speed {u} m/s (positive, or no speed_m_s)"
+        )));
+    }
     Ok(h)
 }
 
@@ -281,7 +355,12 @@ pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
     let nw = h.omega_rad_s.len();
     let nb = h.heading_deg.len();
     // refuse absurd counts before allocating (a corrupt header must not abort)
-    let values = (n as u128) * (18 * (1 + 2 * nw as u128) + 12 * (nw * nb) as u128);
+    let speed_values = if h.speed_m_s.is_some() {
+        18 * (2 + 6 * nw as u128)
+    } else {
+        0
+    };
+    let values = (n as u128) * (18 * (1 + 2 * nw as u128) + 12 * (nw * nb) as u128 + speed_values);
     if values > 1 << 36 {
         return Err(StorageError::Header(format!(
             "{n} nodes × {nw} frequencies × {nb} headings is too large"
@@ -314,6 +393,25 @@ pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
     let damping = r.per_frequency(nw, n, "damping")?;
     let diffraction = r.forces(nw, nb, n, "diffraction")?;
     let froude_krylov = r.forces(nw, nb, n, "froude_krylov")?;
+    let speed = match h.speed_m_s {
+        None => None,
+        Some(u) => {
+            let mut limits = |what| (0..n).map(|_| r.modes(what)).collect::<Result<Vec<_>, _>>();
+            let damping_inf_u1 = limits("damping_inf_u1")?;
+            let force_inf_u2 = limits("force_inf_u2")?;
+            Some(crate::transfer::NodalSpeedTerms {
+                speed_m_s: u,
+                damping_inf_u1,
+                force_inf_u2,
+                added_mass_u0: r.per_frequency(nw, n, "added_mass_u0")?,
+                damping_u0: r.per_frequency(nw, n, "damping_u0")?,
+                added_mass_u1: r.per_frequency(nw, n, "added_mass_u1")?,
+                damping_u1: r.per_frequency(nw, n, "damping_u1")?,
+                added_mass_u2: r.per_frequency(nw, n, "added_mass_u2")?,
+                damping_u2: r.per_frequency(nw, n, "damping_u2")?,
+            })
+        }
+    };
     Ok(NodalCoefficients {
         nodes,
         omega_rad_s: h.omega_rad_s,
@@ -327,8 +425,7 @@ pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
         damping,
         diffraction,
         froude_krylov,
-        // the file has no forward speed (formats/transfer.md §4)
-        speed: None,
+        speed,
     })
 }
 

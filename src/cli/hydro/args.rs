@@ -310,11 +310,6 @@ pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
                 "WAMIT's .1 layout has one radiation matrix per period and no place for the coefficients at each heading's encounter frequency: leave out --wamit at speed",
             );
         }
-        if args.transfer {
-            return refuse(
-                "the nodal coefficients file (transfer.bin) has no forward speed yet (the transfer at speed exists in the library, its file and the load cases at speed do not): leave out --transfer at speed",
-            );
-        }
     }
     let rotation_center = args
         .rotation_center
