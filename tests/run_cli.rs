@@ -338,6 +338,121 @@ fn configuration_errors_name_file_line_and_key() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A run at forward speed (issue 19): `simulation.speed_kn = 8` with `hydro.speeds_kn =
+/// [0, 8]`. The database is solved at 8 kn (`hydro.json`, no WAMIT files) and at 0 kn
+/// (`hydro-0kn.json`, a zero-speed database); the summary, the time series and the decks
+/// say the speed; the cases balance and sum to the simulation's hydrodynamic force as at
+/// zero speed (measured 1.2e-3 and 5e-4 of it; 2.9e-4 and 2.0e-4 at 0 kn); a second run
+/// takes the database and the transfer at speed from the cache and writes the same.
+#[test]
+fn small_run_at_speed_says_the_speed_and_reuses_the_cache() {
+    let dir = temp_dir("speed");
+    let cfg = dir.join("speed.toml");
+    std::fs::write(
+        &cfg,
+        r#"[model]
+fixture = "barge"
+
+[hydro]
+omega = { min = 0.2, max = 2.4, count = 12 }
+panels = 300
+speeds_kn = [0, 8]
+
+[sea]
+hs = 6.0
+tp = 10.0
+components = 40
+
+[simulation]
+duration = 40.0
+dt = 0.1
+speed_kn = 8
+compare_linear = false
+compare_surfaces = false
+"#,
+    )
+    .unwrap();
+    let out = run(&dir, &["--quiet", "run", cfg.to_str().unwrap(), "-o", "a"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let a = dir.join("a");
+    let s = summary(&a);
+    let u = 8.0 * 1852.0 / 3600.0;
+    assert_eq!(s["hydro"]["speed_kn"], 8.0);
+    assert!((s["hydro"]["speed_m_s"].as_f64().unwrap() - u).abs() < 1e-12);
+    assert_eq!(s["timedomain"]["speed_kn"], 8.0);
+    assert_eq!(s["hydro"]["other_speeds"][0]["file"], "hydro-0kn.json");
+    let db = seaload::bem::database::read(&a.join("hydro.json")).unwrap();
+    assert!((db.speed_m_s - u).abs() < 1e-12);
+    assert!(db.speed_terms.is_some());
+    let zero = seaload::bem::database::read(&a.join("hydro-0kn.json")).unwrap();
+    assert_eq!(zero.speed_m_s, 0.0);
+    assert!(!a.join("hydro.1").exists(), "no WAMIT files at speed");
+    // the encounter frequencies of head seas at 8 kn pass the 2.4 rad/s grid: said
+    let warned = s["timedomain"]["warnings"]
+        .as_array()
+        .is_some_and(|w| w.iter().any(|w| w["kind"] == "encounter_beyond_grid"));
+    assert!(warned, "{}", s["timedomain"]);
+    // the time series' last column is the frame's speed
+    let ts = std::fs::read_to_string(a.join("timeseries.csv")).unwrap();
+    let mut lines = ts.lines();
+    assert!(lines.next().unwrap().ends_with(",speed_m_s"));
+    let last: f64 = lines
+        .next()
+        .unwrap()
+        .rsplit(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((last - u).abs() < 1e-12, "{last}");
+    // the decks name the speed; the check passes
+    let bdf = std::fs::read_to_string(a.join("loads.bdf")).unwrap();
+    assert!(bdf.contains("TITLE = seaload event load cases at 8 kn"));
+    assert!(bdf.contains(", 8 kn\n"));
+    let inp = std::fs::read_to_string(a.join("loads.inp")).unwrap();
+    assert!(inp.contains(", 8 kn"));
+    assert_eq!(s["check"]["pass"], true, "{}", s["check"]);
+    for e in s["events"]["events"].as_array().unwrap() {
+        let h = &e["hydrodynamic_agreement"];
+        let f = h["force_rel"].as_f64().unwrap();
+        eprintln!("{}: hydrodynamic {f:.2e}", e["label"]);
+        assert!(f < 5e-3, "{e}");
+    }
+    // again: from the cache, the same time series
+    let out = run(&dir, &["--quiet", "run", cfg.to_str().unwrap(), "-o", "b"]);
+    assert!(out.status.success());
+    let s2 = summary(&dir.join("b"));
+    assert_eq!(s2["hydro"]["cache"]["hit"], true);
+    assert_eq!(s2["hydro"]["cache"]["key"], s["hydro"]["cache"]["key"]);
+    assert_eq!(s2["transfer"]["cache"]["hit"], true);
+    assert_eq!(s2["hydro"]["other_speeds"][0]["cache"]["hit"], true);
+    let ts2 = std::fs::read_to_string(dir.join("b/timeseries.csv")).unwrap();
+    assert!(ts == ts2, "the cached run's time series differs");
+    // the zero-speed run of the same ship has another database
+    let zero_cfg = dir.join("zero.toml");
+    std::fs::write(
+        &zero_cfg,
+        std::fs::read_to_string(&cfg)
+            .unwrap()
+            .replace("speed_kn = 8\n", "speed_kn = 0\n"),
+    )
+    .unwrap();
+    let out = run(
+        &dir,
+        &["--quiet", "run", zero_cfg.to_str().unwrap(), "-o", "z"],
+    );
+    assert!(out.status.success());
+    let s0 = summary(&dir.join("z"));
+    assert_ne!(s0["hydro"]["cache"]["key"], s["hydro"]["cache"]["key"]);
+    assert_eq!(s0["hydro"]["speed_kn"], 0.0);
+    assert!(dir.join("z/hydro.1").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A regression guard, not a validation: the outputs of the small barge run committed
 /// in tests/reference/run-barge, the text files whole, the larger ones as fingerprints
 /// (fingerprint.py there). The hydro files (mesh, database, WAMIT) are as the command
@@ -360,7 +475,13 @@ fn configuration_errors_name_file_line_and_key() {
 /// before, it used their transpose, and there their heave–pitch couplings are not
 /// symmetric (they integrate the hydro mesh's potentials over the FEM faces): the heave
 /// moved 0.15 % and the pitch 0.53 % of their largest values, the sections and check
-/// with them. The run
+/// with them; and since every coupling's retardation function takes the damping tail of
+/// its motion mode, anchored on its last value whatever its sign (the rule the load
+/// cases' nodal memory can follow: before, a coupling kept a tail only when its own last
+/// three values were positive, and the nodal memory of the barge's heave was 37 % off
+/// the simulation's, tests/events.rs): the pitch moved 0.23 % and the heave 0.009 % of
+/// their largest values, and the time series gained its `speed_m_s` column and the
+/// summary its speed keys (issue 19). The run
 /// must write the same: every word the same, every number within 1e-6 of its value or
 /// 1e-9 of the file's largest (the last digits of a solve may differ between CPUs);
 /// `timings_s`, the version and the cache key (a hash of the bits of the inputs) are

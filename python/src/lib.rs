@@ -971,7 +971,8 @@ impl PyRun {
 
     /// The time series of run `label` (default the main run): float64 columns named as
     /// those of timeseries.csv (`t`, `surge` … `yaw`, `v_*`, `a_*`, `f_<component>_<dof>`,
-    /// `w_*_body`, `dw_*_body`, `wetted_points`, `eta_cg`; SI, body axes about the CG).
+    /// `w_*_body`, `dw_*_body`, `wetted_points`, `eta_cg`, `speed_m_s`; SI, body axes about
+    /// the CG; at forward speed the motions are those of the frame moving with the ship).
     /// A pandas DataFrame when pandas is installed (`as_frame=None`) or asked for
     /// (`as_frame=True`), else a dict of numpy arrays.
     #[pyo3(signature = (label = None, as_frame = None))]

@@ -367,6 +367,11 @@ pub struct HydroConfig {
     /// the section mesher's once checked against the FEM hull
     /// ([`crate::hydromesh::check_user_mesh`]); `panels` is then not used.
     pub mesh: Option<PathBuf>,
+    /// Forward speeds (kn) the database is solved for, each its own solve and cache
+    /// entry (`hydro.json` at `simulation.speed_kn`, `hydro-<speed>kn.json` for the
+    /// others); empty (the default): `simulation.speed_kn` only. It must hold
+    /// `simulation.speed_kn`.
+    pub speeds_kn: Vec<f64>,
 }
 
 impl Default for HydroConfig {
@@ -379,6 +384,7 @@ impl Default for HydroConfig {
             cache: None,
             max_volume_error: 0.01,
             mesh: None,
+            speeds_kn: Vec::new(),
         }
     }
 }
@@ -484,6 +490,10 @@ pub struct SimulationConfig {
     pub roll_damping_quadratic: f64,
     /// Surge, sway and yaw.
     pub horizontal: Horizontal,
+    /// Forward speed (kn, ≥ 0; 1 kn = 1852/3600 m/s): the BEM at that speed (the
+    /// encounter-frequency approach, formats/hydro.md §1.1), the waves seen from the
+    /// ship's mean position moving at it, the load cases at it.
+    pub speed_kn: f64,
 }
 
 impl Default for SimulationConfig {
@@ -500,6 +510,7 @@ impl Default for SimulationConfig {
             roll_damping_linear: 0.0,
             roll_damping_quadratic: 0.0,
             horizontal: Horizontal::Prescribed,
+            speed_kn: 0.0,
         }
     }
 }
@@ -976,6 +987,10 @@ pub mod limits {
     pub const MAX_FREQUENCIES: usize = 10_000;
     /// Headings of the database.
     pub const MAX_HEADINGS: usize = 360;
+    /// Forward speed (kn): above it the encounter frequencies of the sea leave any grid.
+    pub const MAX_SPEED_KN: f64 = 60.0;
+    /// Speeds of `hydro.speeds_kn`.
+    pub const MAX_SPEEDS: usize = 50;
     /// Hull panels asked for.
     pub const MAX_PANELS: usize = 30_000;
     /// Wave components of an irregular sea.
@@ -1289,6 +1304,59 @@ fn validate(c: &RunConfig, set: &dyn Fn(&str) -> bool) -> Vec<(String, String)> 
             format!("{} s: shorter than the time step {} s", t.memory, t.dt),
         );
     }
+    if !(non_negative(t.speed_kn) && t.speed_kn <= limits::MAX_SPEED_KN) {
+        bad(
+            "simulation.speed_kn",
+            format!(
+                "{}: a forward speed from 0 to {} kn",
+                t.speed_kn,
+                limits::MAX_SPEED_KN
+            ),
+        );
+    } else if t.speed_kn > 0.0 && t.radiation == RadiationChoice::StateSpace {
+        bad(
+            pick(&["simulation.radiation", "simulation.speed_kn"]),
+            format!(
+                "the state-space radiation models are zero-speed only; at {} kn use                  radiation = \"convolution\"",
+                t.speed_kn
+            ),
+        );
+    }
+    if let Some(v) = h
+        .speeds_kn
+        .iter()
+        .find(|v| !(non_negative(**v) && **v <= limits::MAX_SPEED_KN))
+    {
+        bad(
+            "hydro.speeds_kn",
+            format!("{v}: forward speeds from 0 to {} kn", limits::MAX_SPEED_KN),
+        );
+    } else if h.speeds_kn.len() > limits::MAX_SPEEDS {
+        bad(
+            "hydro.speeds_kn",
+            format!(
+                "{} speeds: at most {}",
+                h.speeds_kn.len(),
+                limits::MAX_SPEEDS
+            ),
+        );
+    } else if let Some(v) = h
+        .speeds_kn
+        .iter()
+        .enumerate()
+        .find(|(k, v)| h.speeds_kn[..*k].contains(v))
+        .map(|(_, v)| v)
+    {
+        bad("hydro.speeds_kn", format!("{v} kn is listed twice"));
+    } else if !h.speeds_kn.is_empty() && !h.speeds_kn.contains(&t.speed_kn) {
+        bad(
+            pick(&["hydro.speeds_kn", "simulation.speed_kn"]),
+            format!(
+                "{:?} kn does not hold the simulation's speed {} kn (simulation.speed_kn)",
+                h.speeds_kn, t.speed_kn
+            ),
+        );
+    }
     for (key, v) in [
         ("simulation.roll_damping_linear", t.roll_damping_linear),
         (
@@ -1510,6 +1578,53 @@ decks = ["bdf", "inp"]
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("c.toml:2:8: model.hull: "), "{e}");
+    }
+
+    #[test]
+    fn forward_speeds_are_checked_at_their_keys() {
+        assert!(job("[simulation]\nspeed_kn = 12\n").is_ok());
+        assert!(job("[simulation]\nspeed_kn = 12\n[hydro]\nspeeds_kn = [0, 12]\n").is_ok());
+        for (text, key, words) in [
+            (
+                "[simulation]\nspeed_kn = -1\n",
+                "simulation.speed_kn",
+                "from 0 to",
+            ),
+            (
+                "[simulation]\nspeed_kn = 100\n",
+                "simulation.speed_kn",
+                "from 0 to",
+            ),
+            (
+                "[hydro]\nspeeds_kn = [0, 10]\n[simulation]\nspeed_kn = 8\n",
+                "hydro.speeds_kn",
+                "does not hold the simulation's speed 8",
+            ),
+            (
+                "[hydro]\nspeeds_kn = [0, 5, 5]\n",
+                "hydro.speeds_kn",
+                "listed twice",
+            ),
+            (
+                "[hydro]\nspeeds_kn = [0, -3]\n",
+                "hydro.speeds_kn",
+                "from 0 to",
+            ),
+            (
+                "[simulation]\nspeed_kn = 6\nradiation = \"state-space\"\n",
+                "simulation.radiation",
+                "zero-speed only",
+            ),
+        ] {
+            let e = job(text).err().unwrap_or_else(|| panic!("{text} accepted"));
+            let p = e
+                .problems
+                .iter()
+                .find(|p| p.key == key)
+                .unwrap_or_else(|| panic!("{text}: {e}"));
+            assert!(p.message.contains(words), "{text}: {}", p.message);
+            assert!(p.position.is_some(), "{text}: no line and column");
+        }
     }
 
     #[test]

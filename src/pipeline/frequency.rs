@@ -266,6 +266,11 @@ fn cache_names(
     {
         hash.f64(x);
     }
+    // at zero speed the names are those of the solves before forward speed
+    if options.speed_m_s != 0.0 {
+        hash.bytes(b"speed");
+        hash.f64(options.speed_m_s);
+    }
     let database = format!("hydro-{:016x}.json", hash.0);
     // a new transfer format (version 2: the excitation's phase reference) is a new entry
     hash.count(crate::transfer::storage::VERSION as usize);
@@ -301,6 +306,7 @@ pub(super) fn hydro(
     let bem =
         BemMesh::from_hydro_mesh(&mesh.mesh, true, true, &center).map_err(|e| err(e.into()))?;
     let dynamics = BodyDynamics::floating(&ship.masses, balance);
+    let speed_kn = c.simulation.speed_kn;
     let options = SolveOptions {
         rho: c.environment.rho,
         g: c.environment.g,
@@ -308,10 +314,17 @@ pub(super) fn hydro(
         omegas: c.hydro.omega.values(),
         headings_deg: c.hydro.headings_deg.clone(),
         threads: run.job.context().threads,
-        // A(0) for hydro.1's PER = −1 block (OpenFAST's HydroDyn needs it)
-        zero_frequency_limit: true,
+        // A(0) for hydro.1's PER = −1 block (OpenFAST's HydroDyn needs it); WAMIT's
+        // files are written at zero speed only
+        zero_frequency_limit: speed_kn == 0.0,
+        speed_m_s: speed_kn * crate::units::KNOT_M_S,
         cancel: run.cancel.clone(),
         ..SolveOptions::default()
+    };
+    let options_at = |speed_kn: f64| SolveOptions {
+        zero_frequency_limit: speed_kn == 0.0,
+        speed_m_s: speed_kn * crate::units::KNOT_M_S,
+        ..options.clone()
     };
     let names = cache_names(ship, &bem, &options, &dynamics);
     let cached = lookup(run, &names);
@@ -346,17 +359,22 @@ pub(super) fn hydro(
         "hydro.json",
         Box::new(|mut w| database::write(&results, &mut w)),
     )?;
-    run.write(
-        Stage::Hydro,
-        "hydro.1",
-        Box::new(|mut w| wamit::write_1(&results, 1.0, &mut w)),
-    )?;
-    run.write(
-        Stage::Hydro,
-        "hydro.3",
-        Box::new(|mut w| wamit::write_3(&results, 1.0, &mut w)),
-    )?;
-    if results.rao.is_some() {
+    // WAMIT's .1/.3/.4 have one matrix per period, not one per heading's encounter
+    // frequency: at speed hydro.json alone holds the database (as `seaload hydro`)
+    let wamit_files = results.speed_m_s == 0.0;
+    if wamit_files {
+        run.write(
+            Stage::Hydro,
+            "hydro.1",
+            Box::new(|mut w| wamit::write_1(&results, 1.0, &mut w)),
+        )?;
+        run.write(
+            Stage::Hydro,
+            "hydro.3",
+            Box::new(|mut w| wamit::write_3(&results, 1.0, &mut w)),
+        )?;
+    }
+    if wamit_files && results.rao.is_some() {
         run.write(
             Stage::Hydro,
             "hydro.4",
@@ -375,6 +393,60 @@ pub(super) fn hydro(
         warnings.push(WarningFigure::from(&w));
         run.warn(w);
     }
+    // the other speeds of hydro.speeds_kn: their databases only (solved or cached)
+    let mut other_speeds = Vec::new();
+    for &other in c.hydro.speeds_kn.iter().filter(|&&v| v != speed_kn) {
+        if run.reporter.cancelled() {
+            return Err(err(ErrorKind::Cancelled));
+        }
+        let options = options_at(other);
+        let key = cache_names(ship, &bem, &options, &dynamics).database;
+        let cached = match run.cache.load(&key) {
+            Lookup::Hit(b) => database::from_str(&String::from_utf8_lossy(&b), &key).ok(),
+            Lookup::Miss => None,
+            Lookup::Corrupt(why) => {
+                run.warn(Warning::new(
+                    Stage::Hydro,
+                    "cache_corrupt",
+                    format!("{why}: solved again"),
+                ));
+                None
+            }
+        };
+        let hit = cached.is_some();
+        let db = match cached {
+            Some(db) => db,
+            None => {
+                let sol = {
+                    let shared: Mutex<&mut dyn super::Reporter> = Mutex::new(&mut *run.reporter);
+                    let what = format!("hydro: solving at {other} kn");
+                    let progress = super::progress_fn(&shared, Stage::Hydro, "problems", &what);
+                    solve(&bem, &options, Some(&dynamics), &progress).map_err(|e| err(e.into()))?
+                };
+                for w in &sol.warnings {
+                    let w = Warning::new(Stage::Hydro, w.kind(), format!("at {other} kn: {w}"));
+                    warnings.push(WarningFigure::from(&w));
+                    run.warn(w);
+                }
+                let mut bytes = Vec::new();
+                if database::write(&sol.results, &mut bytes).is_ok() {
+                    run.cache.store(&key, &bytes);
+                }
+                sol.results
+            }
+        };
+        let file = format!("hydro-{other}kn.json");
+        run.write(
+            Stage::Hydro,
+            &file,
+            Box::new(|mut w| database::write(&db, &mut w)),
+        )?;
+        other_speeds.push(super::summary::SpeedDatabaseFigure {
+            speed_kn: other,
+            file,
+            cache: HydroCacheFigure { key, hit },
+        });
+    }
     run.summary.hydro = Some(HydroFigures {
         panels: results.panels,
         lid_panels: results.lid_panels,
@@ -387,13 +459,29 @@ pub(super) fn hydro(
             hit: from_cache,
         },
         warnings,
+        speed_kn,
+        speed_m_s: results.speed_m_s,
+        other_speeds: other_speeds.clone(),
+    });
+    let mut files = vec!["hydro.json".to_string()];
+    files.extend(other_speeds.iter().map(|o| o.file.clone()));
+    files.push(if wamit_files {
+        "hydro.1/.3/.4/.hst".into()
+    } else {
+        "hydro.hst".into()
     });
     let line = format!(
-        "{} panels, {} frequencies × {} headings{} -> hydro.json, hydro.1/.3/.4/.hst",
+        "{} panels, {} frequencies × {} headings{}{} -> {}",
         results.panels,
         results.omega.len(),
         results.heading_deg.len(),
-        if from_cache { " (from the cache)" } else { "" }
+        if speed_kn > 0.0 {
+            format!(" at {speed_kn} kn")
+        } else {
+            String::new()
+        },
+        if from_cache { " (from the cache)" } else { "" },
+        files.join(", ")
     );
     run.end(&line)?;
     Ok((

@@ -248,7 +248,15 @@ pub(super) fn events(
     };
     let mut cases = Vec::new();
     for (k, e) in picked.into_iter().enumerate() {
-        let name = format!("{} at t = {:.2} s", e.label, e.time_s);
+        // at speed the case's name says it (both decks carry the names)
+        let name = if c.simulation.speed_kn > 0.0 {
+            format!(
+                "{} at t = {:.2} s, {} kn",
+                e.label, e.time_s, c.simulation.speed_kn
+            )
+        } else {
+            format!("{} at t = {:.2} s", e.label, e.time_s)
+        };
         let (balanced, diagnostics) =
             event_load_case(&ctx, &from.series, e.index, k as u32 + 1, &name).map_err(bad)?;
         // the loads as the decks write them, so that the sections are those of the decks
@@ -450,6 +458,11 @@ pub(super) fn decks(
             },
         }
     };
+    let title = if c.simulation.speed_kn > 0.0 {
+        format!("seaload event load cases at {} kn", c.simulation.speed_kn)
+    } else {
+        "seaload event load cases".to_string()
+    };
     let mut files = Vec::new();
     for kind in &c.output.decks {
         let name = kind.file_name();
@@ -466,7 +479,7 @@ pub(super) fn decks(
                         None => BulkData::Copy,
                     },
                     inertia_relief: false,
-                    title: "seaload event load cases",
+                    title: &title,
                     carry_moments: false,
                 };
                 write_bdf_deck(&ship.model, &cases, Some(&support), &opts, &mut bytes).map(|_| ())

@@ -426,7 +426,7 @@ fn progress_fn<'r, 'm: 'r>(
     reporter: &'r Mutex<&'m mut (dyn Reporter + 'm)>,
     stage: Stage,
     unit: &'static str,
-    message: &'static str,
+    message: &'r str,
 ) -> impl Fn(usize, usize) + Sync + 'r {
     move |done, total| {
         if let Ok(mut r) = reporter.lock() {

@@ -204,11 +204,32 @@ pub(super) fn time_domain(
         rho_kg_m3: c.environment.rho,
         g_m_s2: c.environment.g,
     };
-    let mut field = WaveField::new(train.components.clone(), water);
+    // at forward speed the waves are seen from the ship's mean position moving at the
+    // database's speed: each component's phase turns at its encounter frequency
+    let speed_m_s = results.speed_m_s;
+    let mut field = WaveField::new(train.components.clone(), water).seen_moving_at(speed_m_s);
     if sea.ramp > 0.0 {
         field = field.with_ramp(Ramp {
             duration_s: sea.ramp,
         });
+    }
+    let max_encounter = field
+        .phase_omegas()
+        .iter()
+        .fold(0.0f64, |m, w| m.max(w.abs()));
+    let grid_max = results.omega.last().copied().unwrap_or(0.0);
+    let mut warnings = Vec::new();
+    if max_encounter > grid_max * (1.0 + 1e-9) {
+        let w = super::Warning::new(
+            Stage::TimeDomain,
+            "encounter_beyond_grid",
+            format!(
+                "at {} kn the sea's encounter frequencies reach {max_encounter:.3} rad/s, beyond the database's highest frequency {grid_max:.3} rad/s: the radiation coefficients are held at their last values there and the memory kernels cut; raise hydro.omega.max",
+                sim.speed_kn
+            ),
+        );
+        warnings.push(super::summary::WarningFigure::from(&w));
+        run.warn(w);
     }
     let on_struct = IntegrationSurface::from_hull(&ship.hull, pose, &ship.mass.cg_model);
     let on_hydro = (sim.surface == SurfaceChoice::Hydro || sim.compare_surfaces).then(|| {
@@ -339,12 +360,21 @@ pub(super) fn time_domain(
             .nominal_repeat_period_s
             .is_finite()
             .then_some(train.nominal_repeat_period_s),
+        speed_kn: sim.speed_kn,
+        speed_m_s,
+        max_encounter_omega_rad_s: max_encounter,
+        warnings,
     });
     let line = format!(
-        "{} run(s) of {} s at dt {} s, {} wave components, {} Gauss points, main run {:.1}× real time -> {}",
+        "{} run(s) of {} s at dt {} s{}, {} wave components, {} Gauss points, main run {:.1}× real time -> {}",
         runs.len(),
         sim.duration,
         sim.dt,
+        if sim.speed_kn > 0.0 {
+            format!(" at {} kn", sim.speed_kn)
+        } else {
+            String::new()
+        },
         train.components.len(),
         on_struct.len(),
         runs[0].series.stats.speed,

@@ -237,6 +237,24 @@ pub struct HydroFigures {
     pub cache: HydroCacheFigure,
     /// The solver's checks.
     pub warnings: Vec<WarningFigure>,
+    /// The forward speed of `hydro.json` (kn): `simulation.speed_kn`.
+    pub speed_kn: f64,
+    /// The same in m/s.
+    pub speed_m_s: f64,
+    /// The databases of the other speeds of `hydro.speeds_kn`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub other_speeds: Vec<SpeedDatabaseFigure>,
+}
+
+/// A database of `hydro.speeds_kn` other than the simulation's.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpeedDatabaseFigure {
+    /// Its speed (kn).
+    pub speed_kn: f64,
+    /// Its file, `hydro-<speed>kn.json`.
+    pub file: String,
+    /// The cache.
+    pub cache: HydroCacheFigure,
 }
 
 /// Where the Gauss points were moved out of the hydro mesh.
@@ -322,7 +340,7 @@ pub struct RunFigures {
     /// Which linear coefficients it took: `FEM mesh (transfer)` or `hydro mesh (BEM)`.
     pub linear_coefficients: String,
     /// Per mode the exponent of the damping tail beyond the last frequency.
-    pub radiation_tail_exponents: Option<[f64; 6]>,
+    pub radiation_tail_exponents: Option<[Option<f64>; 6]>,
     /// Couplings whose state-space fit missed its targets and kept the convolution.
     pub convolution_couplings: Vec<(usize, usize)>,
     /// Time steps.
@@ -351,6 +369,16 @@ pub struct TimeDomainFigures {
     pub wave_components: usize,
     /// The sea's nominal repeat period (s), `None` for an aperiodic one.
     pub nominal_repeat_period_s: Option<f64>,
+    /// Forward speed (kn): the motions are those of the frame moving with the ship's
+    /// mean position at this speed.
+    pub speed_kn: f64,
+    /// The same in m/s.
+    pub speed_m_s: f64,
+    /// The highest encounter frequency of the sea's components (rad/s).
+    pub max_encounter_omega_rad_s: f64,
+    /// What the stage warned about (`encounter_beyond_grid`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<WarningFigure>,
 }
 
 /// A component of an event's nodal loads against the simulation.
