@@ -432,6 +432,28 @@ compare_surfaces = false
     assert_eq!(s2["hydro"]["other_speeds"][0]["cache"]["hit"], true);
     let ts2 = std::fs::read_to_string(dir.join("b/timeseries.csv")).unwrap();
     assert!(ts == ts2, "the cached run's time series differs");
+    // free surge at speed: said (nothing holds the ship at its speed)
+    let free_cfg = dir.join("free.toml");
+    std::fs::write(
+        &free_cfg,
+        std::fs::read_to_string(&cfg)
+            .unwrap()
+            .replace("speed_kn = 8\n", "speed_kn = 8\nhorizontal = \"free\"\n"),
+    )
+    .unwrap();
+    let out = run(
+        &dir,
+        &["--quiet", "run", free_cfg.to_str().unwrap(), "-o", "f"],
+    );
+    assert!(out.status.success());
+    let sf = summary(&dir.join("f"));
+    assert!(
+        sf["timedomain"]["warnings"]
+            .as_array()
+            .is_some_and(|w| w.iter().any(|w| w["kind"] == "free_surge_at_speed")),
+        "{}",
+        sf["timedomain"]
+    );
     // the zero-speed run of the same ship has another database
     let zero_cfg = dir.join("zero.toml");
     std::fs::write(

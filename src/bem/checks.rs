@@ -35,7 +35,8 @@ pub enum Warning {
         edges: usize,
     },
     /// At forward speed, wave pairs whose `τ = U ω_e / g` lies near 1/4, where the group
-    /// velocity of the waves the ship makes equals its speed (following seas): the
+    /// velocity of the waves the ship makes at ω_e equals its speed, whatever the
+    /// incident heading (head-sea pairs reach it at low frequency too): the
     /// encounter-frequency approach, which uses the zero-speed Green function, is least
     /// reliable there.
     NearQuarterTau {
@@ -90,7 +91,7 @@ impl fmt::Display for Warning {
             Warning::NearQuarterTau { pairs, count } => {
                 write!(
                     f,
-                    "{count} wave pairs have tau = U omega_e / g within 0.05 of 1/4 (following seas, where the encounter-frequency approach is least reliable):"
+                    "{count} wave pairs have tau = U omega_e / g within 0.05 of 1/4 (the waves the moving hull makes at omega_e stop travelling ahead of it; the encounter-frequency approach is least reliable there):"
                 )?;
                 for (w, b, tau) in pairs {
                     write!(f, " omega {w} rad/s heading {b} deg (tau {tau:.3});")?;

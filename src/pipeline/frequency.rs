@@ -421,7 +421,13 @@ pub(super) fn hydro(
                     let shared: Mutex<&mut dyn super::Reporter> = Mutex::new(&mut *run.reporter);
                     let what = format!("hydro: solving at {other} kn");
                     let progress = super::progress_fn(&shared, Stage::Hydro, "problems", &what);
-                    solve(&bem, &options, Some(&dynamics), &progress).map_err(|e| err(e.into()))?
+                    solve(&bem, &options, Some(&dynamics), &progress).map_err(|e| {
+                        PipelineError::new(
+                            Stage::Hydro,
+                            format!("{} at {other} kn (hydro.speeds_kn)", ship.name),
+                            ErrorKind::from(e),
+                        )
+                    })?
                 };
                 for w in &sol.warnings {
                     let w = Warning::new(Stage::Hydro, w.kind(), format!("at {other} kn: {w}"));

@@ -219,6 +219,18 @@ pub(super) fn time_domain(
         .fold(0.0f64, |m, w| m.max(w.abs()));
     let grid_max = results.omega.last().copied().unwrap_or(0.0);
     let mut warnings = Vec::new();
+    if speed_m_s > 0.0 && sim.horizontal == Horizontal::Free {
+        let w = super::Warning::new(
+            Stage::TimeDomain,
+            "free_surge_at_speed",
+            format!(
+                "simulation.horizontal = \"free\" at {} kn: nothing holds the ship at its speed (no thrust), so the mean surge drifts away from the speed the coefficients are for; \"prescribed\" keeps surge, sway and yaw at their frequency-domain responses",
+                sim.speed_kn
+            ),
+        );
+        warnings.push(super::summary::WarningFigure::from(&w));
+        run.warn(w);
+    }
     if max_encounter > grid_max * (1.0 + 1e-9) {
         let w = super::Warning::new(
             Stage::TimeDomain,
