@@ -342,7 +342,10 @@ fn configuration_errors_name_file_line_and_key() {
 /// [0, 8]`. The database is solved at 8 kn (`hydro.json`, no WAMIT files) and at 0 kn
 /// (`hydro-0kn.json`, a zero-speed database); the summary, the time series and the decks
 /// say the speed; the cases balance and sum to the simulation's hydrodynamic force as at
-/// zero speed (measured 1.2e-3 and 5e-4 of it; 2.9e-4 and 2.0e-4 at 0 kn); a second run
+/// zero speed (measured 1.2e-3 and 5e-4 of it; 2.9e-4 and 2.0e-4 at 0 kn: the difference
+/// is the prescribed surge's constraint, which the loads leave out by design, formats/
+/// loads.md: at speed it holds more, the case's free surge acceleration is 0.29 m/s²
+/// from the simulation's and A∞₁₁ = 87 t turns that into the 25 kN seen); a second run
 /// takes the database and the transfer at speed from the cache and writes the same.
 #[test]
 fn small_run_at_speed_says_the_speed_and_reuses_the_cache() {
