@@ -1334,6 +1334,33 @@ impl PyHydro {
         mat6(py, &self.results.damping_inf)
     }
 
+    /// At speed, the parts of the radiation coefficients by powers of U on the grid
+    /// (formats/hydro.md §1.1), a dict of arrays: `added_mass_u0`, `damping_u0`,
+    /// `added_mass_u1`, `damping_u1`, `added_mass_u2`, `damping_u2` (`[nw, 6, 6]`,
+    /// `added_mass = u0 + U u1 + U² u2`, damping alike), `damping_inf_u1` and
+    /// `force_inf_u2` (`[6, 6]`: `damping_inf = U damping_inf_u1`). They serve any other
+    /// speed without a new solve. `None` at zero speed.
+    #[getter]
+    fn speed_terms(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        let Some(st) = &self.results.speed_terms else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        for (name, v) in [
+            ("added_mass_u0", &st.added_mass_u0),
+            ("damping_u0", &st.damping_u0),
+            ("added_mass_u1", &st.added_mass_u1),
+            ("damping_u1", &st.damping_u1),
+            ("added_mass_u2", &st.added_mass_u2),
+            ("damping_u2", &st.damping_u2),
+        ] {
+            d.set_item(name, mat6_stack(py, v)?)?;
+        }
+        d.set_item("damping_inf_u1", mat6(py, &st.damping_inf_u1)?)?;
+        d.set_item("force_inf_u2", mat6(py, &st.force_inf_u2)?)?;
+        Ok(Some(d.into_any().unbind()))
+    }
+
     /// Total excitation, Froude–Krylov plus diffraction, per unit wave amplitude
     /// (complex array `[nw, nb, 6]`; N/m, N·m/m).
     #[getter]

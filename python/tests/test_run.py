@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import seaload
+from conftest import BARGE
 
 
 def test_runs_to_the_check_and_passes(barge_run):
@@ -75,6 +76,31 @@ def test_hydro_database_matches_hydro_json(barge_run, tmp_path):
     again = seaload.read_hydro(path)
     np.testing.assert_array_equal(again.added_mass, h.added_mass)
     np.testing.assert_array_equal(again.excitation, h.excitation)
+
+
+def test_a_run_at_speed_has_its_speed_terms(barge_config):
+    # the barge at 8 kn, up to the BEM: the database says the speed, and its parts by
+    # powers of U recombine to its coefficients at that speed
+    config = seaload.Config(**{**BARGE, "simulation": {**BARGE["simulation"], "speed_kn": 8.0}})
+    h = seaload.run(config, until="hydro", progress=False, cache=False).hydro
+    u = 8.0 * 1852.0 / 3600.0
+    assert h.speed_m_s == pytest.approx(u, rel=1e-15)
+    st = h.speed_terms
+    assert set(st) == {
+        "added_mass_u0", "damping_u0", "added_mass_u1", "damping_u1",
+        "added_mass_u2", "damping_u2", "damping_inf_u1", "force_inf_u2",
+    }
+    for name, full in [("added_mass", h.added_mass), ("damping", h.damping)]:
+        parts = st[name + "_u0"] + u * st[name + "_u1"] + u * u * st[name + "_u2"]
+        assert parts.shape == full.shape == (len(h.omega), 6, 6)
+        np.testing.assert_allclose(parts, full, rtol=0, atol=1e-9 * np.abs(full).max())
+    np.testing.assert_allclose(u * st["damping_inf_u1"], h.damping_inf, rtol=1e-12, atol=0)
+    # head seas meet the barge above its frequency: ω_e = ω + ω²U/g
+    np.testing.assert_allclose(
+        h.encounter_omega[:, 0], h.omega + h.omega**2 * u / 9.81, rtol=1e-12
+    )
+    # at zero speed there are none
+    assert seaload.run(barge_config, until="hydro", progress=False, cache=False).hydro.speed_terms is None
 
 
 def test_timeseries_matches_the_csv(barge_run):
