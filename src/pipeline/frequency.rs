@@ -401,18 +401,8 @@ pub(super) fn hydro(
         }
         let options = options_at(other);
         let key = cache_names(ship, &bem, &options, &dynamics).database;
-        let cached = match run.cache.load(&key) {
-            Lookup::Hit(b) => database::from_str(&String::from_utf8_lossy(&b), &key).ok(),
-            Lookup::Miss => None,
-            Lookup::Corrupt(why) => {
-                run.warn(Warning::new(
-                    Stage::Hydro,
-                    "cache_corrupt",
-                    format!("{why}: solved again"),
-                ));
-                None
-            }
-        };
+        let cached = cache_entry(run, &key)
+            .and_then(|b| database::from_str(&String::from_utf8_lossy(&b), &key).ok());
         let hit = cached.is_some();
         let db = match cached {
             Some(db) => db,
@@ -502,10 +492,10 @@ pub(super) fn hydro(
     ))
 }
 
-/// The database and the transfer from the cache: all four entries, verified, or
-/// nothing (a corrupt entry is a warning and the solve is done again).
-fn lookup(run: &mut Run<'_>, names: &CacheNames) -> Option<(HydroResults, Solved)> {
-    let entry = |run: &mut Run<'_>, name: &str| match run.cache.load(name) {
+/// The cache's entry `name`, verified; a corrupt entry is a warning (and `None`: it is
+/// solved again).
+fn cache_entry(run: &mut Run<'_>, name: &str) -> Option<Vec<u8>> {
+    match run.cache.load(name) {
         Lookup::Hit(b) => Some(b),
         Lookup::Miss => None,
         Lookup::Corrupt(why) => {
@@ -516,12 +506,18 @@ fn lookup(run: &mut Run<'_>, names: &CacheNames) -> Option<(HydroResults, Solved
             ));
             None
         }
-    };
-    let db = entry(run, &names.database)?;
+    }
+}
+
+/// The database and the transfer from the cache: all four entries, verified, or
+/// nothing (a corrupt entry is a warning and the solve is done again).
+fn lookup(run: &mut Run<'_>, names: &CacheNames) -> Option<(HydroResults, Solved)> {
+    let db = cache_entry(run, &names.database)?;
     let results = database::from_str(&String::from_utf8_lossy(&db), &names.database).ok()?;
-    let nodal = storage::read(&mut entry(run, &names.transfer)?.as_slice()).ok()?;
-    let figures: TransferCoreFigures = serde_json::from_slice(&entry(run, &names.figures)?).ok()?;
-    let projection_vtu = entry(run, &names.projection)?;
+    let nodal = storage::read(&mut cache_entry(run, &names.transfer)?.as_slice()).ok()?;
+    let figures: TransferCoreFigures =
+        serde_json::from_slice(&cache_entry(run, &names.figures)?).ok()?;
+    let projection_vtu = cache_entry(run, &names.projection)?;
     Some((
         results,
         Solved::Cached(Box::new(CachedTransfer {

@@ -231,11 +231,14 @@ pub(crate) fn filon_linear_many(
     }
 }
 
-/// `out[i] = ∫ φ_i(x) cos(λx) dx` for the piecewise-linear hat functions `φ_i` of the
-/// nodes `x` (1 at `x_i`, 0 at the other nodes; half hats at the ends), `out.len() =
-/// x.len()`: each interval's factors computed once for the two hats it carries. Equal to
-/// [`filon_linear`] of `y = e_i` to rounding.
-pub(crate) fn filon_hats_cos(x: &[f64], lambda: f64, out: &mut [f64]) {
+/// `out[i] = ∫ φ_i(x) cos(λx) dx` (`cosine`) or `∫ φ_i(x) sin(λx) dx` for the
+/// piecewise-linear hat functions `φ_i` of the nodes `x` (1 at `x_i`, 0 at the other
+/// nodes; half hats at the ends), `out.len() = x.len()`: each interval's factors
+/// computed once for the two hats it carries. Equal to [`filon_linear`] of `y = e_i` to
+/// rounding. The cosine hats make the kernels of the damping
+/// ([`Retardation::from_damping`]), the sine hats those of an imaginary part
+/// ([`Retardation::from_imaginary_part`]): `(2/π) Σ_i v_i out[i]`.
+pub(crate) fn filon_hats(x: &[f64], lambda: f64, cosine: bool, out: &mut [f64]) {
     out.iter_mut().for_each(|o| *o = 0.0);
     for i in 0..x.len().saturating_sub(1) {
         let h = x[i + 1] - x[i];
@@ -243,27 +246,14 @@ pub(crate) fn filon_hats_cos(x: &[f64], lambda: f64, out: &mut [f64]) {
         let (sm, cm) = ((0.5 * (x[i] + x[i + 1])) * lambda).sin_cos();
         let (sc, g) = sinc_g3(c * lambda);
         // y from 1 to 0 (hat i) and from 0 to 1 (hat i + 1): ym = ½, slope ∓1/h
-        let even = 0.5 * h * cm * sc;
-        let odd = sm * 2.0 * c * c * c * lambda * g / h;
+        let odd = 2.0 * c * c * c * lambda * g / h;
+        let (even, odd) = if cosine {
+            (0.5 * h * cm * sc, sm * odd)
+        } else {
+            (0.5 * h * sm * sc, -cm * odd)
+        };
         out[i] += even + odd;
         out[i + 1] += even - odd;
-    }
-}
-
-/// `out[i] = ∫ φ_i(x) sin(λx) dx` for the hat functions of [`filon_hats_cos`]: the
-/// kernels of [`Retardation::from_imaginary_part`] are `(2/π) Σ_i im_i out[i]`. Equal to
-/// [`filon_linear`] (sine) of `y = e_i` to rounding.
-pub(crate) fn filon_hats_sin(x: &[f64], lambda: f64, out: &mut [f64]) {
-    out.iter_mut().for_each(|o| *o = 0.0);
-    for i in 0..x.len().saturating_sub(1) {
-        let h = x[i + 1] - x[i];
-        let c = 0.5 * h;
-        let (sm, cm) = ((0.5 * (x[i] + x[i + 1])) * lambda).sin_cos();
-        let (sc, g) = sinc_g3(c * lambda);
-        let even = 0.5 * h * sm * sc;
-        let odd = cm * 2.0 * c * c * c * lambda * g / h;
-        out[i] += even - odd;
-        out[i + 1] += even + odd;
     }
 }
 
@@ -507,11 +497,7 @@ pub(crate) mod tests {
         for lambda in [0.0, 1e-7, 0.8, 3.0, 40.0] {
             for cosine in [true, false] {
                 let mut hats = [0.0; 5];
-                if cosine {
-                    filon_hats_cos(&xs, lambda, &mut hats);
-                } else {
-                    filon_hats_sin(&xs, lambda, &mut hats);
-                }
+                filon_hats(&xs, lambda, cosine, &mut hats);
                 for (i, h) in hats.iter().enumerate() {
                     let mut e = [0.0; 5];
                     e[i] = 1.0;

@@ -443,7 +443,7 @@ pub fn nodal_radiation_convolution(
         let v = &velocity_history[nh - 1 - k];
         // the six modes' tails share their (~350) intervals: one set of sines for all
         crate::radiation::retardation::filon_linear_many(&tail_w, &tail_b, tau, true, &mut tail);
-        crate::radiation::retardation::filon_hats_cos(&grid, tau, &mut hats);
+        crate::radiation::retardation::filon_hats(&grid, tau, true, &mut hats);
         for m in 0..nw {
             // the hat at grid index m + 1 (grid[0] = 0 carries no value)
             let i = m + 1;
@@ -561,7 +561,7 @@ pub fn nodal_speed_radiation(
             &velocity_history[nh - 1 - k],
             &displacement_history[nh - 1 - k],
         );
-        crate::radiation::retardation::filon_hats_sin(&grid, tau, &mut hats);
+        crate::radiation::retardation::filon_hats(&grid, tau, false, &mut hats);
         for m in 0..nw {
             let g = hats[m + 1] * weight;
             for j in 0..6 {
