@@ -245,13 +245,15 @@ pub(crate) fn filon_hats(x: &[f64], lambda: f64, cosine: bool, out: &mut [f64]) 
         let c = 0.5 * h;
         let (sm, cm) = ((0.5 * (x[i] + x[i + 1])) * lambda).sin_cos();
         let (sc, g) = sinc_g3(c * lambda);
-        // y from 1 to 0 (hat i) and from 0 to 1 (hat i + 1): ym = ½, slope ∓1/h
-        let odd = 2.0 * c * c * c * lambda * g / h;
-        let (even, odd) = if cosine {
-            (0.5 * h * cm * sc, sm * odd)
+        // y from 1 to 0 (hat i) and from 0 to 1 (hat i + 1): ym = ½, slope ∓1/h; the
+        // products in the order they had in the cosine-only version, bit for bit
+        let (t_even, t_odd, sign) = if cosine {
+            (cm, sm, 1.0)
         } else {
-            (0.5 * h * sm * sc, -cm * odd)
+            (sm, cm, -1.0)
         };
+        let even = 0.5 * h * t_even * sc;
+        let odd = sign * (t_odd * 2.0 * c * c * c * lambda * g / h);
         out[i] += even + odd;
         out[i + 1] += even - odd;
     }
