@@ -311,14 +311,41 @@ impl Retardation {
         let last_b = *v.last().unwrap();
         let mut tail_exponent = None;
         let mut bound = 2.0 / PI * last_w * last_b.abs();
-        if let Tail::Anchored {
-            exponent: n,
-            extension,
-        } = tail
+        // the tail's exponent and extension: given (Anchored, any sign of the last
+        // value), or fitted or given (PowerLaw, the last values positive)
+        let law = match tail {
+            Tail::Anchored {
+                exponent,
+                extension,
+            } => Some((exponent, extension)),
+            Tail::PowerLaw {
+                exponent,
+                points,
+                extension,
+            } => {
+                let p = points.clamp(2, omega.len());
+                let tail_w = &w[w.len() - p..];
+                let tail_b = &v[v.len() - p..];
+                tail_b.iter().all(|&x| x > 0.0).then(|| {
+                    // least squares of ln b = ln c − n ln ω
+                    let lx: Vec<f64> = tail_w.iter().map(|x| x.ln()).collect();
+                    let ly: Vec<f64> = tail_b.iter().map(|x| x.ln()).collect();
+                    let mx = lx.iter().sum::<f64>() / p as f64;
+                    let my = ly.iter().sum::<f64>() / p as f64;
+                    let sxy: f64 = lx.iter().zip(&ly).map(|(a, b)| (a - mx) * (b - my)).sum();
+                    let sxx: f64 = lx.iter().map(|a| (a - mx) * (a - mx)).sum();
+                    let n = exponent.unwrap_or_else(|| (-sxy / sxx).clamp(1.5, 8.0));
+                    (n, extension)
+                })
+            }
+            Tail::Truncate => None,
+        };
+        if let Some((n, extension)) = law
             && n.is_finite()
             && n > 1.0
             && extension > 1.0
         {
+            // anchor the law on the last point so B stays continuous
             let c = last_b * last_w.powf(n);
             let w_end = extension * last_w;
             let mut x = last_w;
@@ -329,39 +356,6 @@ impl Retardation {
             }
             tail_exponent = Some(n);
             bound = 2.0 / PI * c.abs() * w_end.powf(1.0 - n) / (n - 1.0);
-        }
-        if let Tail::PowerLaw {
-            exponent,
-            points,
-            extension,
-        } = tail
-        {
-            let p = points.clamp(2, omega.len());
-            let tail_w = &w[w.len() - p..];
-            let tail_b = &v[v.len() - p..];
-            if tail_b.iter().all(|&x| x > 0.0) && extension > 1.0 {
-                // least squares of ln b = ln c − n ln ω
-                let lx: Vec<f64> = tail_w.iter().map(|x| x.ln()).collect();
-                let ly: Vec<f64> = tail_b.iter().map(|x| x.ln()).collect();
-                let mx = lx.iter().sum::<f64>() / p as f64;
-                let my = ly.iter().sum::<f64>() / p as f64;
-                let sxy: f64 = lx.iter().zip(&ly).map(|(a, b)| (a - mx) * (b - my)).sum();
-                let sxx: f64 = lx.iter().map(|a| (a - mx) * (a - mx)).sum();
-                let n = exponent.unwrap_or_else(|| (-sxy / sxx).clamp(1.5, 8.0));
-                if n.is_finite() && n > 1.0 {
-                    // anchor the law on the last point so B stays continuous
-                    let c = last_b * last_w.powf(n);
-                    let w_end = extension * last_w;
-                    let mut x = last_w;
-                    while x < w_end {
-                        x = (x * 1.02).min(w_end);
-                        w.push(x);
-                        v.push(c * x.powf(-n));
-                    }
-                    tail_exponent = Some(n);
-                    bound = 2.0 / PI * c * w_end.powf(1.0 - n) / (n - 1.0);
-                }
-            }
         }
         Ok(Self {
             omega: w,

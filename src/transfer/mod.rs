@@ -188,13 +188,16 @@ impl NodalCoefficients {
             let cols: [[f64; 6]; 6] = std::array::from_fn(column);
             std::array::from_fn(|i| std::array::from_fn(|j| cols[j][i]))
         };
-        let added_mass_inf = matrix(&|i| real(self.resultant_model(|a| self.added_mass_inf[a][i])));
-        let added_mass = (0..nw)
-            .map(|w| matrix(&|i| real(self.resultant_model(|a| self.added_mass[w][a][i]))))
-            .collect();
-        let damping = (0..nw)
-            .map(|w| matrix(&|i| real(self.resultant_model(|a| self.damping[w][a][i]))))
-            .collect();
+        // the rigid-body matrix of one set of nodal mode forces, and of one per frequency
+        let rigid = |per_node: &[ModeForces]| -> [[f64; 6]; 6] {
+            matrix(&|i| real(self.resultant_model(|a| per_node[a][i])))
+        };
+        let per_frequency = |x: &[Vec<ModeForces>]| -> Vec<[[f64; 6]; 6]> {
+            x.iter().map(|per_node| rigid(per_node)).collect()
+        };
+        let added_mass_inf = rigid(&self.added_mass_inf);
+        let added_mass = per_frequency(&self.added_mass);
+        let damping = per_frequency(&self.damping);
         let mut diffraction = ComplexArray::zeros(nw, nb);
         let mut froude_krylov = ComplexArray::zeros(nw, nb);
         for w in 0..nw {
@@ -207,25 +210,19 @@ impl NodalCoefficients {
                 }
             }
         }
-        let speed_terms = self.speed.as_ref().map(|st| {
-            let per_frequency = |x: &Vec<Vec<ModeForces>>| -> Vec<[[f64; 6]; 6]> {
-                x.iter()
-                    .map(|per_node| matrix(&|i| real(self.resultant_model(|a| per_node[a][i]))))
-                    .collect()
-            };
-            crate::bem::results::SpeedTerms {
+        let speed_terms = self
+            .speed
+            .as_ref()
+            .map(|st| crate::bem::results::SpeedTerms {
                 added_mass_u0: per_frequency(&st.added_mass_u0),
                 damping_u0: per_frequency(&st.damping_u0),
                 added_mass_u1: per_frequency(&st.added_mass_u1),
                 damping_u1: per_frequency(&st.damping_u1),
                 added_mass_u2: per_frequency(&st.added_mass_u2),
                 damping_u2: per_frequency(&st.damping_u2),
-                damping_inf_u1: matrix(&|i| {
-                    real(self.resultant_model(|a| st.damping_inf_u1[a][i]))
-                }),
-                force_inf_u2: matrix(&|i| real(self.resultant_model(|a| st.force_inf_u2[a][i]))),
-            }
-        });
+                damping_inf_u1: rigid(&st.damping_inf_u1),
+                force_inf_u2: rigid(&st.force_inf_u2),
+            });
         let c = position.to_earth(&nalgebra::Point3::from(self.reference_model));
         RigidCoefficients {
             rotation_center: [c.x, c.y, c.z],
