@@ -106,8 +106,8 @@ pub struct NodalCoefficients {
     /// the mean wetted surface): `[freq][heading][node][xyz]` (N/m).
     pub froude_krylov: Vec<Vec<Vec<[C64; 3]>>>,
     /// At forward speed: the nodal radiation split by powers of the speed, as the
-    /// database's [`crate::bem::results::SpeedTerms`] (not in the file yet; `None` at zero
-    /// speed and when read from a file).
+    /// database's [`crate::bem::results::SpeedTerms`] (in the file from version 3, formats/
+    /// transfer.md; `None` at zero speed).
     pub speed: Option<NodalSpeedTerms>,
 }
 
