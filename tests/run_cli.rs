@@ -435,21 +435,22 @@ compare_surfaces = false
     assert_eq!(s2["hydro"]["other_speeds"][0]["cache"]["hit"], true);
     let ts2 = std::fs::read_to_string(dir.join("b/timeseries.csv")).unwrap();
     assert!(ts == ts2, "the cached run's time series differs");
+    // the same configuration with one line replaced, run into `out`: its summary
+    let variant = |from: &str, to: &str, out: &str| {
+        let path = dir.join(format!("{out}.toml"));
+        let text = std::fs::read_to_string(&cfg).unwrap();
+        assert!(text.contains(from));
+        std::fs::write(&path, text.replace(from, to)).unwrap();
+        let o = run(&dir, &["--quiet", "run", path.to_str().unwrap(), "-o", out]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        summary(&dir.join(out))
+    };
     // free surge at speed: said (nothing holds the ship at its speed)
-    let free_cfg = dir.join("free.toml");
-    std::fs::write(
-        &free_cfg,
-        std::fs::read_to_string(&cfg)
-            .unwrap()
-            .replace("speed_kn = 8\n", "speed_kn = 8\nhorizontal = \"free\"\n"),
-    )
-    .unwrap();
-    let out = run(
-        &dir,
-        &["--quiet", "run", free_cfg.to_str().unwrap(), "-o", "f"],
+    let sf = variant(
+        "speed_kn = 8\n",
+        "speed_kn = 8\nhorizontal = \"free\"\n",
+        "f",
     );
-    assert!(out.status.success());
-    let sf = summary(&dir.join("f"));
     assert!(
         sf["timedomain"]["warnings"]
             .as_array()
@@ -458,20 +459,7 @@ compare_surfaces = false
         sf["timedomain"]
     );
     // the zero-speed run of the same ship has another database
-    let zero_cfg = dir.join("zero.toml");
-    std::fs::write(
-        &zero_cfg,
-        std::fs::read_to_string(&cfg)
-            .unwrap()
-            .replace("speed_kn = 8\n", "speed_kn = 0\n"),
-    )
-    .unwrap();
-    let out = run(
-        &dir,
-        &["--quiet", "run", zero_cfg.to_str().unwrap(), "-o", "z"],
-    );
-    assert!(out.status.success());
-    let s0 = summary(&dir.join("z"));
+    let s0 = variant("speed_kn = 8\n", "speed_kn = 0\n", "z");
     assert_ne!(s0["hydro"]["cache"]["key"], s["hydro"]["cache"]["key"]);
     assert_eq!(s0["hydro"]["speed_kn"], 0.0);
     assert!(dir.join("z/hydro.1").exists());
