@@ -572,3 +572,211 @@ fn a_pair_near_a_quarter_tau_is_warned_about() {
     let head = seaload::bem::checks::check(&mesh, &options(vec![180.0]), 0);
     assert!(head.iter().all(|w| w.kind() != "near_quarter_tau"));
 }
+
+/// The radiation solved at the waves' encounter frequencies
+/// (`SolveOptions::encounter_radiation_grid`, one solve per frequency, as `seaload run`
+/// solves at speed with one heading) against Capytaine 3.0 on the committed meshes: for
+/// every head-sea (180°) and bow-sea (135°) pair of the oracle, solved one heading at a
+/// time, the database's radiation grid is the pairs' ω_e and its `added_mass[w]`,
+/// `damping[w]` are Capytaine's A and B at that pair within 1 % of the matrix's size, the
+/// excitation within 2 %, as the two-solve layout is.
+#[test]
+fn the_encounter_radiation_grid_is_capytaine_at_each_pair() {
+    let text = std::fs::read_to_string(oracle_dir().join("capytaine.json")).unwrap();
+    let oracle: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let mut checked = 0;
+    let mut worst = (0.0f64, 0.0f64, 0.0f64);
+    for (file, entry) in oracle["meshes"].as_object().unwrap() {
+        let c: Vec<f64> = entry["rotation_center"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        let centre = Point3::new(c[0], c[1], c[2]);
+        let length = entry["length_m"].as_f64().unwrap();
+        let m = read_mesh(&oracle_dir().join(file)).unwrap();
+        let mesh = BemMesh::from_hydro_mesh(&m, false, true, &centre).unwrap();
+        for case in entry["cases"].as_array().unwrap() {
+            let u = case["speed_m_s"].as_f64().unwrap();
+            for beta in [180.0, 135.0] {
+                let pairs: Vec<&serde_json::Value> = case["pairs"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .filter(|p| p["heading_deg"].as_f64() == Some(beta))
+                    .collect();
+                let omegas: Vec<f64> = pairs.iter().map(|p| p["omega"].as_f64().unwrap()).collect();
+                let options = SolveOptions {
+                    rotation_center: centre,
+                    omegas: omegas.clone(),
+                    headings_deg: vec![beta],
+                    speed_m_s: u,
+                    surface_log: false,
+                    encounter_radiation_grid: true,
+                    ..SolveOptions::default()
+                };
+                let sol = solve(&mesh, &options, None, &|_, _| {}).unwrap();
+                let r = &sol.results;
+                // one system per frequency (and symmetry class), and A(∞)'s
+                let systems = sol.linear_solves.gmres + sol.linear_solves.lu;
+                assert_eq!(systems, 2 * (omegas.len() + 1), "{file} U {u} beta {beta}");
+                assert_eq!(r.radiation_omega.len(), omegas.len());
+                for (w, p) in pairs.iter().enumerate() {
+                    let we = p["encounter_omega"].as_f64().unwrap();
+                    assert!((r.radiation_omega[w] - we).abs() < 1e-12 * we, "{we}");
+                    let (ea, ..) =
+                        matrix_error(&r.added_mass[w], &matrix(&p["added_mass"]), length);
+                    let (eb, ..) = matrix_error(&r.damping[w], &matrix(&p["damping"]), length);
+                    let f = complex6(&p["froude_krylov"]);
+                    let d = complex6(&p["diffraction"]);
+                    let reference: Vec<_> = (0..6)
+                        .map(|j| nalgebra::Complex::new(f[j].0 + d[j].0, f[j].1 + d[j].1))
+                        .collect();
+                    let scale = |j: usize| length.powi(length_power(j));
+                    let size = (0..6)
+                        .map(|j| reference[j].norm() / scale(j))
+                        .fold(0.0, f64::max);
+                    let ex = (0..6)
+                        .map(|j| {
+                            (r.excitation.get(w, 0, j) - reference[j]).norm() / scale(j) / size
+                        })
+                        .fold(0.0, f64::max);
+                    println!(
+                        "{file} U {u:.3} beta {beta} omega {} omega_e {we:.4}: A {ea:.2e}, B {eb:.2e}, excitation {ex:.2e}",
+                        omegas[w]
+                    );
+                    worst = (worst.0.max(ea), worst.1.max(eb), worst.2.max(ex));
+                    checked += 1;
+                }
+            }
+        }
+    }
+    println!(
+        "encounter grid against Capytaine: worst A {:.2e}, B {:.2e}, excitation {:.2e} over {checked} pairs",
+        worst.0, worst.1, worst.2
+    );
+    assert!(checked >= 20, "pairs checked: {checked}");
+    assert!(
+        worst.0 < 0.01 && worst.1 < 0.01 && worst.2 < 0.02,
+        "{worst:?}"
+    );
+}
+
+/// The encounter radiation grid changes where the radiation is solved, nothing else: on
+/// the barge at 5 m/s in bow seas every pair's excitation and encounter coefficients are
+/// those of the two-solve layout (to round-off: the same systems), the radiation grid's
+/// matrices are the pairs' and its speed parts recombine to them; the database is
+/// written as version 3 and read back equal, and a version-2 file that claims a
+/// radiation grid of its own is refused by name. Where the encounter frequencies do not
+/// increase along the grid (following seas beyond ω = g/(2U)) or there are two headings,
+/// the option falls back to the two-solve layout.
+#[test]
+fn the_encounter_radiation_grid_changes_only_where_the_radiation_is() {
+    let m = read_mesh(&oracle_dir().join("barge.gdf")).unwrap();
+    let c = Point3::new(30.0, 0.0, -0.5);
+    let mesh = BemMesh::from_hydro_mesh(&m, false, true, &c).unwrap();
+    let u = 5.0;
+    let options = |headings: Vec<f64>, omegas: Vec<f64>, shared: bool| SolveOptions {
+        rotation_center: c,
+        omegas,
+        headings_deg: headings,
+        speed_m_s: u,
+        encounter_radiation_grid: shared,
+        ..SolveOptions::default()
+    };
+    let omegas = vec![0.4, 0.7, 1.0, 1.3];
+    let run = |o: &SolveOptions| solve(&mesh, o, None, &|_, _| {}).unwrap();
+    let two = run(&options(vec![135.0], omegas.clone(), false));
+    let one = run(&options(vec![135.0], omegas.clone(), true));
+    let systems = |s: &seaload::bem::solve::Solution| s.linear_solves.gmres + s.linear_solves.lu;
+    assert_eq!(systems(&two), 2 * (2 * omegas.len() + 1));
+    assert_eq!(systems(&one), 2 * (omegas.len() + 1));
+    let (a, b) = (&two.results, &one.results);
+    assert!(a.radiation_omega.is_empty());
+    assert_eq!(b.radiation_grid().len(), omegas.len());
+    let max = |m: &[[f64; 6]; 6]| m.iter().flatten().fold(0.0f64, |x, v| x.max(v.abs()));
+    for w in 0..omegas.len() {
+        assert_eq!(b.radiation_omega[w], b.encounter_omega[w][0]);
+        assert_eq!(a.encounter_omega[w][0], b.encounter_omega[w][0]);
+        for j in 0..6 {
+            let (x, y) = (a.excitation.get(w, 0, j), b.excitation.get(w, 0, j));
+            assert!(
+                (x - y).norm() <= 1e-9 * x.norm().max(1.0),
+                "F{j} at {w}: {x} vs {y}"
+            );
+        }
+        let st = b.speed_terms.as_ref().unwrap();
+        for (name, enc_a, enc_b, grid_b, parts) in [
+            (
+                "A",
+                &a.added_mass_encounter[w][0],
+                &b.added_mass_encounter[w][0],
+                &b.added_mass[w],
+                [
+                    &st.added_mass_u0[w],
+                    &st.added_mass_u1[w],
+                    &st.added_mass_u2[w],
+                ],
+            ),
+            (
+                "B",
+                &a.damping_encounter[w][0],
+                &b.damping_encounter[w][0],
+                &b.damping[w],
+                [&st.damping_u0[w], &st.damping_u1[w], &st.damping_u2[w]],
+            ),
+        ] {
+            let scale = max(enc_a);
+            for i in 0..6 {
+                for j in 0..6 {
+                    let sum = parts[0][i][j] + u * parts[1][i][j] + u * u * parts[2][i][j];
+                    assert!(
+                        (enc_a[i][j] - enc_b[i][j]).abs() <= 1e-9 * scale,
+                        "{name}{i}{j}"
+                    );
+                    assert!(
+                        (grid_b[i][j] - enc_b[i][j]).abs() <= 1e-12 * scale,
+                        "{name}{i}{j}"
+                    );
+                    assert!(
+                        (sum - grid_b[i][j]).abs() <= 1e-9 * scale,
+                        "{name}{i}{j} parts"
+                    );
+                }
+            }
+        }
+    }
+    // version 3 on disk, read back the same; a version 2 claiming the grid is refused
+    let mut bytes = Vec::new();
+    seaload::bem::database::write(b, &mut bytes).unwrap();
+    let text = String::from_utf8(bytes).unwrap();
+    assert!(text.contains("\"version\": 3"));
+    let back = seaload::bem::database::from_str(&text, "shared.json").unwrap();
+    assert_eq!(&back, b);
+    let e = seaload::bem::database::from_str(
+        &text.replace("\"version\": 3", "\"version\": 2"),
+        "old.json",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("old.json") && e.contains("radiation_omega"),
+        "{e}"
+    );
+    // the fall-backs: two headings; following seas past the turning point ω = g/(2U)
+    let both = run(&options(vec![135.0, 180.0], omegas.clone(), true));
+    assert!(both.results.radiation_omega.is_empty());
+    assert_eq!(systems(&both), 2 * (3 * omegas.len() + 1));
+    let turning = 9.81 / (2.0 * u);
+    let following = vec![0.5 * turning, 1.5 * turning];
+    let f = run(&options(vec![0.0], following.clone(), true));
+    assert!(f.results.radiation_omega.is_empty());
+    let slow = run(&options(
+        vec![0.0],
+        vec![0.3 * turning, 0.6 * turning],
+        true,
+    ));
+    assert_eq!(slow.results.radiation_omega.len(), 2);
+    assert!(slow.results.radiation_omega[0] < 0.3 * turning);
+}

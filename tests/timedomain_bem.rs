@@ -47,16 +47,19 @@ struct Setup {
 }
 
 fn setup(f: Fixture, panels: usize, omegas: Vec<f64>, above_waterline: bool) -> Setup {
-    setup_at_speed(f, panels, omegas, above_waterline, 0.0)
+    setup_at_speed(f, panels, omegas, above_waterline, 0.0, false)
 }
 
-/// [`setup`] with the database solved at forward speed `speed_m_s` (head seas).
+/// [`setup`] with the database solved at forward speed `speed_m_s` (head seas); with
+/// `encounter_grid` the radiation at the waves' encounter frequencies, one solve per
+/// frequency (`SolveOptions::encounter_radiation_grid`, as `seaload run` solves).
 fn setup_at_speed(
     f: Fixture,
     panels: usize,
     omegas: Vec<f64>,
     above_waterline: bool,
     speed_m_s: f64,
+    encounter_grid: bool,
 ) -> Setup {
     let hull = extract_hull(&f.model, &HullOptions::default()).unwrap();
     let masses = mass_model(&f.model).unwrap();
@@ -106,6 +109,7 @@ fn setup_at_speed(
         omegas,
         headings_deg: vec![180.0],
         speed_m_s,
+        encounter_radiation_grid: encounter_grid,
         ..SolveOptions::default()
     };
     let dynamics = BodyDynamics {
@@ -288,17 +292,36 @@ fn regular_waves_between_the_frequencies_match_the_rao_solved_there() {
 /// speed *at that wave frequency*, heave and pitch within 2 %.
 #[test]
 fn regular_head_waves_at_speed_settle_to_the_rao_at_speed() {
+    settle_to_the_rao_at_speed(false);
+}
+
+/// As [`regular_head_waves_at_speed_settle_to_the_rao_at_speed`], with the radiation
+/// solved at the grid waves' encounter frequencies (one solve per frequency, as `seaload
+/// run` solves): the radiation grid is then 0.1 … 6.5 rad/s, not uniform, and the
+/// memories are built on it. Same tolerance.
+#[test]
+fn regular_head_waves_at_speed_settle_to_the_rao_on_the_encounter_grid() {
+    settle_to_the_rao_at_speed(true);
+}
+
+fn settle_to_the_rao_at_speed(encounter_grid: bool) {
     let f = wigley(&WigleyParams::default()).unwrap();
     let u = 0.2 * (9.81f64 * 100.0).sqrt();
-    let s = &setup_at_speed(f, 1000, omegas(0.1, 2.5, 25), false, u);
+    let s = &setup_at_speed(f, 1000, omegas(0.1, 2.5, 25), false, u, encounter_grid);
     assert!(s.hydro.speed.is_some());
+    assert_eq!(
+        s.hydro.radiation_omega_rad_s != s.hydro.omega_rad_s,
+        encounter_grid
+    );
     // head seas ω 0.45 … 0.85 rad/s (λ/L 3 … 0.85): ω_e 0.58 … 1.31 rad/s, inside the
-    // grid of encounter frequencies and halfway between its points
+    // grid of encounter frequencies and between its points
     let test_omegas = vec![0.45, 0.55, 0.65, 0.75, 0.85];
+    // the reference: the RAO of a solve at these waves, radiation at their ω_e
     let direct = solve(
         &s.bem,
         &SolveOptions {
             omegas: test_omegas.clone(),
+            encounter_radiation_grid: false,
             ..s.options.clone()
         },
         Some(&s.dynamics),
@@ -357,12 +380,13 @@ fn regular_head_waves_at_speed_settle_to_the_rao_at_speed() {
 /// wave the motions of the linear mode (the database's Froude–Krylov force), heave and
 /// pitch within 3 % at the encounter frequency, as at zero speed (FEM shell against hydro
 /// mesh). Had the pressures turned at the wave's own frequency, the nonlinear motions
-/// would not be at ω_e at all.
+/// would not be at ω_e at all. The database as `seaload run` solves it: the radiation at
+/// the waves' encounter frequencies.
 #[test]
 fn nonlinear_mode_at_speed_meets_the_waves_at_the_encounter_frequency() {
     let f = wigley(&WigleyParams::default()).unwrap();
     let u = 0.2 * (9.81f64 * 100.0).sqrt();
-    let s = &setup_at_speed(f, 1000, omegas(0.1, 2.5, 25), false, u);
+    let s = &setup_at_speed(f, 1000, omegas(0.1, 2.5, 25), false, u, true);
     let surface = IntegrationSurface::from_hull(&s.hull, &s.balanced.position, &s.mass.cg_model);
     let omega = 0.65;
     let we = omega + omega * omega / 9.81 * u;

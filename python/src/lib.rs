@@ -1280,7 +1280,17 @@ impl PyHydro {
         vec1(py, self.results.heading_deg.clone())
     }
 
-    /// Added mass (array `[nw, 6, 6]`; kg, kg·m, kg·m²).
+    /// The (encounter) frequencies of `added_mass`, `damping` and the speed terms (rad/s,
+    /// array `[nw]`): `omega`, except for a solve at speed that took each frequency's
+    /// wave encounter frequency as its radiation grid (one heading), where they are
+    /// `encounter_omega[:, 0]`.
+    #[getter]
+    fn radiation_omega(&self, py: Python<'_>) -> Py<PyAny> {
+        vec1(py, self.results.radiation_grid().to_vec())
+    }
+
+    /// Added mass (array `[nw, 6, 6]`; kg, kg·m, kg·m²) at the frequencies
+    /// `radiation_omega`.
     #[getter]
     fn added_mass(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         mat6_stack(py, &self.results.added_mass)
@@ -1299,7 +1309,8 @@ impl PyHydro {
     }
 
     /// Forward speed U (m/s) of the ship along +x (0 for a zero-speed database). At
-    /// speed `added_mass` and `damping` are at the encounter frequency `omega`.
+    /// speed `added_mass` and `damping` are at the encounter frequencies
+    /// `radiation_omega`.
     #[getter]
     fn speed_m_s(&self) -> f64 {
         self.results.speed_m_s

@@ -11,7 +11,10 @@
 //! reader checks `format` and `version` and reads the [`HydroResults`] fields, checking
 //! that the array sizes agree with `omega` and `heading_deg`. Version 1 (before forward
 //! speed: radiation matrices in Capytaine's order `[motion][force]`, no encounter arrays)
-//! is still read: its matrices are transposed and the encounter arrays filled.
+//! is still read: its matrices are transposed and the encounter arrays filled. Version 3
+//! is version 2 with `radiation_omega` (a database at speed whose radiation coefficients
+//! are at the wave pairs' encounter frequencies): written only then, so that a reader of
+//! version 2 cannot take those coefficients to be at `omega`.
 
 use std::io::{Read, Write};
 use std::path::Path;
@@ -22,8 +25,20 @@ use crate::bem::results::{ComplexArray, HydroResults};
 
 /// The value of the `format` key.
 pub const FORMAT: &str = "seaload-hydro";
-/// The version this code writes (it reads this one and 1).
-pub const VERSION: u64 = 2;
+/// The newest version this code writes: 3, a database at speed whose radiation
+/// coefficients are on a grid of their own ([`HydroResults::radiation_omega`]); every
+/// other database is written as version 2, as before. It reads versions 1 to 3.
+pub const VERSION: u64 = 3;
+
+/// The version of the file [`write`](fn@write) makes of `results`: 3 when the radiation
+/// has a grid of its own, 2 otherwise.
+pub fn version_of(results: &HydroResults) -> u64 {
+    if results.radiation_omega.is_empty() {
+        2
+    } else {
+        3
+    }
+}
 /// The value of `index_order`: `[i][j]` is the force on `i` due to the motion of `j`.
 pub const INDEX_ORDER: &str = "force,motion";
 
@@ -62,7 +77,7 @@ pub enum DatabaseError {
     },
     /// A version this code does not read.
     #[error(
-        "{path}: database version {found} is not supported (this seaload reads versions 1 and {VERSION})"
+        "{path}: database version {found} is not supported (this seaload reads versions 1 to {VERSION})"
     )]
     Version {
         /// The file.
@@ -157,7 +172,7 @@ struct FileOut<'a> {
 pub fn write(results: &HydroResults, out: &mut impl Write) -> std::io::Result<()> {
     let file = FileOut {
         format: FORMAT,
-        version: VERSION,
+        version: version_of(results),
         index_order: INDEX_ORDER,
         conventions: CONVENTIONS,
         units: UNITS,
@@ -199,7 +214,7 @@ pub fn from_str(text: &str, name: &str) -> Result<HydroResults, DatabaseError> {
         }
     }
     let version = match value.get("version") {
-        Some(v) if v.as_u64() == Some(VERSION) || v.as_u64() == Some(1) => v.as_u64(),
+        Some(v) if matches!(v.as_u64(), Some(1..=VERSION)) => v.as_u64(),
         other => {
             return Err(DatabaseError::Version {
                 path: name.to_string(),
@@ -207,7 +222,7 @@ pub fn from_str(text: &str, name: &str) -> Result<HydroResults, DatabaseError> {
             });
         }
     };
-    if version == Some(VERSION) {
+    if version != Some(1) {
         match value.get("index_order") {
             Some(serde_json::Value::String(s)) if s == INDEX_ORDER => {}
             other => {
@@ -229,6 +244,20 @@ pub fn from_str(text: &str, name: &str) -> Result<HydroResults, DatabaseError> {
         results.speed_m_s = 0.0;
     }
     results.fill_zero_speed_encounter();
+    let own_grid = !results.radiation_omega.is_empty();
+    if own_grid != (version == Some(3)) {
+        return Err(DatabaseError::Inconsistent {
+            path: name.to_string(),
+            message: if own_grid {
+                format!(
+                    "\"radiation_omega\" is given in a version {} file (it belongs to version 3)",
+                    version.unwrap_or(0)
+                )
+            } else {
+                "a version 3 file without \"radiation_omega\"".to_string()
+            },
+        });
+    }
     check_sizes(&results).map_err(|message| DatabaseError::Inconsistent {
         path: name.to_string(),
         message,
@@ -276,6 +305,21 @@ fn check_sizes(r: &HydroResults) -> Result<(), String> {
             return Err(format!(
                 "\"{key}[{w}]\" has {n} headings but \"heading_deg\" has {nb}"
             ));
+        }
+    }
+    if !r.radiation_omega.is_empty() {
+        let rw = &r.radiation_omega;
+        if rw.len() != nw {
+            return Err(format!(
+                "\"radiation_omega\" has {} frequencies but \"omega\" has {nw}",
+                rw.len()
+            ));
+        }
+        if rw.iter().any(|w| !(w.is_finite() && *w > 0.0)) || rw.windows(2).any(|p| p[1] <= p[0]) {
+            return Err("\"radiation_omega\" must be positive and increasing".to_string());
+        }
+        if r.speed_m_s <= 0.0 {
+            return Err("\"radiation_omega\" is given at zero speed".to_string());
         }
     }
     if let Some(st) = &r.speed_terms {
@@ -363,6 +407,7 @@ pub(crate) mod tests {
         let mut r = HydroResults {
             added_mass_zero: None,
             speed_m_s: 0.0,
+            radiation_omega: Vec::new(),
             damping_inf: [[0.0; 6]; 6],
             encounter_omega: Vec::new(),
             added_mass_encounter: Vec::new(),

@@ -75,9 +75,13 @@ impl SourceStrengths {
     }
 
     /// Radiation and diffraction potentials at `points` for frequency index `iw`
-    /// (in parallel, in the current rayon pool).
+    /// (in parallel, in the current rayon pool). At speed each set of sources is taken
+    /// with the Green function of its own frequency (the radiation's
+    /// `radiation_wavenumber[iw]`, each pair's `diffraction_wavenumber[iw][b]`, the
+    /// conjugate problem's potential conjugated back); the potentials only, without
+    /// their x-derivatives ([`SourceStrengths::point_potentials`] has those).
     pub fn field_potentials(&self, iw: usize, points: &[Point3<f64>]) -> FieldPotentials {
-        let k = self.wavenumber[iw];
+        let k = self.radiation_wavenumber[iw];
         let nb = self.diffraction[iw].len();
         let rows: Vec<([C64; 6], Vec<C64>)> = points
             .par_iter()
@@ -85,7 +89,19 @@ impl SourceStrengths {
                 let row = self.influence_row(x, k);
                 let rad = std::array::from_fn(|m| dot(&row, &self.radiation[iw][m]));
                 let dif = (0..nb)
-                    .map(|b| dot(&row, &self.diffraction[iw][b]))
+                    .map(|b| {
+                        let kp = self.diffraction_wavenumber[iw][b];
+                        let v = if kp == k {
+                            dot(&row, &self.diffraction[iw][b])
+                        } else {
+                            dot(&self.influence_row(x, kp), &self.diffraction[iw][b])
+                        };
+                        if self.encounter_omega[iw][b] < 0.0 {
+                            v.conj()
+                        } else {
+                            v
+                        }
+                    })
                     .collect();
                 (rad, dif)
             })
@@ -100,6 +116,8 @@ impl SourceStrengths {
 
     /// Pressures at `points` for frequency index `iw`, headings `headings_deg` (the
     /// headings of the solve, in order), density `rho` (kg/m³) and gravity `g` (m/s²).
+    /// The zero-speed pressures `iωρφ`: at speed the pressure also has `U ∂φ/∂x`
+    /// ([`SourceStrengths::point_potentials`], [`crate::transfer`]).
     pub fn field_pressure(
         &self,
         iw: usize,
@@ -269,7 +287,7 @@ impl SourceStrengths {
         let mut radiation_dx = Vec::with_capacity(if speed { nw } else { 0 });
         let mut diffraction_dx = Vec::with_capacity(if speed { nw } else { 0 });
         for iw in 0..nw {
-            let k = self.wavenumber[iw];
+            let k = self.radiation_wavenumber[iw];
             rows(k, &mut row, &mut row_dx);
             radiation.push(std::array::from_fn(|m| dot(&row, &self.radiation[iw][m])));
             if !speed {

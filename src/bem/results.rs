@@ -16,7 +16,9 @@
 //! **Forward speed** ([`HydroResults::speed_m_s`] = U, the ship moving along +x): the
 //! encounter frequency of the pair (ω, β) is `ω_e = ω − k U cos β`. The radiation
 //! coefficients depend on `|ω_e|` and U only; `added_mass[w]`, `damping[w]` are those at
-//! `ω_e = omega[w]` (a grid in the encounter frequency, for the time domain), and
+//! `ω_e = omega[w]` (a grid in the encounter frequency, for the time domain; or at
+//! `radiation_omega[w]`, the pairs' own encounter frequencies, when the solve shared
+//! them, [`HydroResults::radiation_grid`]), and
 //! `added_mass_encounter[w][b]`, `damping_encounter[w][b]` those at the encounter frequency
 //! of the pair (w, b). The excitation is indexed by the absolute ω: the force
 //! `Re(F e^{−iω_e t})` on the ship per unit amplitude of the wave
@@ -103,8 +105,19 @@ pub struct HydroResults {
     /// before it existed).
     #[serde(default)]
     pub speed_m_s: f64,
+    /// The encounter frequencies (rad/s, positive, increasing) of the radiation
+    /// coefficients when they are not `omega`: `added_mass[w]`, `damping[w]` and the
+    /// `speed_terms` are then at `radiation_omega[w]`, the encounter frequency of the pair
+    /// `(w, 0)`. Filled by a solve at speed whose one heading has encounter frequencies
+    /// increasing along the grid, when asked to share each solve between that pair's
+    /// diffraction and the radiation
+    /// ([`crate::bem::solve::SolveOptions::encounter_radiation_grid`]: one solve per
+    /// frequency instead of two); empty otherwise, the radiation grid being `omega`
+    /// itself ([`HydroResults::radiation_grid`]). Written as version 3 of the file.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub radiation_omega: Vec<f64>,
     /// Added mass `A[w][i][j]` (kg, kg·m, kg·m²): force on `i` due to the motion of `j`, at
-    /// the encounter frequency `omega[w]` and the speed.
+    /// the encounter frequency `radiation_grid()[w]` and the speed.
     pub added_mass: Vec<[[f64; 6]; 6]>,
     /// Radiation damping `B[w][i][j]` (kg/s, kg·m/s, kg·m²/s), same order; positive
     /// semidefinite at zero speed.
@@ -157,7 +170,8 @@ pub struct HydroResults {
     pub rao: Option<ComplexArray>,
 }
 
-/// The radiation coefficients on the grid `omega` (the encounter frequency) split by
+/// The radiation coefficients on the radiation grid ([`HydroResults::radiation_grid`], the
+/// encounter frequency) split by
 /// powers of the speed U, `[w][i][j]` = force on `i` due to the motion of `j`. From the
 /// radiation force of unit motion `F = −ρ[ω² I + iωU (C·I − X) + U² C·X]`
 /// ([`crate::bem::results`]' module docs, formats/hydro.md §1.1):
@@ -185,6 +199,17 @@ pub struct SpeedTerms {
 }
 
 impl HydroResults {
+    /// The encounter frequencies (rad/s) of `added_mass[w]`, `damping[w]` and the speed
+    /// terms: `radiation_omega` when the solve shared its grid with the pairs, `omega`
+    /// otherwise.
+    pub fn radiation_grid(&self) -> &[f64] {
+        if self.radiation_omega.is_empty() {
+            &self.omega
+        } else {
+            &self.radiation_omega
+        }
+    }
+
     /// Fill the per-pair encounter arrays of a zero-speed database that lacks them (files
     /// written before they existed): `ω_e = ω`, the coefficients those of the frequency.
     pub fn fill_zero_speed_encounter(&mut self) {

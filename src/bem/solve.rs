@@ -114,6 +114,42 @@ pub struct SolveOptions {
     /// Forward speed U (m/s, ≥ 0) of the ship along +x: the encounter-frequency approach
     /// ([`crate::bem::results`]). Default 0; U = 0 is the zero-speed solve, unchanged.
     pub speed_m_s: f64,
+    /// At speed, solve the radiation at the wave pairs' encounter frequencies instead of
+    /// the grid's, when that is possible: one heading whose encounter frequencies are
+    /// positive and increasing along the grid ([`shares_encounter_grid`]; head and bow
+    /// seas, and following seas below `ω = g/(2U cos β)`). Each solve then serves a pair's
+    /// diffraction and the radiation at its `|ω_e|`: one solve per frequency instead of
+    /// two, and the radiation covers every pair's encounter frequency. The database then
+    /// says where its radiation coefficients are ([`HydroResults::radiation_omega`]).
+    /// Default false (the radiation on the grid itself); ignored where not possible.
+    pub encounter_radiation_grid: bool,
+}
+
+/// Whether a solve at `speed_m_s` of the frequencies `omegas` (rad/s) and headings
+/// `headings_deg` can take the pairs' encounter frequencies as its radiation grid
+/// ([`SolveOptions::encounter_radiation_grid`]): a positive speed, one heading, and the
+/// encounter frequencies of the grid positive and strictly increasing.
+pub fn shares_encounter_grid(
+    omegas: &[f64],
+    headings_deg: &[f64],
+    speed_m_s: f64,
+    g: f64,
+    depth: Option<f64>,
+) -> bool {
+    let [b] = headings_deg else {
+        return false;
+    };
+    if speed_m_s.is_nan() || speed_m_s <= 0.0 || omegas.is_empty() {
+        return false;
+    }
+    let we: Vec<f64> = omegas
+        .iter()
+        .map(|&w| {
+            let k = incident_wavenumber(w, g, depth).0;
+            encounter_omega(w, k, speed_m_s, b.to_radians())
+        })
+        .collect();
+    we[0] > 0.0 && we.windows(2).all(|p| p[1] > p[0] * (1.0 + SAME_FREQUENCY))
 }
 
 /// The encounter frequency `ω_e = ω − k U cos β` (rad/s, signed) of a wave of angular
@@ -262,6 +298,7 @@ impl Default for SolveOptions {
             linear_solver: LinearSolver::Auto,
             zero_frequency_limit: false,
             speed_m_s: 0.0,
+            encounter_radiation_grid: false,
         }
     }
 }
@@ -444,8 +481,15 @@ pub struct SourceStrengths {
     pub n_hull: usize,
     /// Angular frequencies (rad/s), as in the results.
     pub omega: Vec<f64>,
-    /// Wavenumbers (1/m).
+    /// Wavenumbers (1/m), as in the results: the incident wave's.
     pub wavenumber: Vec<f64>,
+    /// The (encounter) frequency (rad/s) of each radiation source set `[w]`: `omega` but
+    /// where the solve shared its grid with the wave pairs
+    /// ([`HydroResults::radiation_grid`]).
+    pub radiation_omega: Vec<f64>,
+    /// The wavenumber (1/m) of the Green function of each radiation source set `[w]`
+    /// (`wavenumber` but where the radiation is at the pairs' encounter frequencies).
+    pub radiation_wavenumber: Vec<f64>,
     /// Radiation sources `[w][mode][panel]` per unit velocity of the mode (m/s per m/s).
     pub radiation: Vec<[Vec<C64>; 6]>,
     /// Diffraction sources `[w][heading][panel]` per unit wave amplitude.
@@ -460,7 +504,8 @@ pub struct SourceStrengths {
     /// valid for them.
     pub depth: Option<f64>,
     /// Forward speed (m/s) of the solve. At speed the radiation sources `[w]` are those at
-    /// the encounter frequency `omega[w]` (per unit velocity, without the speed terms) and
+    /// the encounter frequency `radiation_omega[w]` (per unit velocity, without the speed
+    /// terms) and
     /// the diffraction sources `[w][b]` belong to the Green function of the pair's
     /// `|ω_e|` (wavenumber in `diffraction_wavenumber`), conjugated where `ω_e < 0`.
     pub speed_m_s: f64,
@@ -778,6 +823,12 @@ fn solve_all(
     let mut src_diff: Vec<Vec<Vec<C64>>> = vec![vec![Vec::new(); nb]; nw];
     let mut diffraction_wavenumber = vec![vec![0.0; nb]; nw];
     let mut wavenumber = vec![0.0; nw];
+    // the encounter frequency and Green wavenumber of each radiation solve `[w]`
+    let mut radiation_omega = options.omegas.clone();
+    let mut radiation_wavenumber = vec![0.0; nw];
+    let shared = with_x
+        && options.encounter_radiation_grid
+        && shares_encounter_grid(&options.omegas, &options.headings_deg, u, g, options.depth);
     // at speed, the (A, B) of the U⁰, U¹, U² parts on the grid
     let mut speed_parts = (
         vec![(zero6, zero6); if with_x { nw } else { 0 }],
@@ -818,6 +869,14 @@ fn solve_all(
         for (ib, &b) in options.headings_deg.iter().enumerate() {
             let we = encounter_omega(w, k, u, b.to_radians());
             encounter[iw][ib] = we;
+            if shared {
+                // the one pair of this frequency is solved with its radiation
+                let job = &mut jobs[iw];
+                job.omega = we;
+                job.pairs.push((iw, ib));
+                radiation_omega[iw] = we;
+                continue;
+            }
             if !with_x {
                 continue;
             }
@@ -871,7 +930,13 @@ fn solve_all(
         // Green function
         let profile_depth = finite.as_ref().map(|f| f.green.depth());
         if let Some(iw) = job.grid {
-            wavenumber[iw] = k;
+            radiation_wavenumber[iw] = k;
+            // the incident wave's, when the solve is at the pair's encounter frequency
+            wavenumber[iw] = if shared {
+                incident_wavenumber(options.omegas[iw], g, depth).0
+            } else {
+                k
+            };
         }
         let surface = match (&finite, omega > 0.0) {
             (Some(f), _) => Surface::Wave(f),
@@ -1100,6 +1165,11 @@ fn solve_all(
         wavenumber: wavenumber.clone(),
         heading_deg: options.headings_deg.clone(),
         speed_m_s: u,
+        radiation_omega: if shared {
+            radiation_omega.clone()
+        } else {
+            Vec::new()
+        },
         added_mass,
         damping,
         added_mass_inf,
@@ -1122,6 +1192,8 @@ fn solve_all(
         n_hull: geo.n_hull,
         omega: options.omegas.clone(),
         wavenumber,
+        radiation_omega,
+        radiation_wavenumber,
         radiation: src_rad,
         diffraction: src_diff,
         radiation_inf,

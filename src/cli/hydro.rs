@@ -390,9 +390,14 @@ fn summary(
     if r.speed_m_s > 0.0 {
         writeln!(
             out,
-            "forward speed {:.3} m/s ({:.2} kn): A and B below at the encounter frequency omega; per heading in the database's added_mass_encounter",
+            "forward speed {:.3} m/s ({:.2} kn): A and B below at the encounter frequency{}; per heading in the database's added_mass_encounter",
             r.speed_m_s,
-            r.speed_m_s / seaload::units::KNOT_M_S
+            r.speed_m_s / seaload::units::KNOT_M_S,
+            if r.radiation_omega.is_empty() {
+                " omega"
+            } else {
+                " omega_e of each frequency's wave (the database's radiation_omega)"
+            }
         )?;
     }
     writeln!(
@@ -400,7 +405,7 @@ fn summary(
         "{:>10} {:>12} {:>12} {:>12} {:>12}",
         "omega", "A33", "B33", "A55", "B55"
     )?;
-    for (w, omega) in r.omega.iter().enumerate() {
+    for (w, omega) in r.radiation_grid().iter().enumerate() {
         writeln!(
             out,
             "{omega:>10.4} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}",

@@ -270,6 +270,9 @@ fn cache_names(
     if options.speed_m_s != 0.0 {
         hash.bytes(b"speed");
         hash.f64(options.speed_m_s);
+        if options.encounter_radiation_grid {
+            hash.bytes(b"encounter radiation grid");
+        }
     }
     let database = format!("hydro-{:016x}.json", hash.0);
     // a new transfer format (version 2: the excitation's phase reference) is a new entry
@@ -318,6 +321,9 @@ pub(super) fn hydro(
         // files are written at zero speed only
         zero_frequency_limit: speed_kn == 0.0,
         speed_m_s: speed_kn * crate::units::KNOT_M_S,
+        // at speed with one heading, one solve per frequency serves the wave's
+        // diffraction and the radiation at its encounter frequency (where possible)
+        encounter_radiation_grid: true,
         cancel: run.cancel.clone(),
         ..SolveOptions::default()
     };
@@ -458,6 +464,10 @@ pub(super) fn hydro(
         speed_kn,
         speed_m_s: results.speed_m_s,
         other_speeds: other_speeds.clone(),
+        radiation_omega_rad_s: match results.radiation_omega.as_slice() {
+            [first, .., last] => Some([*first, *last]),
+            _ => None,
+        },
     });
     let mut files = vec!["hydro.json".to_string()];
     files.extend(other_speeds.iter().map(|o| o.file.clone()));

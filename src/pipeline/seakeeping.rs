@@ -217,7 +217,8 @@ pub(super) fn time_domain(
         .phase_omegas()
         .iter()
         .fold(0.0f64, |m, w| m.max(w.abs()));
-    let grid_max = results.omega.last().copied().unwrap_or(0.0);
+    // the radiation's highest (encounter) frequency: the grid's, or at speed the pairs'
+    let grid_max = results.radiation_grid().last().copied().unwrap_or(0.0);
     let mut warnings = Vec::new();
     if speed_m_s > 0.0 && sim.horizontal == Horizontal::Free {
         let w = super::Warning::new(
@@ -236,7 +237,7 @@ pub(super) fn time_domain(
             Stage::TimeDomain,
             "encounter_beyond_grid",
             format!(
-                "at {} kn the sea's encounter frequencies reach {max_encounter:.3} rad/s, beyond the database's highest frequency {grid_max:.3} rad/s: the radiation coefficients are held at their last values there and the memory kernels cut; raise hydro.omega.max",
+                "at {} kn the sea's encounter frequencies reach {max_encounter:.3} rad/s, beyond the highest frequency of the database's radiation coefficients, {grid_max:.3} rad/s: the radiation coefficients are held at their last values there and the memory kernels cut; raise hydro.omega.max",
                 sim.speed_kn
             ),
         );

@@ -244,6 +244,12 @@ pub struct HydroFigures {
     /// The databases of the other speeds of `hydro.speeds_kn`.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub other_speeds: Vec<SpeedDatabaseFigure>,
+    /// At speed with one heading: the lowest and highest encounter frequency (rad/s) of
+    /// the radiation coefficients, which were solved at the waves' own encounter
+    /// frequencies (one solve per frequency; the database's `radiation_omega`). Absent
+    /// when the radiation is on `hydro.omega` itself.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radiation_omega_rad_s: Option<[f64; 2]>,
 }
 
 /// A database of `hydro.speeds_kn` other than the simulation's.

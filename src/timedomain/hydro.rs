@@ -22,11 +22,16 @@ pub type C64 = Complex<f64>;
 /// `Re(X e^{−iωt})` (DESIGN §3).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearHydro {
-    /// Frequencies ω (rad/s), increasing, > 0.
+    /// Frequencies ω (rad/s), increasing, > 0: those of the excitation tables.
     pub omega_rad_s: Vec<f64>,
+    /// The frequencies (rad/s, increasing, > 0) of `added_mass`, `damping` and the speed
+    /// memories: `omega_rad_s` at zero speed; at speed the encounter frequencies of the
+    /// radiation grid ([`crate::bem::results::HydroResults::radiation_grid`]), which need
+    /// not be the excitation's. One per frequency of `omega_rad_s`.
+    pub radiation_omega_rad_s: Vec<f64>,
     /// Wave headings β (rad), increasing (one is enough for long-crested seas).
     pub heading_rad: Vec<f64>,
-    /// Added mass A(ω) per frequency (kg, kg·m, kg·m²).
+    /// Added mass A(ω) per frequency of `radiation_omega_rad_s` (kg, kg·m, kg·m²).
     pub added_mass: Vec<Matrix6<f64>>,
     /// Radiation damping B(ω) per frequency (kg/s, kg·m/s, kg·m²/s), positive semidefinite.
     pub damping: Vec<Matrix6<f64>>,
@@ -50,7 +55,7 @@ pub struct LinearHydro {
     pub hydrostatic_stiffness: Matrix6<f64>,
     /// Forward speed: the parts of the radiation force the speed adds, each with its own
     /// memory (`None` at zero speed). `added_mass` and `damping` are then those at the
-    /// speed, at the encounter frequency `omega_rad_s`.
+    /// speed, at the encounter frequencies `radiation_omega_rad_s`.
     pub speed: Option<SpeedRadiation>,
 }
 
@@ -96,13 +101,14 @@ impl SpeedRadiation {
     pub fn from_results(results: &crate::bem::results::HydroResults) -> Option<Self> {
         Self::from_terms(
             results.speed_m_s,
-            &results.omega,
+            results.radiation_grid(),
             results.speed_terms.as_ref()?,
         )
     }
 
     /// The split at speed `u` (m/s) of the speed terms `st` on the frequencies `omega`
-    /// (rad/s; a database's or the FEM mesh's, [`crate::transfer::RigidCoefficients`]);
+    /// (rad/s, the radiation grid; a database's or the FEM mesh's,
+    /// [`crate::transfer::RigidCoefficients`]);
     /// `None` when `u` is not positive.
     pub fn from_terms(u: f64, omega: &[f64], st: &crate::bem::results::SpeedTerms) -> Option<Self> {
         if u.is_nan() || u <= 0.0 {
@@ -184,9 +190,10 @@ impl LinearHydro {
         let speed = c
             .speed_terms
             .as_ref()
-            .and_then(|st| SpeedRadiation::from_terms(c.speed_m_s, &c.omega, st));
+            .and_then(|st| SpeedRadiation::from_terms(c.speed_m_s, c.radiation_grid(), st));
         let hydro = LinearHydro {
             omega_rad_s: c.omega.clone(),
+            radiation_omega_rad_s: c.radiation_grid().to_vec(),
             heading_rad: order
                 .iter()
                 .map(|&b| c.heading_deg[b].to_radians())
@@ -228,7 +235,7 @@ impl LinearHydro {
                 None
             } else {
                 Some(crate::radiation::matched_tail_exponent(
-                    &self.omega_rad_s,
+                    &self.radiation_omega_rad_s,
                     &b,
                     &a,
                     self.added_mass_inf[(i, i)],
@@ -253,6 +260,17 @@ impl LinearHydro {
         }
         if self.heading_rad.windows(2).any(|w| w[1] <= w[0]) {
             return Err(bad("headings increasing"));
+        }
+        let rw = &self.radiation_omega_rad_s;
+        if rw.len() != nw || rw.windows(2).any(|w| w[1] <= w[0]) || rw[0].is_nan() || rw[0] <= 0.0 {
+            return Err(bad(
+                "one radiation frequency per frequency, positive and increasing",
+            ));
+        }
+        if self.speed.is_none() && rw != &self.omega_rad_s {
+            return Err(bad(
+                "the radiation frequencies those of the excitation at zero speed",
+            ));
         }
         if self.added_mass.len() != nw || self.damping.len() != nw {
             return Err(bad("one added-mass and damping matrix per frequency"));
@@ -320,10 +338,11 @@ impl LinearHydro {
         out
     }
 
-    /// A(ω) and B(ω) at `omega` (rad/s), linearly interpolated, clamped at the ends.
+    /// A(ω) and B(ω) at the (encounter) frequency `omega` (rad/s), linearly interpolated
+    /// on the radiation grid, clamped at its ends.
     pub fn coefficients_at(&self, omega: f64) -> (Matrix6<f64>, Matrix6<f64>) {
-        let (i, f) = bracket(&self.omega_rad_s, omega);
-        let j = (i + 1).min(self.omega_rad_s.len() - 1);
+        let (i, f) = bracket(&self.radiation_omega_rad_s, omega);
+        let j = (i + 1).min(self.radiation_omega_rad_s.len() - 1);
         (
             self.added_mass[i] * (1.0 - f) + self.added_mass[j] * f,
             self.damping[i] * (1.0 - f) + self.damping[j] * f,

@@ -932,7 +932,7 @@ pub fn simulate(
             // a coupling whose fit misses the targets keeps the convolution (reported in
             // RunStats::convolution_couplings) rather than stopping the run
             let mut fallback = Vec::new();
-            for cf in identify_matrix(&hydro.omega_rad_s, &am, &bm, &ainf, fp) {
+            for cf in identify_matrix(&hydro.radiation_omega_rad_s, &am, &bm, &ainf, fp) {
                 match cf.fit {
                     None => {}
                     Some(Ok(fit)) => {
@@ -964,7 +964,7 @@ pub fn simulate(
         for &(i, j) in &convolved {
             let b: Vec<f64> = memory_damping.iter().map(|m| m[(i, j)]).collect();
             kernels[i * 6 + j] = Some(Retardation::from_damping(
-                &hydro.omega_rad_s,
+                &hydro.radiation_omega_rad_s,
                 &b,
                 0.0,
                 tails[j].map_or(Tail::Truncate, Tail::anchored),
@@ -979,7 +979,10 @@ pub fn simulate(
                     .map(|m| m[(k / 6, k % 6)])
                     .collect();
                 if v.iter().any(|&x| x != 0.0) {
-                    *kernel = Some(Retardation::from_imaginary_part(&hydro.omega_rad_s, &v)?);
+                    *kernel = Some(Retardation::from_imaginary_part(
+                        &hydro.radiation_omega_rad_s,
+                        &v,
+                    )?);
                 }
             }
         }
@@ -1004,7 +1007,10 @@ pub fn simulate(
                 .map(|m| m[(k / 6, k % 6)])
                 .collect();
             if v.iter().any(|&x| x != 0.0) {
-                *kernel = Some(Retardation::from_imaginary_part(&hydro.omega_rad_s, &v)?);
+                *kernel = Some(Retardation::from_imaginary_part(
+                    &hydro.radiation_omega_rad_s,
+                    &v,
+                )?);
             }
         }
         rad.speed = Some(SpeedMemory {

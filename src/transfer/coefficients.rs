@@ -90,6 +90,10 @@ pub struct RigidCoefficients {
     pub rotation_center: [f64; 3],
     /// Frequencies (rad/s).
     pub omega: Vec<f64>,
+    /// The encounter frequencies (rad/s) of `added_mass`, `damping` and the speed terms
+    /// when they are not `omega` ([`HydroResults::radiation_omega`]); empty otherwise
+    /// ([`RigidCoefficients::radiation_grid`]).
+    pub radiation_omega: Vec<f64>,
     /// The wavenumber k (rad/m) of each frequency, the one the excitation's phases were
     /// made with (empty: unknown, see [`crate::waves::excitation`]).
     pub wavenumber: Vec<f64>,
@@ -120,6 +124,7 @@ impl RigidCoefficients {
         RigidCoefficients {
             rotation_center: r.rotation_center,
             omega: r.omega.clone(),
+            radiation_omega: r.radiation_omega.clone(),
             wavenumber: r.wavenumber.clone(),
             heading_deg: r.heading_deg.clone(),
             added_mass: r.added_mass.clone(),
@@ -129,6 +134,16 @@ impl RigidCoefficients {
             froude_krylov: r.froude_krylov.clone(),
             speed_m_s: r.speed_m_s,
             speed_terms: r.speed_terms.clone(),
+        }
+    }
+
+    /// The frequencies (rad/s) of the radiation coefficients: `radiation_omega`, or
+    /// `omega` when that is empty.
+    pub fn radiation_grid(&self) -> &[f64] {
+        if self.radiation_omega.is_empty() {
+            &self.omega
+        } else {
+            &self.radiation_omega
         }
     }
 
@@ -337,7 +352,12 @@ pub fn transfer(
     let nb = r.heading_deg.len();
     let np = src.panels.len();
     let bad = |what: String| Err(TransferError::Inconsistent { what });
-    if src.omega.len() != nw || src.wavenumber.len() != nw {
+    if src.omega.len() != nw
+        || src.wavenumber.len() != nw
+        || src.radiation_omega.len() != nw
+        || src.radiation_wavenumber.len() != nw
+        || r.radiation_grid().len() != nw
+    {
         return bad(format!(
             "{} frequencies in the results, {} in the source strengths",
             nw,
@@ -427,6 +447,7 @@ fn run(
         omega_rad_s: r.omega.clone(),
         wavenumber_rad_m: r.wavenumber.clone(),
         heading_deg: r.heading_deg.clone(),
+        radiation_omega_rad_s: r.radiation_omega.clone(),
         reference_model: position.to_model(&center_earth).coords.into(),
         phase_reference_earth_m: [center_earth.x, center_earth.y],
         positions_model: vec![[0.0; 3]; nn],
@@ -459,7 +480,9 @@ fn run(
         .map(|b| (b.to_radians().cos(), b.to_radians().sin()))
         .collect();
 
-    // forward speed (formats/hydro.md §1.1): the pressure gains U ∂φ/∂x
+    // forward speed (formats/hydro.md §1.1): the pressure gains U ∂φ/∂x; the radiation
+    // potentials are those of the radiation grid's (encounter) frequencies
+    let radiation_omega = r.radiation_grid();
     let u = src.speed_m_s;
     let speed = u > 0.0;
     let batch = options.faces_per_batch.max(1);
@@ -611,7 +634,7 @@ fn run(
                     }
                 }
                 for iw in 0..nw {
-                    let omega = r.omega[iw];
+                    let omega = radiation_omega[iw];
                     if speed {
                         // per unit motion of mode j at speed: F = −ρ[ω² I + iωU(C·I − X) +
                         // U² C·X] with I, X this node's vectors of the unit-velocity
@@ -691,7 +714,7 @@ fn run(
     let mut added_mass = vec![[[0.0; 6]; 6]; nw];
     let mut damping = vec![[[0.0; 6]; 6]; nw];
     for iw in 0..nw {
-        let omega = r.omega[iw];
+        let omega = radiation_omega[iw];
         for i in 0..6 {
             for j in 0..6 {
                 if speed {
@@ -732,6 +755,7 @@ fn run(
     let mut struct_coefficients = RigidCoefficients {
         rotation_center: r.rotation_center,
         omega: r.omega.clone(),
+        radiation_omega: r.radiation_omega.clone(),
         wavenumber: r.wavenumber.clone(),
         heading_deg: r.heading_deg.clone(),
         added_mass,

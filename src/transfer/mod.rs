@@ -83,6 +83,12 @@ pub struct NodalCoefficients {
     pub wavenumber_rad_m: Vec<f64>,
     /// Headings (deg), as in the hydro database.
     pub heading_deg: Vec<f64>,
+    /// The encounter frequencies (rad/s) of the radiation coefficients (`added_mass`,
+    /// `damping`, the speed terms) when they are not `omega_rad_s`: the database's
+    /// [`crate::bem::results::HydroResults::radiation_omega`] (a solve at speed that
+    /// shared its grid with the wave pairs; in the file from version 3). Empty otherwise
+    /// ([`NodalCoefficients::radiation_grid`]).
+    pub radiation_omega_rad_s: Vec<f64>,
     /// Point about which the rotational modes act (m, model frame).
     pub reference_model: [f64; 3],
     /// The point (m, earth frame, horizontal) the excitation's phases are referred to
@@ -96,7 +102,8 @@ pub struct NodalCoefficients {
     /// Nodal added mass at infinite frequency `a_nj(∞)`: `[node][mode][xyz]` (N per m/s²
     /// or per rad/s²).
     pub added_mass_inf: Vec<ModeForces>,
-    /// Nodal added mass `a_nj(ω)`: `[freq][node][mode][xyz]`.
+    /// Nodal added mass `a_nj(ω)`: `[freq][node][mode][xyz]`, at the radiation grid's
+    /// frequencies.
     pub added_mass: Vec<Vec<ModeForces>>,
     /// Nodal damping `b_nj(ω)`: `[freq][node][mode][xyz]` (N per m/s or per rad/s).
     pub damping: Vec<Vec<ModeForces>>,
@@ -146,6 +153,16 @@ impl NodalCoefficients {
     /// True when there are no nodes.
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
+    }
+
+    /// The frequencies (rad/s) of `added_mass[w]`, `damping[w]` and the speed terms:
+    /// `radiation_omega_rad_s`, or `omega_rad_s` when that is empty.
+    pub fn radiation_grid(&self) -> &[f64] {
+        if self.radiation_omega_rad_s.is_empty() {
+            &self.omega_rad_s
+        } else {
+            &self.radiation_omega_rad_s
+        }
     }
 
     /// Bytes the coefficient arrays take in memory (f64 and complex f64):
@@ -227,6 +244,7 @@ impl NodalCoefficients {
         RigidCoefficients {
             rotation_center: [c.x, c.y, c.z],
             omega: self.omega_rad_s.clone(),
+            radiation_omega: self.radiation_omega_rad_s.clone(),
             wavenumber: self.wavenumber_rad_m.clone(),
             heading_deg: self.heading_deg.clone(),
             added_mass,

@@ -172,7 +172,14 @@ pub fn validate(c: &NodalCoefficients) -> Result<(), ReconstructError> {
             });
         }
     }
-    for w in c.omega_rad_s.windows(2) {
+    if !c.radiation_omega_rad_s.is_empty() {
+        shape("radiation_omega_rad_s", c.radiation_omega_rad_s.len(), nw)?;
+    }
+    for w in c
+        .omega_rad_s
+        .windows(2)
+        .chain(c.radiation_omega_rad_s.windows(2))
+    {
         if w[1].is_nan() || w[1] <= w[0] {
             return Err(ReconstructError::BadValue {
                 what: "frequencies (rad/s) must increase",
@@ -180,7 +187,12 @@ pub fn validate(c: &NodalCoefficients) -> Result<(), ReconstructError> {
             });
         }
     }
-    if let Some(&w) = c.omega_rad_s.iter().find(|w| !w.is_finite()) {
+    if let Some(&w) = c
+        .omega_rad_s
+        .iter()
+        .chain(&c.radiation_omega_rad_s)
+        .find(|w| !w.is_finite())
+    {
         return Err(ReconstructError::BadValue {
             what: "frequency (rad/s)",
             value: w,
@@ -340,7 +352,7 @@ pub fn nodal_radiation_memory(
     let harmonics = velocity_harmonics(velocity_history, dt_s)?;
     let nn = c.nodes.len();
     let mut out = vec![[0.0; 3]; nn];
-    let grid = &c.omega_rad_s;
+    let grid = c.radiation_grid();
     if grid.is_empty() {
         return Ok(out);
     }
@@ -417,7 +429,7 @@ pub fn nodal_radiation_convolution(
     // simulation's: b(Ω)(Ω/ω)^n_j on a geometric grid up to 1000 Ω)
     let mut grid = Vec::with_capacity(nw + 1);
     grid.push(0.0);
-    grid.extend_from_slice(&c.omega_rad_s);
+    grid.extend_from_slice(c.radiation_grid());
     let last = *grid.last().unwrap_or(&0.0);
     let mut tail_w = vec![last];
     let mut x = last;
@@ -549,7 +561,7 @@ pub fn nodal_speed_radiation(
     // grid index m + 1 (grid[0] = 0 carries no value)
     let mut grid = Vec::with_capacity(nw + 1);
     grid.push(0.0);
-    grid.extend_from_slice(&c.omega_rad_s);
+    grid.extend_from_slice(c.radiation_grid());
     let two_pi = 2.0 / std::f64::consts::PI;
     let mut cv = vec![[0.0f64; 6]; nw];
     let mut cx = vec![[0.0f64; 6]; nw];
@@ -572,7 +584,7 @@ pub fn nodal_speed_radiation(
     }
     for (n, o) in out.iter_mut().enumerate() {
         for m in 0..nw {
-            let w = c.omega_rad_s[m];
+            let w = c.radiation_grid()[m];
             let (a1, b2) = (&st.added_mass_u1[m][n], &st.damping_u2[m][n]);
             for j in 0..6 {
                 // −U ∫k₁ν with k₁ from −ωA₁; +∫zξ with z from U²ωB₂
@@ -667,6 +679,7 @@ mod tests {
             nodes,
             wavenumber_rad_m: omega.iter().map(|w| w * w / 9.81).collect(),
             omega_rad_s: omega,
+            radiation_omega_rad_s: Vec::new(),
             heading_deg: heading,
             reference_model: [0.0; 3],
             phase_reference_earth_m: [0.0; 2],
@@ -823,6 +836,7 @@ mod tests {
             nodes: vec![1, 2],
             positions_model: vec![[0.0; 3], [10.0, 0.0, 0.0]],
             omega_rad_s: omega.clone(),
+            radiation_omega_rad_s: Vec::new(),
             wavenumber_rad_m: Vec::new(),
             heading_deg: vec![180.0],
             reference_model: [0.0; 3],
@@ -917,6 +931,7 @@ mod tests {
             nodes: vec![1, 2],
             positions_model: vec![[0.0; 3], [10.0, 0.0, 0.0]],
             omega_rad_s: omega.clone(),
+            radiation_omega_rad_s: Vec::new(),
             wavenumber_rad_m: Vec::new(),
             heading_deg: vec![180.0],
             reference_model: [0.0; 3],

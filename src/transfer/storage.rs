@@ -74,6 +74,10 @@ pub struct Header {
     /// speed the arrays of its split by powers of U follow the excitation's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_m_s: Option<f64>,
+    /// The encounter frequencies (rad/s) of the radiation arrays when they are not
+    /// `omega_rad_s` (version 3, at speed; absent: the radiation is on `omega_rad_s`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub radiation_omega_rad_s: Vec<f64>,
 }
 
 /// What can go wrong reading or writing the file.
@@ -135,6 +139,7 @@ fn header_bytes(c: &NodalCoefficients, precision: Precision) -> Vec<u8> {
         precision,
         frame: "model".into(),
         speed_m_s: c.speed.as_ref().map(|st| st.speed_m_s),
+        radiation_omega_rad_s: c.radiation_omega_rad_s.clone(),
     };
     serde_json::to_vec(&h).unwrap_or_default()
 }
@@ -151,6 +156,13 @@ fn check(c: &NodalCoefficients) -> Result<(), StorageError> {
     }
     if !c.wavenumber_rad_m.is_empty() && c.wavenumber_rad_m.len() != nw {
         return bad("wavenumber_rad_m");
+    }
+    if !c.radiation_omega_rad_s.is_empty()
+        && (c.radiation_omega_rad_s.len() != nw || c.speed.is_none())
+    {
+        return bad(
+            "radiation_omega_rad_s (a radiation grid of its own is written with speed terms only)",
+        );
     }
     if c.added_mass_inf.len() != n {
         return bad("added_mass_inf");
@@ -366,6 +378,18 @@ pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
             "{n} nodes × {nw} frequencies × {nb} headings is too large"
         )));
     }
+    if !h.radiation_omega_rad_s.is_empty()
+        && (h.radiation_omega_rad_s.len() != nw
+            || h.speed_m_s.is_none()
+            || h.radiation_omega_rad_s
+                .iter()
+                .any(|w| !(w.is_finite() && *w > 0.0)))
+    {
+        return Err(StorageError::Header(format!(
+            "\"radiation_omega_rad_s\" must hold {nw} positive frequencies and come with a speed (it has {})",
+            h.radiation_omega_rad_s.len()
+        )));
+    }
     if !h.wavenumber_rad_m.is_empty() && h.wavenumber_rad_m.len() != nw {
         return Err(StorageError::Header(format!(
             "{} wavenumbers for {nw} frequencies",
@@ -417,6 +441,7 @@ pub fn read(input: &mut impl Read) -> Result<NodalCoefficients, StorageError> {
         omega_rad_s: h.omega_rad_s,
         wavenumber_rad_m: h.wavenumber_rad_m,
         heading_deg: h.heading_deg,
+        radiation_omega_rad_s: h.radiation_omega_rad_s,
         reference_model: h.reference_model,
         phase_reference_earth_m: h.phase_reference_earth_m,
         positions_model,

@@ -238,6 +238,7 @@ pub fn spread_coefficients(run: &Run) -> NodalCoefficients {
         nodes,
         positions_model,
         omega_rad_s: res.omega.clone(),
+        radiation_omega_rad_s: res.radiation_omega.clone(),
         wavenumber_rad_m: res.wavenumber.clone(),
         heading_deg: res.heading_deg.clone(),
         reference_model: [cg.x, cg.y, cg.z],

@@ -146,6 +146,7 @@ impl Box6 {
             fk.push(f);
         }
         LinearHydro {
+            radiation_omega_rad_s: omega.clone(),
             omega_rad_s: omega,
             heading_rad: headings.to_vec(),
             added_mass: am,
