@@ -318,12 +318,15 @@ fn a_linear_run_gives_linear_load_cases() {
 /// sums give the simulation's forces: the diffraction with its phases turning at the
 /// encounter frequencies, the radiation with the speed terms' memories of the velocity
 /// and of the displacement. Without those memories the radiation is 0.19 to 1.2 of its
-/// force off.
+/// force off. The database as `seaload run` solves it at speed: the radiation at the
+/// waves' encounter frequencies (a grid of its own, 0.22 … 4.04 rad/s, not uniform), which
+/// the nodal memories and the simulation's both follow.
 #[test]
 fn event_cases_at_speed_balance_and_reproduce_the_simulation_forces() {
-    let run = support::hydro_run::head_sea_run_at("barge", 80.0, 300, 5.0);
+    let run = support::hydro_run::head_sea_run_on("barge", 80.0, 300, 5.0, true);
     let coef = spread_coefficients(&run);
     assert!(coef.speed.is_some());
+    assert_eq!(coef.radiation_omega_rad_s.len(), coef.omega_rad_s.len());
     let ctx = context(&run, Some(&coef));
     // the same coefficients with the speed parts of the memory zeroed
     let zero_speed_memory = {

@@ -368,6 +368,44 @@ fn hydro_at_speed_from_the_command_line() {
     let text = String::from_utf8_lossy(&summary.stdout);
     assert!(text.contains("forward speed 3.000 m/s"), "{text}");
 
+    // --encounter-grid: the radiation at each frequency's encounter frequency (one
+    // heading), said in the JSON (version 3) and in the summary's first column
+    let shared = seaload_cli(&[
+        "hydro",
+        "fixtures/barge.bdf",
+        "--omega",
+        "0.5,0.9",
+        "--panels",
+        "300",
+        "--speed",
+        "3",
+        "--encounter-grid",
+        "--json",
+    ]);
+    assert!(shared.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&shared.stdout).unwrap();
+    assert_eq!(v["version"], 3);
+    for w in 0..2 {
+        assert_eq!(v["radiation_omega"][w], v["encounter_omega"][w][0]);
+        assert_eq!(v["added_mass"][w], v["added_mass_encounter"][w][0]);
+    }
+    let shared_text = seaload_cli(&[
+        "hydro",
+        "fixtures/barge.bdf",
+        "--omega",
+        "0.5",
+        "--panels",
+        "300",
+        "--speed",
+        "3",
+        "--encounter-grid",
+    ]);
+    let text = String::from_utf8_lossy(&shared_text.stdout);
+    assert!(
+        text.contains("radiation_omega") && text.contains("0.5765"),
+        "{text}"
+    );
+
     for (args, what) in [
         (vec!["--speed", "-1"], "--speed"),
         (vec!["--speed", "2", "--omega", "0"], "zero-speed only"),

@@ -346,7 +346,10 @@ fn configuration_errors_name_file_line_and_key() {
 /// is the prescribed surge's constraint, which the loads leave out by design, formats/
 /// loads.md: at speed it holds more, the case's free surge acceleration is 0.29 m/s²
 /// from the simulation's and A∞₁₁ = 87 t turns that into the 25 kN seen); a second run
-/// takes the database and the transfer at speed from the cache and writes the same.
+/// takes the database and the transfer at speed from the cache and writes the same. With
+/// its one heading the radiation is solved at the grid waves' encounter frequencies (the
+/// summary's `hydro.radiation_omega_rad_s`); with two, on the grid itself, and the head
+/// sea's encounter frequencies beyond it are warned about.
 #[test]
 fn small_run_at_speed_says_the_speed_and_reuses_the_cache() {
     let dir = temp_dir("speed");
@@ -394,11 +397,25 @@ compare_surfaces = false
     let zero = seaload::bem::database::read(&a.join("hydro-0kn.json")).unwrap();
     assert_eq!(zero.speed_m_s, 0.0);
     assert!(!a.join("hydro.1").exists(), "no WAMIT files at speed");
-    // the encounter frequencies of head seas at 8 kn pass the 2.4 rad/s grid: said
-    let warned = s["timedomain"]["warnings"]
-        .as_array()
-        .is_some_and(|w| w.iter().any(|w| w["kind"] == "encounter_beyond_grid"));
-    assert!(warned, "{}", s["timedomain"]);
+    // one heading: the radiation solved at the grid waves' encounter frequencies,
+    // ω + ω²U/g = 0.2168 … 4.817 rad/s, which the sea's (up to 4.2 rad/s) stay within
+    let enc = |w: f64| w + w * w / 9.81 * u;
+    assert_eq!(db.radiation_omega.len(), 12);
+    let range = &s["hydro"]["radiation_omega_rad_s"];
+    assert!(
+        (range[0].as_f64().unwrap() - enc(0.2)).abs() < 1e-9,
+        "{range}"
+    );
+    assert!(
+        (range[1].as_f64().unwrap() - enc(2.4)).abs() < 1e-9,
+        "{range}"
+    );
+    let beyond = |s: &serde_json::Value| {
+        s["timedomain"]["warnings"]
+            .as_array()
+            .is_some_and(|w| w.iter().any(|w| w["kind"] == "encounter_beyond_grid"))
+    };
+    assert!(!beyond(&s), "{}", s["timedomain"]);
     // the time series' last column is the frame's speed
     let ts = std::fs::read_to_string(a.join("timeseries.csv")).unwrap();
     let mut lines = ts.lines();
@@ -458,6 +475,15 @@ compare_surfaces = false
         "{}",
         sf["timedomain"]
     );
+    // two headings: the radiation on the grid itself, up to 2.4 rad/s, which the head
+    // sea's encounter frequencies pass: said
+    let s2h = variant(
+        "panels = 300\n",
+        "panels = 300\nheadings_deg = [180, 150]\n",
+        "h",
+    );
+    assert!(s2h["hydro"].get("radiation_omega_rad_s").is_none());
+    assert!(beyond(&s2h), "{}", s2h["timedomain"]);
     // the zero-speed run of the same ship has another database
     let s0 = variant("speed_kn = 8\n", "speed_kn = 0\n", "z");
     assert_ne!(s0["hydro"]["cache"]["key"], s["hydro"]["cache"]["key"]);

@@ -298,7 +298,11 @@ fn regular_head_waves_at_speed_settle_to_the_rao_at_speed() {
 /// As [`regular_head_waves_at_speed_settle_to_the_rao_at_speed`], with the radiation
 /// solved at the grid waves' encounter frequencies (one solve per frequency, as `seaload
 /// run` solves): the radiation grid is then 0.1 … 6.5 rad/s, not uniform, and the
-/// memories are built on it. Same tolerance.
+/// memories are built on it. Its spacing is the grid's times `1 + 2ωU/g` in head seas, so
+/// the grid has 49 frequencies (as many solves as the other test's 25 × 2), which keep
+/// the spacing in ω_e up to 1.3 rad/s within the other test's 0.1 rad/s. (On that test's
+/// 25 the spacing at ω_e 1.3 is 0.21 rad/s: the interpolated coefficients put the RAO
+/// 3.7 % off there and the time domain 2.4 %.) Same tolerance.
 #[test]
 fn regular_head_waves_at_speed_settle_to_the_rao_on_the_encounter_grid() {
     settle_to_the_rao_at_speed(true);
@@ -307,7 +311,8 @@ fn regular_head_waves_at_speed_settle_to_the_rao_on_the_encounter_grid() {
 fn settle_to_the_rao_at_speed(encounter_grid: bool) {
     let f = wigley(&WigleyParams::default()).unwrap();
     let u = 0.2 * (9.81f64 * 100.0).sqrt();
-    let s = &setup_at_speed(f, 1000, omegas(0.1, 2.5, 25), false, u, encounter_grid);
+    let n = if encounter_grid { 49 } else { 25 };
+    let s = &setup_at_speed(f, 1000, omegas(0.1, 2.5, n), false, u, encounter_grid);
     assert!(s.hydro.speed.is_some());
     assert_eq!(
         s.hydro.radiation_omega_rad_s != s.hydro.omega_rad_s,

@@ -197,6 +197,7 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
         threads: cli.threads.unwrap_or(0),
         depth: job.depth,
         speed_m_s: job.speed_m_s,
+        encounter_radiation_grid: job.encounter_grid,
         linear_solver: job.linear_solver,
         // the PER = −1 block of the WAMIT .1 file (deep water)
         zero_frequency_limit: job.wamit.is_some(),

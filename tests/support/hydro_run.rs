@@ -48,6 +48,19 @@ pub fn head_sea_run(name: &str, duration_s: f64, panels: usize) -> Run {
 /// nothing to keep its speed and these seas slow it by 4 m/s within 45 s, far from the
 /// constant speed its coefficients are for.
 pub fn head_sea_run_at(name: &str, duration_s: f64, panels: usize, speed_m_s: f64) -> Run {
+    head_sea_run_on(name, duration_s, panels, speed_m_s, false)
+}
+
+/// [`head_sea_run_at`] with, for `encounter_grid`, the radiation solved at the waves'
+/// encounter frequencies (`SolveOptions::encounter_radiation_grid`, one solve per
+/// frequency, as `seaload run` solves at speed).
+pub fn head_sea_run_on(
+    name: &str,
+    duration_s: f64,
+    panels: usize,
+    speed_m_s: f64,
+    encounter_grid: bool,
+) -> Run {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("fixtures/{name}.bdf"));
     let model = read_bdf(&path, &ReadOptions::default()).unwrap();
     let hull = extract_hull(
@@ -88,6 +101,7 @@ pub fn head_sea_run_at(name: &str, duration_s: f64, panels: usize, speed_m_s: f6
             omegas,
             headings_deg: vec![180.0],
             speed_m_s,
+            encounter_radiation_grid: encounter_grid,
             ..SolveOptions::default()
         },
         None,

@@ -62,6 +62,13 @@ pub struct HydroArgs {
     /// Forward speed in knots (1 kn = 1852/3600 m/s), instead of --speed.
     #[arg(long, value_name = "KN", allow_hyphen_values = true)]
     speed_kn: Option<f64>,
+    /// At speed with one heading: solve the radiation at each frequency's encounter
+    /// frequency, one solve per frequency instead of two (the database's
+    /// `radiation_omega`, version 3; as `seaload run` solves). Ignored where the
+    /// encounter frequencies do not increase along --omega (following seas past
+    /// omega = g/(2U cos beta)) or with several headings.
+    #[arg(long)]
+    encounter_grid: bool,
     /// Rotation centre `x,y,z` (m, earth frame) of the modes, moments and RAOs. Default:
     /// the CG for a model, the origin for a mesh.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
@@ -153,6 +160,8 @@ pub(super) struct Job {
     pub(super) depth: Option<f64>,
     /// Forward speed (m/s), 0 by default.
     pub(super) speed_m_s: f64,
+    /// Radiation at the pairs' encounter frequencies where possible (`--encounter-grid`).
+    pub(super) encounter_grid: bool,
     pub(super) lid: bool,
     pub(super) symmetry: bool,
     pub(super) linear_solver: LinearSolver,
@@ -441,6 +450,7 @@ pub(super) fn resolve(args: &HydroArgs) -> Result<Job, CliError> {
         rotation_center,
         depth,
         speed_m_s,
+        encounter_grid: args.encounter_grid,
         lid,
         symmetry,
         linear_solver,
