@@ -1345,8 +1345,8 @@ impl PyHydro {
         mat6(py, &self.results.damping_inf)
     }
 
-    /// At speed, the parts of the radiation coefficients by powers of U on the grid
-    /// (formats/hydro.md §1.1), a dict of arrays: `added_mass_u0`, `damping_u0`,
+    /// At speed, the parts of the radiation coefficients by powers of U on the radiation
+    /// grid `radiation_omega` (formats/hydro.md §1.1), a dict of arrays: `added_mass_u0`, `damping_u0`,
     /// `added_mass_u1`, `damping_u1`, `added_mass_u2`, `damping_u2` (`[nw, 6, 6]`,
     /// `added_mass = u0 + U u1 + U² u2`, damping alike), `damping_inf_u1` and
     /// `force_inf_u2` (`[6, 6]`: `damping_inf = U damping_inf_u1`). They serve any other

@@ -99,8 +99,14 @@ def test_a_run_at_speed_has_its_speed_terms(barge_config):
     np.testing.assert_allclose(
         h.encounter_omega[:, 0], h.omega + h.omega**2 * u / 9.81, rtol=1e-12
     )
-    # at zero speed there are none
-    assert seaload.run(barge_config, until="hydro", progress=False, cache=False).hydro.speed_terms is None
+    # one heading: the run solved the radiation at those encounter frequencies, and
+    # its matrices are the pairs'
+    np.testing.assert_array_equal(h.radiation_omega, h.encounter_omega[:, 0])
+    np.testing.assert_array_equal(h.added_mass, h.added_mass_encounter[:, 0])
+    # at zero speed there are none, and the radiation is on the grid itself
+    zero = seaload.run(barge_config, until="hydro", progress=False, cache=False).hydro
+    assert zero.speed_terms is None
+    np.testing.assert_array_equal(zero.radiation_omega, zero.omega)
 
 
 def test_timeseries_matches_the_csv(barge_run):

@@ -95,8 +95,11 @@ pub enum DatabaseError {
     },
 }
 
+/// `conventions.forward_speed` of a version-3 file (the radiation on a grid of its own).
+const FORWARD_SPEED_OWN_GRID: &str = "the ship moves along +x at speed_m_s; encounter_omega[w][b] = omega - k U cos(beta); added_mass[w], damping[w] and speed_terms at the encounter frequency radiation_omega[w] = encounter_omega[w][0]; added_mass_encounter[w][b], damping_encounter[w][b] at the pair's encounter frequency; excitation and rao indexed by the absolute omega, Re(X exp(-i omega_e t)) at the moving ship";
+
 /// Descriptive strings written under `"conventions"`.
-#[derive(Serialize)]
+#[derive(Serialize, Clone, Copy)]
 struct Conventions {
     time_dependence: &'static str,
     frame: &'static str,
@@ -170,11 +173,19 @@ struct FileOut<'a> {
 
 /// Writes `results` as a database file (pretty JSON and a final newline) to `out`.
 pub fn write(results: &HydroResults, out: &mut impl Write) -> std::io::Result<()> {
+    let version = version_of(results);
     let file = FileOut {
         format: FORMAT,
-        version: version_of(results),
+        version,
         index_order: INDEX_ORDER,
-        conventions: CONVENTIONS,
+        conventions: if version == 3 {
+            Conventions {
+                forward_speed: FORWARD_SPEED_OWN_GRID,
+                ..CONVENTIONS
+            }
+        } else {
+            CONVENTIONS
+        },
         units: UNITS,
         results,
     };

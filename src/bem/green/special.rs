@@ -132,6 +132,28 @@ fn j_table() -> &'static [[f64; 4]] {
     })
 }
 
+/// `(J₀(x), J₁(x), Y₀(x), Y₁(x))` together, `x > 0`: [`j0_j1_tabulated`], [`y0`] and [`y1`]
+/// below 20; beyond, one Hankel expansion per order and one `sin_cos` for all four (the
+/// four separately take two more expansions and two more `sin_cos`), as the wave term's
+/// far field needs them.
+pub fn j0_j1_y0_y1(x: f64) -> (f64, f64, f64, f64) {
+    if x < J_TABLE_END || x.is_nan() {
+        let (j0, j1) = j0_j1_tabulated(x);
+        return (j0, j1, y0(x), y1(x));
+    }
+    let (p0, q0) = hankel_pq(x, 0);
+    let (p1, q1) = hankel_pq(x, 1);
+    // χ₀ = x − π/4, χ₁ = χ₀ − π/2: cos χ₁ = sin χ₀, sin χ₁ = −cos χ₀
+    let (s, c) = (x - 0.25 * PI).sin_cos();
+    let amp = (FRAC_2_PI / x).sqrt();
+    (
+        amp * (p0 * c - q0 * s),
+        amp * (p1 * s + q1 * c),
+        amp * (p0 * s + q0 * c),
+        amp * (q1 * s - p1 * c),
+    )
+}
+
 /// Bessel function of the second kind of order 0, `Y₀(x)`, `x > 0` (−∞ at 0).
 pub fn y0(x: f64) -> f64 {
     if x < BESSEL_SWITCH {
@@ -328,6 +350,18 @@ fn hankel_pq(x: f64, nu: u32) -> (f64, f64) {
 #[allow(clippy::excessive_precision)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_four_together_are_each_alone() {
+        for i in 1..4000 {
+            let x = i as f64 * 0.0731;
+            let (a0, a1, b0, b1) = j0_j1_y0_y1(x);
+            let (j0, j1) = j0_j1(x);
+            for (got, want) in [(a0, j0), (a1, j1), (b0, y0(x)), (b1, y1(x))] {
+                assert!((got - want).abs() < 2e-10, "x {x}: {got} vs {want}");
+            }
+        }
+    }
 
     #[test]
     fn tabulated_j_matches_the_series() {

@@ -123,8 +123,18 @@ pub fn wave_deep(r_h: f64, z_sum: f64, k: f64) -> WaveTerm {
     let r = k * r_h;
     let z = (k * z_sum).min(0.0);
     let ez = z.exp();
-    let red = reduced_with_exp(r, z, ez);
-    let (j0, j1) = special::j0_j1_tabulated(r);
+    let (red, (j0, j1)) = if r <= TABLE_LIMIT && -z <= TABLE_LIMIT {
+        (reduced_with_exp(r, z, ez), special::j0_j1_tabulated(r))
+    } else {
+        // the far field: the four Bessel functions of one argument together
+        let (j0, j1, y0, y1) = if r >= 1.0 {
+            special::j0_j1_y0_y1(r)
+        } else {
+            let (j0, j1) = special::j0_j1_tabulated(r);
+            (j0, j1, 0.0, 0.0)
+        };
+        (asymptotic_with(r, z, ez, y0, y1), (j0, j1))
+    };
     let im0 = PI * ez * j0;
     let k2 = 2.0 * k * k;
     WaveTerm {
@@ -300,6 +310,16 @@ fn legendre_with_derivative(n: usize, t: f64) -> (f64, f64) {
 
 /// Asymptotic expansion for large `ρ` (module docs).
 fn asymptotic(r: f64, z: f64, ez: f64) -> Reduced {
+    let (y0, y1) = if r >= 1.0 {
+        (special::y0(r), special::y1(r))
+    } else {
+        (0.0, 0.0)
+    };
+    asymptotic_with(r, z, ez, y0, y1)
+}
+
+/// [`asymptotic`] given `Y₀(R)` and `Y₁(R)` (used only where `R ≥ 1`).
+fn asymptotic_with(r: f64, z: f64, ez: f64, y0: f64, y1: f64) -> Reduced {
     let rho = r.hypot(z);
     let c = -z / rho;
     let sin = r / rho;
@@ -319,7 +339,7 @@ fn asymptotic(r: f64, z: f64, ez: f64) -> Reduced {
         sr += fac * sin * dp_next / rho;
         // advance
         let next_fac = fac * (mf + 1.0) / rho;
-        if next_fac >= fac || next_fac < 1e-18 * s.abs() || m > 60 {
+        if next_fac >= fac || next_fac < 1e-14 * s.abs() || m > 60 {
             break;
         }
         let p_next = ((2.0 * mf + 1.0) * c * p - mf * p_prev) / (mf + 1.0);
@@ -332,8 +352,8 @@ fn asymptotic(r: f64, z: f64, ez: f64) -> Reduced {
     }
     let (mut f, mut f_r) = (-s, sr);
     if r >= 1.0 {
-        f -= PI * ez * special::y0(r);
-        f_r += PI * ez * special::y1(r);
+        f -= PI * ez * y0;
+        f_r += PI * ez * y1;
     }
     Reduced {
         f,
