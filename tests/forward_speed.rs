@@ -405,6 +405,26 @@ fn hydro_at_speed_from_the_command_line() {
         text.contains("radiation_omega") && text.contains("0.5765"),
         "{text}"
     );
+    // with two headings it cannot be taken: said, and the radiation on the grid
+    let two = seaload_cli(&[
+        "hydro",
+        "fixtures/barge.bdf",
+        "--omega",
+        "0.5",
+        "--heading",
+        "180,135",
+        "--panels",
+        "300",
+        "--speed",
+        "3",
+        "--encounter-grid",
+        "--json",
+    ]);
+    assert!(two.status.success());
+    let err = String::from_utf8_lossy(&two.stderr);
+    assert!(err.contains("--encounter-grid not taken"), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&two.stdout).unwrap();
+    assert_eq!(v["version"], 2);
 
     for (args, what) in [
         (vec!["--speed", "-1"], "--speed"),

@@ -227,6 +227,12 @@ pub fn run(args: &HydroArgs, cli: &Cli) -> Result<Exit, CliError> {
         for w in &solution.warnings {
             writeln!(err, "warning: hydro: {w}")?;
         }
+        if job.encounter_grid && solution.results.radiation_omega.is_empty() {
+            writeln!(
+                err,
+                "warning: hydro: --encounter-grid not taken: it needs a forward speed, one heading, and encounter frequencies that increase along --omega (following seas: below omega = g/(2U cos beta)); the radiation is on the --omega grid"
+            )?;
+        }
     }
     if cli.verbose > 0 && !cli.quiet {
         let s = &solution.linear_solves;
