@@ -520,7 +520,10 @@ compare_surfaces = false
 /// three values were positive, and the nodal memory of the barge's heave was 37 % off
 /// the simulation's, tests/events.rs): the pitch moved 0.23 % and the heave 0.009 % of
 /// their largest values, and the time series gained its `speed_m_s` column and the
-/// summary its speed keys (issue 19). The run
+/// summary its speed keys (issue 19). The fingerprint of loads.bdf cuts its bulk data at
+/// the field columns since (two full large fields abut, `3.37E-16-9.99E-1`, and were one
+/// word, whose round-off digits changed the hash between builds): its entry was remade
+/// with that cut from the reference run's own deck, not from a new run's. The run
 /// must write the same: every word the same, every number within 1e-6 of its value or
 /// 1e-9 of the file's largest (the last digits of a solve may differ between CPUs);
 /// `timings_s`, the version and the cache key (a hash of the bits of the inputs) are
@@ -610,7 +613,12 @@ fn run_writes_the_outputs_of_the_reference_run() {
     )
     .unwrap();
     for (name, want) in prints.as_object().unwrap() {
-        let got = fingerprint(&std::fs::read_to_string(new.join(name)).unwrap());
+        let text = std::fs::read_to_string(new.join(name)).unwrap();
+        let got = fingerprint(&if name.ends_with(".bdf") {
+            bdf_fields(&text)
+        } else {
+            text
+        });
         for key in ["lines", "numbers", "text_fnv1a"] {
             assert_eq!(got[key], want[key], "{name}: {key}");
         }
@@ -673,6 +681,35 @@ fn number(t: &str) -> Option<f64> {
     }
     let e: i32 = t[e_start..].parse().ok()?;
     Some(mantissa * 10f64.powi(e))
+}
+
+/// A Nastran deck with its bulk data's fields separated by a space, as fingerprint.py
+/// cuts them: 8 columns, 16 in large-field cards (a `*` in the first field), so that two
+/// numbers that fill their fields and abut are two numbers.
+fn bdf_fields(text: &str) -> String {
+    let mut out = Vec::new();
+    let mut bulk = false;
+    for line in text.split('\n') {
+        if !bulk || line.starts_with('$') {
+            bulk = bulk || line.trim().eq_ignore_ascii_case("BEGIN BULK");
+            out.push(line.to_string());
+            continue;
+        }
+        let chars: Vec<char> = line.chars().collect();
+        let width = if chars.iter().take(8).any(|&c| c == '*') {
+            16
+        } else {
+            8
+        };
+        let mut fields = vec![chars.iter().take(8).collect::<String>()];
+        let mut i = 8;
+        while i < chars.len() {
+            fields.push(chars[i..(i + width).min(chars.len())].iter().collect());
+            i += width;
+        }
+        out.push(fields.join(" "));
+    }
+    out.join("\n")
 }
 
 fn fingerprint(text: &str) -> Value {
