@@ -55,6 +55,8 @@ struct Recorder {
     finished: Vec<Stage>,
     warnings: Vec<Warning>,
     progress_calls: usize,
+    /// (stage, done, total) of every progress report.
+    progress: Vec<(Stage, u64, u64)>,
     cancel_after: Option<Stage>,
 }
 
@@ -62,8 +64,9 @@ impl Reporter for Recorder {
     fn stage_started(&mut self, stage: Stage, index: usize, total: usize, _what: &str) {
         self.started.push((stage, index, total));
     }
-    fn progress(&mut self, _stage: Stage, _p: &seaload::pipeline::Progress) {
+    fn progress(&mut self, stage: Stage, p: &seaload::pipeline::Progress) {
         self.progress_calls += 1;
+        self.progress.push((stage, p.done, p.total));
     }
     fn stage_finished(&mut self, stage: Stage, _line: &str, _seconds: f64) {
         self.finished.push(stage);
@@ -94,6 +97,22 @@ fn the_barge_runs_to_its_checked_decks_in_memory() {
     );
     assert_eq!(rec.finished, order);
     assert!(rec.progress_calls > 0, "no progress reported");
+    // the events stage (a whole case for every sample its search looks at, then the cases
+    // and the plots' instants) says how far it is, and ends with both of its bars full
+    let events_progress: Vec<(u64, u64)> = rec
+        .progress
+        .iter()
+        .filter(|p| p.0 == Stage::Events)
+        .map(|p| (p.1, p.2))
+        .collect();
+    assert!(
+        events_progress.iter().all(|&(d, t)| d <= t && t > 0),
+        "{events_progress:?}"
+    );
+    assert!(
+        events_progress.iter().filter(|&&(d, t)| d == t).count() >= 2,
+        "{events_progress:?}"
+    );
 
     assert!(out.passed());
     let check = out.check.as_ref().unwrap();

@@ -273,6 +273,17 @@ pub fn quantity_history(
     indices: &[usize],
     ctx: Option<&EventContext>,
 ) -> Result<Vec<f64>, LoadsError> {
+    quantity_history_ticking(series, quantity, indices, ctx, &|| {})
+}
+
+/// [`quantity_history`], calling `tick` after each whole case a sectional quantity builds.
+fn quantity_history_ticking(
+    series: &TimeSeries,
+    quantity: &Quantity,
+    indices: &[usize],
+    ctx: Option<&EventContext>,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<f64>, LoadsError> {
     let need = || {
         ctx.ok_or_else(|| {
             LoadsError::Event(format!(
@@ -338,7 +349,11 @@ pub fn quantity_history(
             // one whole case per sample: the samples side by side
             indices
                 .par_iter()
-                .map(|&i| sectional_value(ctx, series, i, x, shear))
+                .map(|&i| {
+                    let v = sectional_value(ctx, series, i, x, shear);
+                    tick();
+                    v
+                })
                 .collect()
         }
     }
@@ -352,6 +367,20 @@ pub fn select_events(
     specs: &[EventSpec],
     options: &EventOptions,
     ctx: Option<&EventContext>,
+) -> Result<Vec<Event>, LoadsError> {
+    select_events_with_progress(series, specs, options, ctx, &|_, _| {})
+}
+
+/// [`select_events`] reporting its progress: `progress(done, planned)` after each whole
+/// case a sectional quantity builds (the costly part of the search: one case per
+/// sample searched), `planned` the cases asked for so far (it grows when the search
+/// refines around its best candidates).
+pub fn select_events_with_progress(
+    series: &TimeSeries,
+    specs: &[EventSpec],
+    options: &EventOptions,
+    ctx: Option<&EventContext>,
+    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<Event>, LoadsError> {
     let n = series.samples.len();
     if n == 0 {
@@ -398,6 +427,8 @@ pub fn select_events(
     // the values already evaluated, per quantity and sample: `max:` and `min:` of one
     // quantity share its history (a sectional value builds a whole case per sample)
     let mut known: HashMap<String, HashMap<usize, f64>> = HashMap::new();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let mut planned = 0usize;
     let mut history = |quantity: &Quantity, indices: &[usize]| -> Result<Vec<f64>, LoadsError> {
         let memo = known.entry(quantity.label()).or_default();
         let missing: Vec<usize> = indices
@@ -406,7 +437,19 @@ pub fn select_events(
             .filter(|i| !memo.contains_key(i))
             .collect();
         if !missing.is_empty() {
-            let values = quantity_history(series, quantity, &missing, ctx)?;
+            let costly = matches!(
+                quantity,
+                Quantity::VerticalBendingMoment { .. } | Quantity::VerticalShearForce { .. }
+            );
+            if costly {
+                planned += missing.len();
+            }
+            let total = planned;
+            let tick = || {
+                let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(d, total);
+            };
+            let values = quantity_history_ticking(series, quantity, &missing, ctx, &tick)?;
             memo.extend(missing.into_iter().zip(values));
         }
         Ok(indices

@@ -12,7 +12,7 @@ use super::summary::{
 };
 use super::{ErrorKind, PipelineError, Run, ShipModel, Stage, TimeDomainOutput};
 use crate::hydrostatics::BalanceResult;
-use crate::loads::events::{Event, EventOptions, EventSpec, select_events};
+use crate::loads::events::{Event, EventOptions, EventSpec, select_events_with_progress};
 use crate::loads::hydro_case::{EventContext, EventDiagnostics, event_load_case};
 use crate::loads::neutral_axis::section_properties;
 use crate::loads::sections::{
@@ -201,7 +201,19 @@ pub(super) fn events(
         after_s: (c.sea.ramp + 10.0).min(0.5 * duration),
         stride: 4,
     };
-    let picked = select_events(&from.series, &specs, &options, Some(&ctx)).map_err(bad)?;
+    // the search builds a whole case per sample it looks at (sectional quantities)
+    let picked = {
+        let shared: std::sync::Mutex<&mut dyn super::Reporter> =
+            std::sync::Mutex::new(&mut *run.reporter);
+        let progress = super::progress_fn(
+            &shared,
+            Stage::Events,
+            "instants",
+            "events: searching the extremes",
+        );
+        select_events_with_progress(&from.series, &specs, &options, Some(&ctx), &progress)
+            .map_err(bad)?
+    };
     if picked.is_empty() {
         return Err(PipelineError::new(
             Stage::Events,
@@ -246,6 +258,20 @@ pub(super) fn events(
             (axes, mid)
         }
     };
+    // the summed nodal loads ("struct FEM") at about 100 instants of the run, for the
+    // plots against the simulations' own forces
+    let n = from.series.samples.len();
+    let step = (n / 100).max(1);
+    let instants: Vec<usize> = (0..n).step_by(step).collect();
+    let shared: std::sync::Mutex<&mut dyn super::Reporter> =
+        std::sync::Mutex::new(&mut *run.reporter);
+    let progress = super::progress_fn(
+        &shared,
+        Stage::Events,
+        "cases",
+        "events: the load cases and the nodal sums of the plots",
+    );
+    let total = picked.len() + instants.len();
     let mut cases = Vec::new();
     for (k, e) in picked.into_iter().enumerate() {
         // at speed the case's name says it (both decks carry the names)
@@ -282,18 +308,17 @@ pub(super) fn events(
             sections,
             midship_vbm_nm,
         });
+        progress(cases.len(), total);
     }
-    // the summed nodal loads ("struct FEM") at about 100 instants of the run, for the
-    // plots against the simulations' own forces
-    let n = from.series.samples.len();
-    let step = (n / 100).max(1);
     // (each instant builds a whole case: side by side, in order)
-    let instants: Vec<usize> = (0..n).step_by(step).collect();
     let fem: Vec<(f64, [f64; 6])> = {
         use rayon::prelude::*;
+        let done = std::sync::atomic::AtomicUsize::new(cases.len());
         instants
             .par_iter()
             .map(|&i| {
+                let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(d, total);
                 event_load_case(&ctx, &from.series, i, 1, "fem").map(|(_, d)| {
                     d.components
                         .iter()
@@ -307,6 +332,8 @@ pub(super) fn events(
             .flatten()
             .collect()
     };
+    drop(progress);
+    drop(shared);
     let rows: Vec<(&LoadCase, &[SectionLoads])> = cases
         .iter()
         .map(|e| (&e.case, e.sections.as_slice()))
