@@ -333,7 +333,6 @@ pub(super) fn events(
             .collect()
     };
     drop(progress);
-    drop(shared);
     let rows: Vec<(&LoadCase, &[SectionLoads])> = cases
         .iter()
         .map(|e| (&e.case, e.sections.as_slice()))
