@@ -95,6 +95,54 @@ fn length_power(i: usize) -> i32 {
     i32::from(i >= 3)
 }
 
+/// The committed Capytaine 3.0 results (tests/oracle/forward_speed/capytaine.json).
+fn capytaine_oracle() -> serde_json::Value {
+    let text = std::fs::read_to_string(oracle_dir().join("capytaine.json")).unwrap();
+    let oracle: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(oracle["index_order"], "force,motion");
+    oracle
+}
+
+/// The rotation centre (m) of an oracle mesh entry.
+fn oracle_centre(entry: &serde_json::Value) -> Point3<f64> {
+    let c: Vec<f64> = entry["rotation_center"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    Point3::new(c[0], c[1], c[2])
+}
+
+/// The excitation vector's error against an oracle pair `p` (Froude–Krylov +
+/// diffraction), `ours(j)` seaload's component j: the largest component error against the
+/// vector's size (moments over L), and the largest relative error of a component above a
+/// tenth of that size.
+fn excitation_error(
+    ours: impl Fn(usize) -> nalgebra::Complex<f64>,
+    p: &serde_json::Value,
+    length: f64,
+) -> (f64, f64) {
+    let f = complex6(&p["froude_krylov"]);
+    let d = complex6(&p["diffraction"]);
+    let reference: Vec<_> = (0..6)
+        .map(|j| nalgebra::Complex::new(f[j].0 + d[j].0, f[j].1 + d[j].1))
+        .collect();
+    let scale = |j: usize| length.powi(length_power(j));
+    let size = (0..6)
+        .map(|j| reference[j].norm() / scale(j))
+        .fold(0.0, f64::max);
+    let (mut ex, mut rx) = (0.0f64, 0.0f64);
+    for (j, reference) in reference.iter().enumerate() {
+        let e = (ours(j) - reference).norm() / scale(j);
+        ex = ex.max(e / size);
+        if reference.norm() / scale(j) > 0.1 * size {
+            rx = rx.max(e * scale(j) / reference.norm());
+        }
+    }
+    (ex, rx)
+}
+
 /// The error of a 6×6 coefficient matrix as a fraction of its size: the largest
 /// `|ours_ij − reference_ij|` against the largest `|reference_ij|`, every entry over
 /// `L^(p_i + p_j)` (`L` the hull length) so that translations and rotations compare in one
@@ -131,19 +179,12 @@ fn matrix_error(
 /// of the committed cases (the Wigley hull and the box barge, Fn 0.2 and 0.3, headings
 /// 180°, 135°, 90°, 45°, 0°, pairs with ω_e < 0), each printed.
 fn worst_against_capytaine(surface_log: bool) -> (f64, f64, f64) {
-    let text = std::fs::read_to_string(oracle_dir().join("capytaine.json")).unwrap();
-    let oracle: serde_json::Value = serde_json::from_str(&text).unwrap();
-    assert_eq!(oracle["index_order"], "force,motion");
+    let oracle = capytaine_oracle();
     let mut negative = 0;
     let mut checked = 0;
     let mut worst = (0.0f64, 0.0f64, 0.0f64);
     for (file, entry) in oracle["meshes"].as_object().unwrap() {
-        let centre: Vec<f64> = entry["rotation_center"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_f64().unwrap())
-            .collect();
+        let centre = oracle_centre(entry);
         for case in entry["cases"].as_array().unwrap() {
             let u = case["speed_m_s"].as_f64().unwrap();
             let length = entry["length_m"].as_f64().unwrap();
@@ -161,7 +202,7 @@ fn worst_against_capytaine(surface_log: bool) -> (f64, f64, f64) {
                 .collect();
             let r = solve_committed(
                 file,
-                [centre[0], centre[1], centre[2]],
+                [centre.x, centre.y, centre.z],
                 u,
                 &omegas,
                 &headings,
@@ -188,26 +229,7 @@ fn worst_against_capytaine(surface_log: bool) -> (f64, f64, f64) {
                 );
                 let (eb, ib, jb) =
                     matrix_error(&r.damping_encounter[w][b], &matrix(&p["damping"]), length);
-                let f = complex6(&p["froude_krylov"]);
-                let d = complex6(&p["diffraction"]);
-                // the excitation vector's error against its size (moments over L), and the
-                // largest relative error of a component above a tenth of that size
-                let reference: Vec<_> = (0..6)
-                    .map(|j| nalgebra::Complex::new(f[j].0 + d[j].0, f[j].1 + d[j].1))
-                    .collect();
-                let size = (0..6)
-                    .map(|j| reference[j].norm() / length.powi(length_power(j)))
-                    .fold(0.0, f64::max);
-                let mut ex = 0.0f64;
-                let mut rx = 0.0f64;
-                for (j, reference) in reference.iter().enumerate() {
-                    let e = (r.excitation.get(w, b, j) - reference).norm()
-                        / length.powi(length_power(j));
-                    ex = ex.max(e / size);
-                    if reference.norm() / length.powi(length_power(j)) > 0.1 * size {
-                        rx = rx.max(e * length.powi(length_power(j)) / reference.norm());
-                    }
-                }
+                let (ex, rx) = excitation_error(|j| r.excitation.get(w, b, j), p, length);
                 println!(
                     "{file} U {u:.3} omega {omega} beta {beta} omega_e {we:+.4}: A {ea:.2e} ({ia},{ja}), B {eb:.2e} ({ib},{jb}), excitation {ex:.2e} (largest components {rx:.1e})"
                 );
@@ -370,57 +392,36 @@ fn hydro_at_speed_from_the_command_line() {
 
     // --encounter-grid: the radiation at each frequency's encounter frequency (one
     // heading), said in the JSON (version 3) and in the summary's first column
-    let shared = seaload_cli(&[
-        "hydro",
-        "fixtures/barge.bdf",
-        "--omega",
-        "0.5,0.9",
-        "--panels",
-        "300",
-        "--speed",
-        "3",
-        "--encounter-grid",
-        "--json",
-    ]);
-    assert!(shared.status.success());
+    let barge_at_3 = |extra: &[&str]| {
+        let mut args = vec![
+            "hydro",
+            "fixtures/barge.bdf",
+            "--panels",
+            "300",
+            "--speed",
+            "3",
+            "--encounter-grid",
+        ];
+        args.extend_from_slice(extra);
+        let out = seaload_cli(&args);
+        assert!(out.status.success(), "{args:?}");
+        out
+    };
+    let shared = barge_at_3(&["--omega", "0.5,0.9", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&shared.stdout).unwrap();
     assert_eq!(v["version"], 3);
     for w in 0..2 {
         assert_eq!(v["radiation_omega"][w], v["encounter_omega"][w][0]);
         assert_eq!(v["added_mass"][w], v["added_mass_encounter"][w][0]);
     }
-    let shared_text = seaload_cli(&[
-        "hydro",
-        "fixtures/barge.bdf",
-        "--omega",
-        "0.5",
-        "--panels",
-        "300",
-        "--speed",
-        "3",
-        "--encounter-grid",
-    ]);
+    let shared_text = barge_at_3(&["--omega", "0.5"]);
     let text = String::from_utf8_lossy(&shared_text.stdout);
     assert!(
         text.contains("radiation_omega") && text.contains("0.5765"),
         "{text}"
     );
     // with two headings it cannot be taken: said, and the radiation on the grid
-    let two = seaload_cli(&[
-        "hydro",
-        "fixtures/barge.bdf",
-        "--omega",
-        "0.5",
-        "--heading",
-        "180,135",
-        "--panels",
-        "300",
-        "--speed",
-        "3",
-        "--encounter-grid",
-        "--json",
-    ]);
-    assert!(two.status.success());
+    let two = barge_at_3(&["--omega", "0.5", "--heading", "180,135", "--json"]);
     let err = String::from_utf8_lossy(&two.stderr);
     assert!(err.contains("--encounter-grid not taken"), "{err}");
     let v: serde_json::Value = serde_json::from_slice(&two.stdout).unwrap();
@@ -640,18 +641,11 @@ fn a_pair_near_a_quarter_tau_is_warned_about() {
 /// excitation within 2 %, as the two-solve layout is.
 #[test]
 fn the_encounter_radiation_grid_is_capytaine_at_each_pair() {
-    let text = std::fs::read_to_string(oracle_dir().join("capytaine.json")).unwrap();
-    let oracle: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let oracle = capytaine_oracle();
     let mut checked = 0;
     let mut worst = (0.0f64, 0.0f64, 0.0f64);
     for (file, entry) in oracle["meshes"].as_object().unwrap() {
-        let c: Vec<f64> = entry["rotation_center"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_f64().unwrap())
-            .collect();
-        let centre = Point3::new(c[0], c[1], c[2]);
+        let centre = oracle_centre(entry);
         let length = entry["length_m"].as_f64().unwrap();
         let m = read_mesh(&oracle_dir().join(file)).unwrap();
         let mesh = BemMesh::from_hydro_mesh(&m, false, true, &centre).unwrap();
@@ -686,20 +680,7 @@ fn the_encounter_radiation_grid_is_capytaine_at_each_pair() {
                     let (ea, ..) =
                         matrix_error(&r.added_mass[w], &matrix(&p["added_mass"]), length);
                     let (eb, ..) = matrix_error(&r.damping[w], &matrix(&p["damping"]), length);
-                    let f = complex6(&p["froude_krylov"]);
-                    let d = complex6(&p["diffraction"]);
-                    let reference: Vec<_> = (0..6)
-                        .map(|j| nalgebra::Complex::new(f[j].0 + d[j].0, f[j].1 + d[j].1))
-                        .collect();
-                    let scale = |j: usize| length.powi(length_power(j));
-                    let size = (0..6)
-                        .map(|j| reference[j].norm() / scale(j))
-                        .fold(0.0, f64::max);
-                    let ex = (0..6)
-                        .map(|j| {
-                            (r.excitation.get(w, 0, j) - reference[j]).norm() / scale(j) / size
-                        })
-                        .fold(0.0, f64::max);
+                    let (ex, _) = excitation_error(|j| r.excitation.get(w, 0, j), p, length);
                     println!(
                         "{file} U {u:.3} beta {beta} omega {} omega_e {we:.4}: A {ea:.2e}, B {eb:.2e}, excitation {ex:.2e}",
                         omegas[w]
