@@ -198,16 +198,19 @@ pub struct SpeedTerms {
     pub force_inf_u2: [[f64; 6]; 6],
 }
 
+/// A radiation grid stored as "empty: the same as `omega`": `own`, or `omega` when `own`
+/// is empty (the one rule of [`HydroResults::radiation_grid`] and its counterparts on the
+/// FEM mesh's and the nodal coefficients).
+pub fn radiation_grid_or<'a>(own: &'a [f64], omega: &'a [f64]) -> &'a [f64] {
+    if own.is_empty() { omega } else { own }
+}
+
 impl HydroResults {
     /// The encounter frequencies (rad/s) of `added_mass[w]`, `damping[w]` and the speed
     /// terms: `radiation_omega` when the solve shared its grid with the pairs, `omega`
     /// otherwise.
     pub fn radiation_grid(&self) -> &[f64] {
-        if self.radiation_omega.is_empty() {
-            &self.omega
-        } else {
-            &self.radiation_omega
-        }
+        radiation_grid_or(&self.radiation_omega, &self.omega)
     }
 
     /// Fill the per-pair encounter arrays of a zero-speed database that lacks them (files

@@ -483,12 +483,9 @@ pub struct SourceStrengths {
     pub omega: Vec<f64>,
     /// Wavenumbers (1/m), as in the results: the incident wave's.
     pub wavenumber: Vec<f64>,
-    /// The (encounter) frequency (rad/s) of each radiation source set `[w]`: `omega` but
-    /// where the solve shared its grid with the wave pairs
-    /// ([`HydroResults::radiation_grid`]).
-    pub radiation_omega: Vec<f64>,
     /// The wavenumber (1/m) of the Green function of each radiation source set `[w]`
-    /// (`wavenumber` but where the radiation is at the pairs' encounter frequencies).
+    /// (`wavenumber` but where the radiation is at the pairs' encounter frequencies, whose
+    /// frequencies the results hold: [`HydroResults::radiation_grid`]).
     pub radiation_wavenumber: Vec<f64>,
     /// Radiation sources `[w][mode][panel]` per unit velocity of the mode (m/s per m/s).
     pub radiation: Vec<[Vec<C64>; 6]>,
@@ -504,9 +501,8 @@ pub struct SourceStrengths {
     /// valid for them.
     pub depth: Option<f64>,
     /// Forward speed (m/s) of the solve. At speed the radiation sources `[w]` are those at
-    /// the encounter frequency `radiation_omega[w]` (per unit velocity, without the speed
-    /// terms) and
-    /// the diffraction sources `[w][b]` belong to the Green function of the pair's
+    /// the encounter frequency of the results' radiation grid (per unit velocity, without
+    /// the speed terms) and the diffraction sources `[w][b]` belong to the Green function of the pair's
     /// `|ω_e|` (wavenumber in `diffraction_wavenumber`), conjugated where `ω_e < 0`.
     pub speed_m_s: f64,
     /// The wavenumber (1/m) of the Green function of each diffraction source set `[w][b]`
@@ -1165,11 +1161,7 @@ fn solve_all(
         wavenumber: wavenumber.clone(),
         heading_deg: options.headings_deg.clone(),
         speed_m_s: u,
-        radiation_omega: if shared {
-            radiation_omega.clone()
-        } else {
-            Vec::new()
-        },
+        radiation_omega: if shared { radiation_omega } else { Vec::new() },
         added_mass,
         damping,
         added_mass_inf,
@@ -1192,7 +1184,6 @@ fn solve_all(
         n_hull: geo.n_hull,
         omega: options.omegas.clone(),
         wavenumber,
-        radiation_omega,
         radiation_wavenumber,
         radiation: src_rad,
         diffraction: src_diff,

@@ -80,6 +80,15 @@ impl Quantity {
         )
     }
 
+    /// Whether each value builds a whole load case (the sectional loads): the costly
+    /// quantities, searched coarsely first ([`EventOptions::stride`]).
+    pub fn is_sectional(&self) -> bool {
+        matches!(
+            self,
+            Quantity::VerticalBendingMoment { .. } | Quantity::VerticalShearForce { .. }
+        )
+    }
+
     /// A short label, e.g. `vbm@0.5`.
     pub fn label(&self) -> String {
         match self {
@@ -437,11 +446,7 @@ pub fn select_events_with_progress(
             .filter(|i| !memo.contains_key(i))
             .collect();
         if !missing.is_empty() {
-            let costly = matches!(
-                quantity,
-                Quantity::VerticalBendingMoment { .. } | Quantity::VerticalShearForce { .. }
-            );
-            if costly {
+            if quantity.is_sectional() {
                 planned += missing.len();
             }
             let total = planned;
@@ -473,14 +478,7 @@ pub fn select_events_with_progress(
             quantity_history(series, &quantity, &[], None)?;
         }
         // only the sectional quantities are costly enough for a coarse search
-        let stride = if matches!(
-            quantity,
-            Quantity::VerticalBendingMoment { .. } | Quantity::VerticalShearForce { .. }
-        ) {
-            stride
-        } else {
-            1
-        };
+        let stride = if quantity.is_sectional() { stride } else { 1 };
         // spaced from the extremes already chosen only: an explicit time is the user's
         // own instant and takes no extreme's place
         let far_from = |i: usize, chosen: &[Event]| {

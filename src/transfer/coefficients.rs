@@ -140,11 +140,7 @@ impl RigidCoefficients {
     /// The frequencies (rad/s) of the radiation coefficients: `radiation_omega`, or
     /// `omega` when that is empty.
     pub fn radiation_grid(&self) -> &[f64] {
-        if self.radiation_omega.is_empty() {
-            &self.omega
-        } else {
-            &self.radiation_omega
-        }
+        crate::bem::results::radiation_grid_or(&self.radiation_omega, &self.omega)
     }
 
     /// Total excitation `[w][b][j]` = Froude–Krylov + diffraction.
@@ -354,7 +350,6 @@ pub fn transfer(
     let bad = |what: String| Err(TransferError::Inconsistent { what });
     if src.omega.len() != nw
         || src.wavenumber.len() != nw
-        || src.radiation_omega.len() != nw
         || src.radiation_wavenumber.len() != nw
         || r.radiation_grid().len() != nw
     {

@@ -158,11 +158,7 @@ impl NodalCoefficients {
     /// The frequencies (rad/s) of `added_mass[w]`, `damping[w]` and the speed terms:
     /// `radiation_omega_rad_s`, or `omega_rad_s` when that is empty.
     pub fn radiation_grid(&self) -> &[f64] {
-        if self.radiation_omega_rad_s.is_empty() {
-            &self.omega_rad_s
-        } else {
-            &self.radiation_omega_rad_s
-        }
+        crate::bem::results::radiation_grid_or(&self.radiation_omega_rad_s, &self.omega_rad_s)
     }
 
     /// Bytes the coefficient arrays take in memory (f64 and complex f64):

@@ -582,9 +582,9 @@ pub fn nodal_speed_radiation(
             }
         }
     }
+    let radiation_grid = c.radiation_grid();
     for (n, o) in out.iter_mut().enumerate() {
-        for m in 0..nw {
-            let w = c.radiation_grid()[m];
+        for (m, &w) in radiation_grid.iter().enumerate() {
             let (a1, b2) = (&st.added_mass_u1[m][n], &st.damping_u2[m][n]);
             for j in 0..6 {
                 // −U ∫k₁ν with k₁ from −ωA₁; +∫zξ with z from U²ωB₂
